@@ -38,6 +38,7 @@ add_library(gendyn_core STATIC
   src/passes/pipeline.cpp
   src/emit/batch.cpp
   src/emit/precision.cpp
+  src/emit/schedule.cpp
   src/emit/trig.cpp
   src/emit/cpp_emitter.cpp
   src/emit/write_files.cpp

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <random>
 #include <regex>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 
 #include "gendyn/driver.hpp"
 #include "gendyn/emit/cpp_emitter.hpp"
+#include "gendyn/emit/schedule.hpp"
 #include "gendyn/emit/wrap.hpp"
 #include "gendyn/model/load.hpp"
 
@@ -520,7 +522,7 @@ namespace {
 std::vector<char> zero_runs(const std::string& body, const std::string& array, int size,
                             const std::function<std::string(int)>& place) {
   std::vector<char> in_run(static_cast<std::size_t>(size), 0);
-  const std::regex run(R"(\n  for \(int i = (\d+); i <= (\d+); \+\+i\) )" + array + R"(\[i\] = 0\.0f?;  // (.*) to (.*): zero\n)");
+  const std::regex run(R"(\n  for \(int i = (\d+); i <= (\d+); \+\+i\) )" + array + R"(\[i\] = 0\.0f?;  // (.*) to (.*): zero(?=\n))");
   for (auto it = std::sregex_iterator(body.begin(), body.end(), run); it != std::sregex_iterator(); ++it) {
     const int a = std::stoi((*it)[1]), b = std::stoi((*it)[2]);
     INFO((*it)[0]);
@@ -723,4 +725,90 @@ TEST_CASE("sums and products are associated by when their operands are ready", "
   emitted([](G& g, const Q& q) { return g.add({g.neg(q[0]), g.neg(q[1]), g.neg(q[2]), g.neg(q[3])}); });
   emitted([](G& g, const Q& q) { return g.mul({g.neg(q[0]), q[1], g.neg(q[2]), g.neg(q[3]), q[4]}); });
   emitted([](G& g, const Q& q) { return g.add({g.mul({g.neg(q[0]), q[1]}), q[2], g.mul({q[3], g.neg(q[4]), q[5]})}); });
+}
+
+namespace {
+// The most values live at once when statements are written in `order` (a value is live from its
+// statement to its last reader).
+std::size_t most_live(const std::vector<std::vector<std::size_t>>& refs, const std::vector<std::size_t>& order) {
+  std::vector<std::size_t> at(refs.size()), last(refs.size(), 0);
+  for (std::size_t i = 0; i < order.size(); ++i) at[order[i]] = i;
+  for (std::size_t s = 0; s < refs.size(); ++s)
+    for (std::size_t r : refs[s]) last[r] = std::max(last[r], at[s]);
+  std::size_t most = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    std::size_t live = 0;
+    for (std::size_t v = 0; v < refs.size(); ++v) live += at[v] <= i && i < last[v];
+    most = std::max(most, live);
+  }
+  return most;
+}
+}  // namespace
+
+TEST_CASE("statements are written in an order that keeps few values live", "[emit][schedule]") {
+  // Twelve values made first and each stored by the twelve statements after them: twelve live at
+  // once as given; each value stored right after it is made, one.
+  std::vector<std::vector<std::size_t>> refs(24);
+  std::vector<char> defines(24, 0);
+  for (std::size_t i = 0; i < 12; ++i) {
+    defines[i] = 1;
+    refs[12 + i] = {i};
+  }
+  std::vector<std::size_t> given(24);
+  for (std::size_t i = 0; i < 24; ++i) given[i] = i;
+  CHECK(most_live(refs, given) == 12);
+  const std::vector<std::size_t> order = emit::schedule_for_pressure(refs, defines);
+  CHECK(most_live(refs, order) == 1);
+  // Random DAGs: a permutation that keeps every statement after those it reads, deterministic.
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const std::size_t n = 1 + rng() % 200;
+    std::vector<std::vector<std::size_t>> r(n);
+    std::vector<char> d(n, 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      d[i] = rng() % 4 != 0;
+      for (int k = 0; k < 3 && i > 0; ++k) {
+        const std::size_t j = rng() % i;
+        if (d[j] && std::find(r[i].begin(), r[i].end(), j) == r[i].end()) r[i].push_back(j);
+      }
+    }
+    const std::vector<std::size_t> o = emit::schedule_for_pressure(r, d);
+    REQUIRE(o.size() == n);
+    std::vector<std::size_t> at(n, n);
+    for (std::size_t i = 0; i < n; ++i) at[o[i]] = i;
+    for (std::size_t i = 0; i < n; ++i) {
+      REQUIRE(at[i] < n);
+      for (std::size_t j : r[i]) CHECK(at[j] < at[i]);
+    }
+    CHECK(emit::schedule_for_pressure(r, d) == o);
+  }
+}
+
+TEST_CASE("temporaries are numbered in the order written; outputs are stored before the end", "[emit][schedule][readable]") {
+  for (const Shipped& s : shipped_models()) {
+    INFO(s.name);
+    for (const char* file : {"_dynamics.cpp", "_inverse_dynamics.cpp", "_forward_dynamics.cpp"}) {
+      const std::string cpp = slurp(s.dir / (s.name + file));
+      std::istringstream lines(cpp);
+      std::string line;
+      long next = 0;
+      bool stored = false, stored_early = false;  // a store, then a temporary, in one kernel
+      long temps = 0;
+      const std::regex temp(R"(^  const (?:double|Pair) t(\d+) = )"), store(R"(^  [A-Za-z]+\[\d+\] = .*\bt\d+\b)");
+      std::smatch m;
+      while (std::getline(lines, line)) {
+        if (line.rfind("void ", 0) == 0) next = 0, stored = false;
+        if (std::regex_search(line, m, temp)) {
+          INFO(line);
+          CHECK(std::stol(m[1]) == next);
+          ++next;
+          ++temps;
+          stored_early = stored_early || stored;
+        } else if (std::regex_search(line, store)) {
+          stored = true;
+        }
+      }
+      if (temps >= 20) CHECK(stored_early);  // one_link_motor's kernels have a few
+    }
+  }
 }

@@ -68,13 +68,21 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t4 = -k6*s_q3;
   const double t5 = k5 - c_q2*(c_q2*(k0 + t1 - s_q3*t0) + (t2 + k2*(c_q3*c_q3) - t3*s_q3)*s_q2)
       + ((t4 + t1 + c_q3*t3)*s_q2 - c_q2*(t2 - k2*(s_q3*s_q3) - c_q3*t0))*s_q2;
+  M[0] = t5;  // (0, 0)
+  M[4] = t4 + k11;  // (1, 1)
   const double t6 = -k7*c_q3;
   const double t7 = -s_q3*k8;
   const double t8 = -k7*s_q3;
   const double t9 = c_q3*k8;
   const double t10 = -(-c_q2*(t6 - k9 + t7) + s_q2*(t8 + k10 + t9));
   const double t11 = -(s_q2*(t8 + t9) - (t6 + t7)*c_q2);
+  M[1] = t10;  // (0, 1)
+  M[3] = t10;  // (1, 0)
+  M[2] = t11;  // (0, 2)
+  M[6] = t11;  // (2, 0)
   const double t12 = -k3*s_q3 + k12;
+  M[5] = t12;  // (1, 2)
+  M[7] = t12;  // (2, 1)
   const double t13 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t14 = qd[1] + qd[2];
   const double t15 = t13*t14;
@@ -91,46 +99,38 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t26 = s_q2*qd[0];
   const double t27 = t13*k1 + t14*k8 - k2*t19;
   const double t28 = t13*t20 - (t21*k2 + qd[1]*k6*t24) + t27*t14;
-  const double t29 = -qd[1]*k10;
-  const double t30 = -k4*t24;
-  const double t31 = (t15*k13 + t23*t24 + qd[1]*(t25 - t26*k4) + t22*c_q3 - s_q3*t28)*s_q2
-      - c_q2*(qd[1]*(t29 + t30 + (s_q2*k0 - c_q2*k4)*qd[0]) + t23*t26 - t22*s_q3 - c_q3*t28);
-  const double t32 = qd[0]*qd[0];
-  const double t33 = (k_l2*c_q3*(qd[1]*qd[1] + t32*(s_q2*s_q2)) + c_q2*(k_l2*t32)*t17)*k15
+  const double t29 = t21*k8;
+  const double t30 = -qd[1]*k10;
+  const double t31 = -k4*t24;
+  const double t32 = (t15*k13 + t23*t24 + qd[1]*(t25 - t26*k4) + t22*c_q3 - s_q3*t28)*s_q2
+      - c_q2*(qd[1]*(t30 + t31 + (s_q2*k0 - c_q2*k4)*qd[0]) + t23*t26 - t22*s_q3 - c_q3*t28);
+  V[0] = -t32;  // q1
+  const double t33 = qd[0]*qd[0];
+  const double t34 = (k_l2*c_q3*(qd[1]*qd[1] + t33*(s_q2*s_q2)) + c_q2*(k_l2*t33)*t17)*k15
       + (-t27*t19 + (t15*k7 + t13*t16));
-  const double t34 = t21*k8;
+  V[1] = t29 - (-t13*(s_q3*k15)*t19 + c_q3*k15*(t19*t19 + t14*t14))*k_l2
+      + ((t25 + qd[1]*k9)*s_q2 + (-(t30 + t31) + t30)*c_q2)*qd[0] + t34;  // q2
+  V[2] = t34 + t29;  // q3
   const double t35 = k15*(k18*t18 - t17*k18);
+  G[1] = s_q2*k17 + t35;  // q2
+  G[2] = t35;  // q3
   const double t36 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
   const double t37 = -m_ext[1] + f_ext[2]*k_l3;
   const double t38 = (-k19 + qd[0] > 0.0 ? k20*qd[0] + k21 : (-k19 - qd[0] > 0.0 ? k22 + k23*qd[0] : qd[0]*k24))
       - t18*k15*t36 - s_q2*t36*(-s_q3*k15 + k25) - (-c_q2*(-s_q3*m_ext[0] + c_q3*t37)
                                                     - (f_ext[2]*k_l2 - s_q3*t37 - c_q3*m_ext[0])*s_q2);
+  F[0] = t38;  // q1
   const double t39 = m_ext[2] + f_ext[1]*k_l3;
   const double t40 = base_acc[1]*s_q1 + c_q1*base_acc[0];
   const double t41 = base_acc[2]*s_q2 - c_q2*t40;
   const double t42 = -s_q3*t41 + c_q3*(base_acc[2]*c_q2 + s_q2*t40);
   const double t43 = (qd[1] - k27 > 0.0 ? qd[1]*k28 + k29 : (-qd[1] - k27 > 0.0 ? k30 + qd[1]*k31 : qd[1]*k32)) + t39
       + (-s_q3*f_ext[1] + c_q3*f_ext[0])*k_l2 - (k25*t41 + k15*t42);
-  M[0] = t5;  // (0, 0)
-  M[1] = t10;  // (0, 1)
-  M[2] = t11;  // (0, 2)
-  M[3] = t10;  // (1, 0)
-  M[4] = t4 + k11;  // (1, 1)
-  M[5] = t12;  // (1, 2)
-  M[6] = t11;  // (2, 0)
-  M[7] = t12;  // (2, 1)
-  M[8] = k12;  // (2, 2)
-  V[0] = -t31;  // q1
-  V[1] = t34 - (-t13*(s_q3*k15)*t19 + c_q3*k15*(t19*t19 + t14*t14))*k_l2
-      + ((t25 + qd[1]*k9)*s_q2 + (-(t29 + t30) + t29)*c_q2)*qd[0] + t33;  // q2
-  V[2] = t33 + t34;  // q3
-  G[0] = 0.0;  // q1
-  G[1] = s_q2*k17 + t35;  // q2
-  G[2] = t35;  // q3
-  F[0] = t38;  // q1
-  F[1] = t43;  // q2
   F[2] = (qd[2] - k33 > 0.0 ? k34 + k35*qd[2] : (-qd[2] - k33 > 0.0 ? k36 + qd[2]*k37 : k38*qd[2])) + t39
       - t42*k15;  // q3
+  F[1] = t43;  // q2
+  M[8] = k12;  // (2, 2)
+  G[0] = 0.0;  // q1
 }
 
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
@@ -162,20 +162,20 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t4 = -k6*s_q3;
   const double t5 = k5 - c_q2*(c_q2*(k0 + t1 - s_q3*t0) + (t2 + k2*(c_q3*c_q3) - t3*s_q3)*s_q2)
       + ((t4 + t1 + c_q3*t3)*s_q2 - c_q2*(t2 - k2*(s_q3*s_q3) - c_q3*t0))*s_q2;
+  M[0] = t5;  // (0, 0)
+  M[4] = t4 + k11;  // (1, 1)
   const double t6 = -k7*c_q3;
   const double t7 = -s_q3*k8;
   const double t8 = -k7*s_q3;
   const double t9 = c_q3*k8;
   const double t10 = -(-c_q2*(t6 - k9 + t7) + s_q2*(t8 + k10 + t9));
   const double t11 = -(s_q2*(t8 + t9) - (t6 + t7)*c_q2);
-  const double t12 = -k3*s_q3 + k12;
-  M[0] = t5;  // (0, 0)
   M[1] = t10;  // (0, 1)
-  M[2] = t11;  // (0, 2)
   M[3] = t10;  // (1, 0)
-  M[4] = t4 + k11;  // (1, 1)
-  M[5] = t12;  // (1, 2)
+  M[2] = t11;  // (0, 2)
   M[6] = t11;  // (2, 0)
+  const double t12 = -k3*s_q3 + k12;
+  M[5] = t12;  // (1, 2)
   M[7] = t12;  // (2, 1)
   M[8] = k12;  // (2, 2)
 }
@@ -192,9 +192,9 @@ void gravity(const double* q, double* G) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = k0*(k1*c_q2*c_q3 - s_q2*k1*s_q3);
-  G[0] = 0.0;  // q1
   G[1] = t0 + s_q2*k2;  // q2
   G[2] = t0;  // q3
+  G[0] = 0.0;  // q1
 }
 
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
@@ -221,50 +221,50 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = -c_q3*k2 + k3*s_q3;
   const double t1 = c_q3*t0;
-  const double t2 = (k0*s_q3 - k1*c_q3*s_q3) - t1;
-  const double t3 = c_q3*k3;
-  const double t4 = t3 + k2*s_q3;
-  const double t5 = -t0*s_q3;
-  const double t6 = t5 + (-k3*s_q3*s_q3 + c_q3*t3);
-  const double t7 = -s_q3*k2 - k3*c_q3;
-  const double t8 = -c_q3*t7;
-  const double t9 = s_q3*t7;
-  const double t10 = -c_q3*k4;
-  const double t11 = -c_q2*(s_q2*(t2 - s_q3*t4) + (t6 + t8)*c_q2)
-      + s_q2*(-(t2 + t9)*c_q2 + s_q2*(t6 + (t10 + c_q3*t4)));
-  const double t12 = t3*s_q3;
-  const double t13 = t12 - k4*s_q3 + t1;
-  const double t14 = -c_q3*k0 + k5;
-  const double t15 = t14 - k3*(s_q3*s_q3) + t8;
-  const double t16 = t14 + k3*(c_q3*c_q3) + t5;
-  const double t17 = t12 + k6 - t9;
-  const double t18 = s_q2*(c_q2*t13 + s_q2*t15 + (t16*s_q2 + c_q2*t17))
-      + c_q2*(s_q2*t13 - c_q2*t15 - (t16*c_q2 - s_q2*t17));
+  const double t2 = -t0*s_q3;
+  const double t3 = (k0*s_q3 - k1*c_q3*s_q3) - t1;
+  const double t4 = c_q3*k3;
+  const double t5 = t4 + k2*s_q3;
+  const double t6 = t2 + (-k3*s_q3*s_q3 + c_q3*t4);
+  const double t7 = t4*s_q3;
+  const double t8 = t7 - k4*s_q3 + t1;
+  const double t9 = -s_q3*k2 - k3*c_q3;
+  const double t10 = -c_q3*t9;
+  const double t11 = s_q3*t9;
+  const double t12 = t7 + k6 - t11;
+  const double t13 = -c_q3*k4;
+  const double t14 = -c_q2*(s_q2*(t3 - s_q3*t5) + (t6 + t10)*c_q2)
+      + s_q2*(-(t3 + t11)*c_q2 + s_q2*(t6 + (t13 + c_q3*t5)));
+  const double t15 = -c_q3*k0 + k5;
+  const double t16 = t15 - k3*(s_q3*s_q3) + t10;
+  const double t17 = t15 + k3*(c_q3*c_q3) + t2;
+  const double t18 = s_q2*(c_q2*t8 + s_q2*t16 + (t17*s_q2 + c_q2*t12))
+      + c_q2*(s_q2*t8 - c_q2*t16 - (t17*c_q2 - s_q2*t12));
+  C[0] = (qd[2]*t14 + qd[1]*t18)*0.5;  // (0, 0)
   const double t19 = -k7*c_q3;
   const double t20 = -s_q3*k8;
   const double t21 = (t19 + t20)*s_q2;
-  const double t22 = -k7*s_q3;
-  const double t23 = c_q3*k8;
-  const double t24 = c_q2*(t22 + t23);
-  const double t25 = -(t21 + t24);
-  const double t26 = t21 - c_q2*(s_q3*k7 - c_q3*k8);
-  const double t27 = -t26;
-  const double t28 = t25 + t27;
-  const double t29 = s_q2*(t19 - k9 + t20);
-  const double t30 = c_q2*(t22 + k10 + t23);
-  const double t31 = t29 + t30;
-  const double t32 = -0.5*qd[0];
-  const double t33 = t29 + t30 - t31;
-  const double t34 = t21 + t24 + t27;
-  const double t35 = (t26 + t25)*0.5;
-  C[0] = (qd[2]*t11 + qd[1]*t18)*0.5;  // (0, 0)
-  C[1] = (t18*qd[0] + t28*qd[2])*0.5 - t31*qd[1];  // (0, 1)
-  C[2] = (qd[1]*t28 + t11*qd[0])*0.5 - t26*qd[2];  // (0, 2)
-  C[3] = t18*t32 + (t33*qd[1] + t34*qd[2])*0.5;  // (1, 0)
-  C[4] = 0.5*(qd[2]*t10 + t33*qd[0]);  // (1, 1)
-  C[5] = k11*qd[2]*c_q3 + (qd[1]*t10 + t34*qd[0])*0.5;  // (1, 2)
-  C[6] = t32*t11 + qd[1]*t35;  // (2, 0)
-  C[7] = t35*qd[0] + qd[1]*k12*c_q3;  // (2, 1)
+  const double t22 = s_q2*(t19 - k9 + t20);
+  const double t23 = -k7*s_q3;
+  const double t24 = c_q3*k8;
+  const double t25 = c_q2*(t23 + t24);
+  const double t26 = c_q2*(t23 + k10 + t24);
+  const double t27 = -(t21 + t25);
+  const double t28 = t21 - c_q2*(s_q3*k7 - c_q3*k8);
+  const double t29 = -t28;
+  const double t30 = t21 + t25 + t29;
+  const double t31 = t27 + t29;
+  const double t32 = (t28 + t27)*0.5;
+  C[2] = (qd[1]*t31 + t14*qd[0])*0.5 - t28*qd[2];  // (0, 2)
+  C[5] = k11*qd[2]*c_q3 + (qd[1]*t13 + t30*qd[0])*0.5;  // (1, 2)
+  C[7] = t32*qd[0] + qd[1]*k12*c_q3;  // (2, 1)
+  const double t33 = t22 + t26;
+  const double t34 = t22 + t26 - t33;
+  C[1] = (t18*qd[0] + t31*qd[2])*0.5 - t33*qd[1];  // (0, 1)
+  C[4] = 0.5*(qd[2]*t13 + t34*qd[0]);  // (1, 1)
+  const double t35 = -0.5*qd[0];
+  C[3] = t18*t35 + (t34*qd[1] + t30*qd[2])*0.5;  // (1, 0)
+  C[6] = t35*t14 + qd[1]*t32;  // (2, 0)
   C[8] = 0.0;  // (2, 2)
 }
 

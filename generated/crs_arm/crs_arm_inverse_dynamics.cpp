@@ -69,6 +69,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t17 = (-k9*c_q2 - s_q2*k1)*qd[0] - qd[1]*k11;
   const double t18 = qdd[0]*k13 - c_q2*(qd[1]*t1 - qdd[1]*k11 + (k9*t5 + k1*t6) + t16*t4 - t13*s_q3 - c_q3*t15)
       + (qdd[1]*k0 - t5*k1 + t16*t0 + qd[1]*t17 + (t3*t8 + t7)*k12 + c_q3*t13 - s_q3*t15)*s_q2;
+  tau[0] = -t18 + (-k14 + qd[0] > 0.0 ? k15*qd[0] + k16 : (-k14 - qd[0] > 0.0 ? k17 + k18*qd[0] : qd[0]*k19));  // q1
   const double t19 = qd[0]*qd[0];
   const double t20 = t2*k6 + ((-t14*t10 + t7*k4) + k7*(-(k_l2*qdd[1] + (k27 - c_q2*(k_l2*t19))*s_q2)*s_q3
                                                        + (k27*c_q2 + k_l2*(qd[1]*qd[1] + t19*(s_q2*s_q2)))*c_q3));
@@ -76,7 +77,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t22 = (qd[1] - k20 > 0.0 ? qd[1]*k21 + k22 : (-qd[1] - k20 > 0.0 ? k23 + qd[1]*k24 : qd[1]*k25))
       + k10*qdd[1] + t6*k0 + (t5*k11 - t1*t0) + s_q2*(t17*qd[0] + k26)
       + k_l2*(-(-t3*k7*t10 + k7*t2)*s_q3 - c_q3*k7*(t10*t10 + t8*t8)) + t21;
-  tau[0] = -t18 + (-k14 + qd[0] > 0.0 ? k15*qd[0] + k16 : (-k14 - qd[0] > 0.0 ? k17 + k18*qd[0] : qd[0]*k19));  // q1
   tau[1] = t22;  // q2
   tau[2] = (qd[2] - k28 > 0.0 ? k29 + k30*qd[2] : (-qd[2] - k28 > 0.0 ? k31 + qd[2]*k32 : k33*qd[2])) + t21;  // q3
 }
@@ -144,6 +144,7 @@ void bias(const double* q, const double* qd, double* h) noexcept {
   const double t17 = -k16*t3;
   const double t18 = s_q2*(t11*c_q3 + (k11*(t2*t8 + t5) + (t12*t3 + qd[1]*(t13 - t0*k16))) - t15*s_q3)
       - c_q2*(qd[1]*(t16 + t17 + (s_q2*k15 - c_q2*k16)*qd[0]) + t12*t0 - c_q3*t15 - t11*s_q3);
+  h[0] = (-k0 + qd[0] > 0.0 ? k1*qd[0] + k2 : (-k0 - qd[0] > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) - t18;
   const double t19 = qd[0]*qd[0];
   const double t20 = (t5*k8 + (t7*k9 + t2*t9)) + (-t14*t6 + k25*
                                                   ((k26*c_q2 + k_l2*(qd[1]*qd[1] + t19*(s_q2*s_q2)))*c_q3
@@ -151,7 +152,6 @@ void bias(const double* q, const double* qd, double* h) noexcept {
   const double t21 = (qd[1] - k18 > 0.0 ? qd[1]*k19 + k20 : (-qd[1] - k18 > 0.0 ? k21 + qd[1]*k22 : qd[1]*k23))
       + s_q2*k24 + ((t13 + qd[1]*k13)*s_q2 + (-(t16 + t17) + t16)*c_q2)*qd[0]
       + k_l2*(t2*(k25*s_q3)*t6 - c_q3*k25*(t6*t6 + t8*t8)) + t20;
-  h[0] = (-k0 + qd[0] > 0.0 ? k1*qd[0] + k2 : (-k0 - qd[0] > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) - t18;
   h[1] = t21;
   h[2] = (qd[2] - k28 > 0.0 ? k29 + k30*qd[2] : (-qd[2] - k28 > 0.0 ? k31 + qd[2]*k32 : k33*qd[2])) + t20;
 }
@@ -213,124 +213,124 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t7 = c_q3*t0;
   const double t8 = t1*s_q3;
   const double t9 = -t7 + t8;
-  const double t10 = -k5*t9;
-  const double t11 = qd[1] + qd[2];
-  const double t12 = t11*k6;
-  const double t13 = t6*k4 + t12 + t10;
-  const double t14 = qd[1]*t1;
-  const double t15 = t14 - c_q2*qdd[0];
-  const double t16 = t15*s_q3;
-  const double t17 = qdd[0]*s_q2;
-  const double t18 = qd[1]*t0;
-  const double t19 = -t17 - t18;
-  const double t20 = c_q3*t19;
-  const double t21 = t16 + qd[2]*t9 + t20;
-  const double t22 = k9*t9 + t11*k10 - t6*k6;
-  const double t23 = t6*t22;
-  const double t24 = qdd[1] + qdd[2];
-  const double t25 = t13*t11 - k5*t21 + (k7*(-qd[1]*k_l2*t0 + k_l2*t19) + t24*k9 + t23);
-  const double t26 = t25*s_q3;
-  const double t27 = -t6*k5;
-  const double t28 = -k9*t11;
-  const double t29 = t27 + t28;
-  const double t30 = t6*qd[2] + c_q3*t15;
-  const double t31 = t30 - t19*s_q3;
-  const double t32 = -k5*t31;
-  const double t33 = t24*k6 + t29*t11 - t21*k4 + (t32 + t22*t9);
-  const double t34 = c_q3*t33;
-  const double t35 = (c_q2*k3 + s_q2*k0)*qd[0];
-  const double t36 = -qd[1]*k12 + t35;
-  const double t37 = t36*t0;
-  const double t38 = -t8 + t7;
-  const double t39 = qd[2]*t38 - t16;
-  const double t40 = t17 + t18;
-  const double t41 = t39 + c_q3*t40;
-  const double t42 = s_q3*t40 + t30;
-  const double t43 = -k5*t38;
-  const double t44 = t6*k9 - t38*k6;
-  const double t45 = t43*t11 + (t23 + t44*t9);
-  const double t46 = t45 - (k5*t41 + t42*k4);
-  const double t47 = (-s_q2*k3 + c_q2*k0)*qd[0];
-  const double t48 = t27 + t38*k4;
-  const double t49 = (t44*t6 + t38*t22) + t11*t48;
-  const double t50 = t49 + ((t14 + t15)*k11 - k5*t42);
-  const double t51 = qdd[1]*k0 - t15*k2 + qd[1]*t4 + t37 + (t6*t11 + t31)*k11 - t26 + t34
-      - (t1*t47 + qd[1]*k2*t1 + t37 + (k1*t40 + k2*t15) - s_q3*t46 - c_q3*t50);
-  const double t52 = k7*t11*t38;
-  const double t53 = -qd[1]*k0;
-  const double t54 = -k2*t0;
-  const double t55 = t53 + t54;
-  const double t56 = -c_q3*t25 - t33*s_q3;
-  const double t57 = t1*k1 + t54;
-  const double t58 = t51*c_q2 + s_q2*((t52 + k7*t41)*k_l2 + (qd[1]*t55 - qdd[1]*k3 + qd[1]*t57
-      + (t0*t47 - k2*t40 + (k1*t15 + k2*t19))) - s_q3*t50 + (t56 + c_q3*t46));
-  const double t59 = t39 - t20;
-  const double t60 = t45 - (k4*t31 + k5*t59);
-  const double t61 = t49 + t32;
-  const double t62 = k7*s_q3;
-  const double t63 = (t6*t6 + t38*t9)*t62;
-  const double t64 = t6*t9;
-  const double t65 = -c_q3*k13;
-  const double t66 = t64*t65;
-  const double t67 = qd[0]*qd[0];
-  const double t68 = k14*c_q2;
-  const double t69 = -c_q2*k_l2;
-  const double t70 = (-t48*t9 - t6*t13) + (t6*t43 + t29*t38);
-  const double t71 = k9*t41 + ((s_q2*c_q3*(-k14 + c_q2*(k15*t67)) - (t68 + (c_q2*t69 + k_l2*s_q2*s_q2)*t67)*s_q3)*k7
-                               + t70);
-  const double t72 = t42*k6;
-  const double t73 = s_q2*s_q2;
-  const double t74 = (-(k_l2*qdd[1] + s_q2*(k14 + t69*t67))*c_q3 - (t68 + k_l2*(qd[1]*qd[1] + t67*t73))*s_q3)*k7
-      + (t70 + t59*k9);
-  const double t75 = t31*k6;
-  const double t76 = t36 + t35;
-  const double t77 = -s_q2*k2;
-  const double t78 = -k1*c_q2 + t77;
-  const double t79 = c_q2*qd[1];
-  const double t80 = qd[1]*s_q2;
-  const double t81 = qd[2]*t5 + (t79*s_q3 + c_q3*t80);
-  const double t82 = s_q2*s_q3 - c_q2*c_q3;
-  const double t83 = -k5*t5;
-  const double t84 = -t5*k6 + t82*k9;
-  const double t85 = t80*s_q3 - t79*c_q3 + qd[2]*t82;
-  const double t86 = t83*t11 - t81*k5 + (t84*t9 - t85*k4) + t82*t22;
-  const double t87 = -k5*t82 + t5*k4;
-  const double t88 = t6*t84 - c_q2*(qd[1]*k21) + (t87*t11 - k5*t85) + t5*t22;
-  const double t89 = s_q2*(c_q2*t76 + qd[1]*(t78 + t77) + (t81 + t5*t11)*k11 + c_q3*t86 - t88*s_q3)
-      - (qd[1]*(s_q2*k1 + c_q2*k22) + t76*s_q2 - s_q3*t86 - c_q3*t88)*c_q2;
-  const double t90 = t29 + t28;
-  const double t91 = c_q3*t1 + s_q3*t0;
-  const double t92 = k10*t9 - k4*t9 - k5*t91 + t90;
-  const double t93 = (t13 + t12) + t6*k10;
-  const double t94 = t10 - k21*t0 + t93;
-  const double t95 = k24*t9 + t27 + t90;
-  const double t96 = t10 + t93;
-  const double t97 = (t29*t5 + t6*t83) + (-t13*t82 - t87*t9);
-  const double t98 = t81*k9 + (t85*k6 + (c_q2*s_q2*s_q3 + c_q3*t73)*(k26*qd[0]));
-  const double t99 = k6*t9 - t6*k9;
-  const double t100 = -k6*t9 + (t91*k9 + k27*qd[1]*c_q3);
-  const double t101 = -k28*t11*c_q3;
+  const double t10 = -t8 + t7;
+  const double t11 = -k5*t9;
+  const double t12 = qd[1] + qd[2];
+  const double t13 = t12*k6;
+  const double t14 = t6*k4 + t13 + t11;
+  const double t15 = (t14 + t13) + t6*k10;
+  const double t16 = qd[1]*t1;
+  const double t17 = t16 - c_q2*qdd[0];
+  const double t18 = t17*s_q3;
+  const double t19 = qdd[0]*s_q2;
+  const double t20 = qd[1]*t0;
+  const double t21 = -t19 - t20;
+  const double t22 = t19 + t20;
+  const double t23 = c_q3*t21;
+  const double t24 = t18 + qd[2]*t9 + t23;
+  const double t25 = qd[2]*t10 - t18;
+  const double t26 = t25 - t23;
+  const double t27 = t25 + c_q3*t22;
+  const double t28 = k9*t9 + t12*k10 - t6*k6;
+  const double t29 = t6*t28;
+  const double t30 = qdd[1] + qdd[2];
+  const double t31 = t14*t12 - k5*t24 + (k7*(-qd[1]*k_l2*t0 + k_l2*t21) + t30*k9 + t29);
+  const double t32 = t31*s_q3;
+  const double t33 = -t6*k5;
+  const double t34 = -k9*t12;
+  const double t35 = t33 + t34;
+  const double t36 = t35 + t34;
+  const double t37 = t6*qd[2] + c_q3*t17;
+  const double t38 = t37 - t21*s_q3;
+  const double t39 = s_q3*t22 + t37;
+  const double t40 = -k5*t38;
+  const double t41 = t30*k6 + t35*t12 - t24*k4 + (t40 + t28*t9);
+  const double t42 = -c_q3*t31 - t41*s_q3;
+  const double t43 = c_q3*t41;
+  const double t44 = (c_q2*k3 + s_q2*k0)*qd[0];
+  const double t45 = -qd[1]*k12 + t44;
+  const double t46 = t45 + t44;
+  const double t47 = t45*t0;
+  const double t48 = -k5*t10;
+  const double t49 = t6*k9 - t10*k6;
+  const double t50 = t48*t12 + (t29 + t49*t9);
+  const double t51 = t50 - (k5*t27 + t39*k4);
+  const double t52 = t50 - (k4*t38 + k5*t26);
+  const double t53 = (-s_q2*k3 + c_q2*k0)*qd[0];
+  const double t54 = t33 + t10*k4;
+  const double t55 = (t49*t6 + t10*t28) + t12*t54;
+  const double t56 = (-t54*t9 - t6*t14) + (t6*t48 + t35*t10);
+  const double t57 = t55 + ((t16 + t17)*k11 - k5*t39);
+  const double t58 = t55 + t40;
+  const double t59 = qdd[1]*k0 - t17*k2 + qd[1]*t4 + t47 + (t6*t12 + t38)*k11 - t32 + t43
+      - (t1*t53 + qd[1]*k2*t1 + t47 + (k1*t22 + k2*t17) - s_q3*t51 - c_q3*t57);
+  const double t60 = t39*k6;
+  const double t61 = t38*k6;
+  const double t62 = k24*t9 + t33 + t36;
+  const double t63 = k7*t12*t10;
+  dtau_dq[2] = -(s_q2*(t42 + (t63 + k7*t26)*k_l2 + (c_q3*t52 - t58*s_q3))
+                 - c_q2*(t32 - t43 - t58*c_q3 - t52*s_q3));  // (0, 2)
+  const double t64 = -qd[1]*k0;
+  const double t65 = -k2*t0;
+  const double t66 = t64 + t65;
+  const double t67 = t1*k1 + t65;
+  const double t68 = t59*c_q2 + s_q2*((t63 + k7*t27)*k_l2 + (qd[1]*t66 - qdd[1]*k3 + qd[1]*t67
+      + (t0*t53 - k2*t22 + (k1*t17 + k2*t21))) - s_q3*t57 + (t42 + c_q3*t51));
+  dtau_dq[1] = -t68;  // (0, 1)
+  const double t69 = k7*s_q3;
+  const double t70 = (t6*t6 + t10*t9)*t69;
+  const double t71 = t6*t9;
+  const double t72 = -c_q3*k13;
+  const double t73 = t71*t72;
+  const double t74 = qd[0]*qd[0];
+  const double t75 = k14*c_q2;
+  const double t76 = -c_q2*k_l2;
+  const double t77 = k9*t27 + ((s_q2*c_q3*(-k14 + c_q2*(k15*t74)) - (t75 + (c_q2*t76 + k_l2*s_q2*s_q2)*t74)*s_q3)*k7
+                               + t56);
+  dtau_dq[4] = k_l2*(t70 + t73) + qd[0]*((t66 + t67)*s_q2 + c_q2*(t4 + t2))
+      + (k3*t22 + c_q2*k16 + t17*k0 + t60) + t77;  // (1, 1)
+  dtau_dq[7] = t77 + t60;  // (2, 1)
+  const double t78 = s_q2*s_q2;
+  const double t79 = (-(k_l2*qdd[1] + s_q2*(k14 + t76*t74))*c_q3 - (t75 + k_l2*(qd[1]*qd[1] + t74*t78))*s_q3)*k7
+      + (t56 + t26*k9);
+  dtau_dq[5] = t79 + (t61 + k_l2*(t70 + t73 + k7*s_q3*(t9*t9 + t12*t12) - (-t71*k7 + k7*t30)*c_q3));  // (1, 2)
+  dtau_dq[8] = t79 + t61;  // (2, 2)
+  const double t80 = -s_q2*k2;
+  const double t81 = -k1*c_q2 + t80;
+  const double t82 = c_q2*qd[1];
+  const double t83 = qd[1]*s_q2;
+  const double t84 = qd[2]*t5 + (t82*s_q3 + c_q3*t83);
+  const double t85 = s_q2*s_q3 - c_q2*c_q3;
+  const double t86 = t83*s_q3 - t82*c_q3 + qd[2]*t85;
+  const double t87 = t84*k9 + (t86*k6 + (c_q2*s_q2*s_q3 + c_q3*t78)*(k26*qd[0]));
+  const double t88 = -k5*t5;
+  const double t89 = -t5*k6 + t85*k9;
+  const double t90 = t88*t12 - t84*k5 + (t89*t9 - t86*k4) + t85*t28;
+  const double t91 = -k5*t85 + t5*k4;
+  const double t92 = t6*t89 - c_q2*(qd[1]*k21) + (t91*t12 - k5*t86) + t5*t28;
+  const double t93 = s_q2*(c_q2*t46 + qd[1]*(t81 + t80) + (t84 + t5*t12)*k11 + c_q3*t90 - t92*s_q3)
+      - (qd[1]*(s_q2*k1 + c_q2*k22) + t46*s_q2 - s_q3*t90 - c_q3*t92)*c_q2;
+  const double t94 = (t35*t5 + t6*t88) + (-t14*t85 - t91*t9);
+  dtau_dqd[3] = t94 + (c_q2*(t64 + k2*t0 - t66) + s_q2*(t4 + (t81*qd[0] + qd[1]*k3)) + t87
+                       + k_l2*(t72*t85*t9 + (t5*t9 + t6*t85)*t69));  // (1, 0)
+  dtau_dqd[6] = t94 + t87;  // (2, 0)
+  dtau_dqd[0] = (-k17 + qd[0] > 0.0 ? k18 : (-k17 - qd[0] > 0.0 ? k19 : k20)) - t93;  // (0, 0)
+  const double t95 = -k28*t12*c_q3;
+  dtau_dqd[5] = t95;  // (1, 2)
+  const double t96 = c_q3*t1 + s_q3*t0;
+  const double t97 = k10*t9 - k4*t9 - k5*t96 + t36;
+  const double t98 = t11 - k21*t0 + t15;
+  dtau_dqd[1] = -(s_q2*(c_q3*t97 + (t3 - k12*t0 + t4 + k11*(t6 + t96)) - s_q3*t98)
+                  - (t66 + t1*k23 + (t64 + t65) - s_q3*t97 - c_q3*t98)*c_q2);  // (0, 1)
+  const double t99 = t11 + t15;
+  dtau_dqd[2] = -(-c_q2*(-s_q3*t62 - c_q3*t99) + s_q2*(t6*k25 + c_q3*t62 - s_q3*t99));  // (0, 2)
+  const double t100 = k6*t9 - t6*k9;
+  const double t101 = -k6*t9 + (t96*k9 + k27*qd[1]*c_q3);
+  dtau_dqd[4] = t100 + (t95 + (qd[1] - k29 > 0.0 ? k30 : (-qd[1] - k29 > 0.0 ? k31 : k32))) + t101;  // (1, 1)
+  dtau_dqd[7] = t100 + t101;  // (2, 1)
   dtau_dq[0] = 0.0;  // (0, 0)
-  dtau_dq[1] = -t58;  // (0, 1)
-  dtau_dq[2] = -(s_q2*(t56 + (t52 + k7*t59)*k_l2 + (c_q3*t60 - t61*s_q3))
-                 - c_q2*(t26 - t34 - t61*c_q3 - t60*s_q3));  // (0, 2)
   dtau_dq[3] = 0.0;  // (1, 0)
-  dtau_dq[4] = k_l2*(t63 + t66) + qd[0]*((t55 + t57)*s_q2 + c_q2*(t4 + t2))
-      + (k3*t40 + c_q2*k16 + t15*k0 + t72) + t71;  // (1, 1)
-  dtau_dq[5] = t74 + (t75 + k_l2*(t63 + t66 + k7*s_q3*(t9*t9 + t11*t11) - (-t64*k7 + k7*t24)*c_q3));  // (1, 2)
   dtau_dq[6] = 0.0;  // (2, 0)
-  dtau_dq[7] = t71 + t72;  // (2, 1)
-  dtau_dq[8] = t74 + t75;  // (2, 2)
-  dtau_dqd[0] = (-k17 + qd[0] > 0.0 ? k18 : (-k17 - qd[0] > 0.0 ? k19 : k20)) - t89;  // (0, 0)
-  dtau_dqd[1] = -(s_q2*(c_q3*t92 + (t3 - k12*t0 + t4 + k11*(t6 + t91)) - s_q3*t94)
-                  - (t55 + t1*k23 + (t53 + t54) - s_q3*t92 - c_q3*t94)*c_q2);  // (0, 1)
-  dtau_dqd[2] = -(-c_q2*(-s_q3*t95 - c_q3*t96) + s_q2*(t6*k25 + c_q3*t95 - s_q3*t96));  // (0, 2)
-  dtau_dqd[3] = t97 + (c_q2*(t53 + k2*t0 - t55) + s_q2*(t4 + (t78*qd[0] + qd[1]*k3)) + t98
-                       + k_l2*(t65*t82*t9 + (t5*t9 + t6*t82)*t62));  // (1, 0)
-  dtau_dqd[4] = t99 + (t101 + (qd[1] - k29 > 0.0 ? k30 : (-qd[1] - k29 > 0.0 ? k31 : k32))) + t100;  // (1, 1)
-  dtau_dqd[5] = t101;  // (1, 2)
-  dtau_dqd[6] = t97 + t98;  // (2, 0)
-  dtau_dqd[7] = t99 + t100;  // (2, 1)
   dtau_dqd[8] = (qd[2] - k33 > 0.0 ? k34 : (-qd[2] - k33 > 0.0 ? k35 : k36));  // (2, 2)
 }
 

@@ -67,13 +67,21 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t3 = -k5*s_q3;
   const double t4 = c_q2*(-c_q2*(t0 + k2 - t1*s_q3) + s_q2*(c_q3*k4 - k3 - c_q3*c_q3*k0 + s_q3*t2)) + k6
       + (-c_q2*(c_q3*(-t1 - k4) + (k3 - s_q3*s_q3*k0)) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2;
+  M[0] = t4;  // (0, 0)
+  M[4] = t3 + k11;  // (1, 1)
   const double t5 = c_q3*k8;
   const double t6 = -k9*s_q3;
   const double t7 = -s_q3*k8;
   const double t8 = -k9*c_q3;
   const double t9 = -(s_q2*(k7 + t5 + t6) - c_q2*(t7 - k10 + t8));
   const double t10 = -(-c_q2*(t7 + t8) + s_q2*(t5 + t6));
+  M[1] = t9;  // (0, 1)
+  M[3] = t9;  // (1, 0)
+  M[2] = t10;  // (0, 2)
+  M[6] = t10;  // (2, 0)
   const double t11 = k12 - s_q3*k4;
+  M[5] = t11;  // (1, 2)
+  M[7] = t11;  // (2, 1)
   const double t12 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t13 = qd[1] + qd[2];
   const double t14 = t12*t13;
@@ -88,47 +96,39 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t23 = t19*t22 - (t14*k0 + t20*k1 + t21*t13);
   const double t24 = k8*t13 - t19*k0 + t12*k1;
   const double t25 = t24*t13 - (t20*k0 + k5*qd[1]*t16) + t12*t22;
-  const double t26 = s_q2*qd[0];
-  const double t27 = (-s_q2*k3 - c_q2*k2)*qd[0] - qd[1]*k10;
-  const double t28 = -k3*t16;
-  const double t29 = -qd[1]*k7;
-  const double t30 = s_q2*(t14*k13 + t15*t16 + qd[1]*(-k3*t26 + t27) + c_q3*t23 - t25*s_q3)
-      - c_q2*(t15*t26 + qd[1]*(t28 + t29 + (s_q2*k2 - c_q2*k3)*qd[0]) - s_q3*t23 - c_q3*t25);
-  const double t31 = ((t14*k9 - t24*t19) + t20*k8) - t12*t21;
+  const double t26 = ((t14*k9 - t24*t19) + t20*k8) - t12*t21;
+  const double t27 = s_q2*qd[0];
+  const double t28 = (-s_q2*k3 - c_q2*k2)*qd[0] - qd[1]*k10;
+  const double t29 = -k3*t16;
+  const double t30 = -qd[1]*k7;
+  const double t31 = s_q2*(t14*k13 + t15*t16 + qd[1]*(-k3*t27 + t28) + c_q3*t23 - t25*s_q3)
+      - c_q2*(t15*t27 + qd[1]*(t29 + t30 + (s_q2*k2 - c_q2*k3)*qd[0]) - s_q3*t23 - c_q3*t25);
+  V[0] = -t31;  // q1
   const double t32 = qd[0]*qd[0];
   const double t33 = (k_l2*c_q3*(qd[1]*qd[1] + t32*(s_q2*s_q2)) + c_q2*(k_l2*t32)*t17)*k16;
+  V[1] = t26 + (t33 - k_l2*(c_q3*k16*(t19*t19 + t13*t13) - t12*(k16*s_q3)*t19)
+                + ((t28 + k10*qd[1])*s_q2 + c_q2*(-(t29 + t30) + t30))*qd[0]);  // q2
+  V[2] = t26 + t33;  // q3
   const double t34 = (k18*t18 - t17*k18)*k16;
+  G[1] = s_q2*k17 + t34;  // q2
+  G[2] = t34;  // q3
   const double t35 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
   const double t36 = -m_ext[1] + f_ext[2]*k_l3;
   const double t37 = (-k20 + qd[0] > 0.0 ? k21*qd[0] + k22 : (-k20 - qd[0] > 0.0 ? k23 + k24*qd[0] : qd[0]*k25))
       - t18*k16*t35 - s_q2*t35*(-k16*s_q3 + k19) - (-c_q2*(-s_q3*m_ext[0] + c_q3*t36)
                                                     - (f_ext[2]*k_l2 - s_q3*t36 - c_q3*m_ext[0])*s_q2);
+  F[0] = t37;  // q1
   const double t38 = m_ext[2] + f_ext[1]*k_l3;
   const double t39 = base_acc[1]*s_q1 + c_q1*base_acc[0];
   const double t40 = base_acc[2]*s_q2 - c_q2*t39;
   const double t41 = -s_q3*t40 + c_q3*(base_acc[2]*c_q2 + s_q2*t39);
   const double t42 = (qd[1] - k27 > 0.0 ? qd[1]*k28 + k29 : (-qd[1] - k27 > 0.0 ? k30 + qd[1]*k31 : qd[1]*k32)) + t38
       + (-s_q3*f_ext[1] + c_q3*f_ext[0])*k_l2 - (k19*t40 + t41*k16);
-  M[0] = t4;  // (0, 0)
-  M[1] = t9;  // (0, 1)
-  M[2] = t10;  // (0, 2)
-  M[3] = t9;  // (1, 0)
-  M[4] = t3 + k11;  // (1, 1)
-  M[5] = t11;  // (1, 2)
-  M[6] = t10;  // (2, 0)
-  M[7] = t11;  // (2, 1)
-  M[8] = k12;  // (2, 2)
-  V[0] = -t30;  // q1
-  V[1] = t31 + (t33 - k_l2*(c_q3*k16*(t19*t19 + t13*t13) - t12*(k16*s_q3)*t19)
-                + ((t27 + k10*qd[1])*s_q2 + c_q2*(-(t28 + t29) + t29))*qd[0]);  // q2
-  V[2] = t31 + t33;  // q3
-  G[0] = 0.0;  // q1
-  G[1] = s_q2*k17 + t34;  // q2
-  G[2] = t34;  // q3
-  F[0] = t37;  // q1
-  F[1] = t42;  // q2
   F[2] = (qd[2] - k33 > 0.0 ? k34 + k35*qd[2] : (-qd[2] - k33 > 0.0 ? k36 + qd[2]*k37 : k38*qd[2])) + t38
       - t41*k16;  // q3
+  F[1] = t42;  // q2
+  M[8] = k12;  // (2, 2)
+  G[0] = 0.0;  // q1
 }
 
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
@@ -159,20 +159,20 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t3 = -k5*s_q3;
   const double t4 = c_q2*(-c_q2*(t0 + k2 - t1*s_q3) + s_q2*(c_q3*k4 - k3 - c_q3*c_q3*k0 + s_q3*t2)) + k6
       + (-c_q2*(c_q3*(-t1 - k4) + (k3 - s_q3*s_q3*k0)) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2;
+  M[0] = t4;  // (0, 0)
+  M[4] = t3 + k11;  // (1, 1)
   const double t5 = c_q3*k8;
   const double t6 = -k9*s_q3;
   const double t7 = -s_q3*k8;
   const double t8 = -k9*c_q3;
   const double t9 = -(s_q2*(k7 + t5 + t6) - c_q2*(t7 - k10 + t8));
   const double t10 = -(-c_q2*(t7 + t8) + s_q2*(t5 + t6));
-  const double t11 = k12 - s_q3*k4;
-  M[0] = t4;  // (0, 0)
   M[1] = t9;  // (0, 1)
-  M[2] = t10;  // (0, 2)
   M[3] = t9;  // (1, 0)
-  M[4] = t3 + k11;  // (1, 1)
-  M[5] = t11;  // (1, 2)
+  M[2] = t10;  // (0, 2)
   M[6] = t10;  // (2, 0)
+  const double t11 = k12 - s_q3*k4;
+  M[5] = t11;  // (1, 2)
   M[7] = t11;  // (2, 1)
   M[8] = k12;  // (2, 2)
 }
@@ -189,9 +189,9 @@ void gravity(const double* q, double* G) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = (k1*c_q2*c_q3 - s_q2*k1*s_q3)*k2;
-  G[0] = 0.0;  // q1
   G[1] = s_q2*k0 + t0;  // q2
   G[2] = t0;  // q3
+  G[0] = 0.0;  // q1
 }
 
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
@@ -220,45 +220,45 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t1 = t0*s_q3;
   const double t2 = -c_q3*k0 - k1*s_q3;
   const double t3 = t2*s_q3;
-  const double t4 = t1 + k2 - t3;
-  const double t5 = -c_q3*t2;
-  const double t6 = k4 - c_q3*k3 - s_q3*s_q3*k0 + t5;
+  const double t4 = -c_q3*t2;
+  const double t5 = t1 + k2 - t3;
+  const double t6 = k4 - c_q3*k3 - s_q3*s_q3*k0 + t4;
   const double t7 = k0*s_q3 - c_q3*k1;
   const double t8 = c_q3*t7;
   const double t9 = t1 - k5*s_q3 + t8;
   const double t10 = s_q3*t7;
   const double t11 = c_q3*k3 - k4 - c_q3*c_q3*k0 + t10;
-  const double t12 = c_q2*(s_q2*t4 - c_q2*t6 + (s_q2*t9 + c_q2*t11)) + s_q2*(s_q2*t6 + c_q2*t9 - (-c_q2*t4 + s_q2*t11));
-  const double t13 = t0 + s_q3*k1;
-  const double t14 = (-s_q3*k0*s_q3 + c_q3*t0) - t10;
+  const double t12 = c_q2*(s_q2*t5 - c_q2*t6 + (s_q2*t9 + c_q2*t11)) + s_q2*(s_q2*t6 + c_q2*t9 - (-c_q2*t5 + s_q2*t11));
+  const double t13 = (-s_q3*k0*s_q3 + c_q3*t0) - t10;
+  const double t14 = t0 + s_q3*k1;
   const double t15 = -k5*c_q3;
-  const double t16 = c_q2*(s_q2*(s_q3*(c_q3*k6 - k3 + t13) + t8) - c_q2*(t14 + t5))
-      + (s_q2*(t14 + (c_q3*t13 + t15)) - c_q2*(t3 - t8 + (k3 - c_q3*k6)*s_q3))*s_q2;
+  const double t16 = c_q2*(s_q2*(s_q3*(c_q3*k6 - k3 + t14) + t8) - c_q2*(t13 + t4))
+      + (s_q2*(t13 + (c_q3*t14 + t15)) - c_q2*(t3 - t8 + (k3 - c_q3*k6)*s_q3))*s_q2;
+  C[0] = 0.5*(qd[1]*t12 + qd[2]*t16);  // (0, 0)
   const double t17 = -s_q3*k7;
   const double t18 = -k8*c_q3;
   const double t19 = s_q2*(t17 + t18);
-  const double t20 = c_q3*k7;
-  const double t21 = -k8*s_q3;
-  const double t22 = c_q2*(t20 + t21);
-  const double t23 = -(t19 + t22);
-  const double t24 = t19 - c_q2*(k8*s_q3 - c_q3*k7);
-  const double t25 = -t24;
-  const double t26 = t23 + t25;
-  const double t27 = s_q2*(t17 - k9 + t18);
-  const double t28 = c_q2*(k10 + t20 + t21);
-  const double t29 = t27 + t28;
-  const double t30 = -0.5*qd[0];
-  const double t31 = t27 + t28 - t29;
-  const double t32 = t19 + t22 + t25;
-  const double t33 = (t23 + t24)*0.5;
-  C[0] = 0.5*(qd[1]*t12 + qd[2]*t16);  // (0, 0)
-  C[1] = 0.5*(t26*qd[2] + t12*qd[0]) - t29*qd[1];  // (0, 1)
-  C[2] = -qd[2]*t24 + (t16*qd[0] + qd[1]*t26)*0.5;  // (0, 2)
-  C[3] = t30*t12 + (qd[1]*t31 + qd[2]*t32)*0.5;  // (1, 0)
-  C[4] = (qd[2]*t15 + t31*qd[0])*0.5;  // (1, 1)
-  C[5] = (t32*qd[0] + qd[1]*t15)*0.5 + c_q3*(qd[2]*k11);  // (1, 2)
-  C[6] = t16*t30 + qd[1]*t33;  // (2, 0)
-  C[7] = qd[1]*k12*c_q3 + t33*qd[0];  // (2, 1)
+  const double t20 = s_q2*(t17 - k9 + t18);
+  const double t21 = c_q3*k7;
+  const double t22 = -k8*s_q3;
+  const double t23 = c_q2*(t21 + t22);
+  const double t24 = c_q2*(k10 + t21 + t22);
+  const double t25 = -(t19 + t23);
+  const double t26 = t19 - c_q2*(k8*s_q3 - c_q3*k7);
+  const double t27 = -t26;
+  const double t28 = t19 + t23 + t27;
+  const double t29 = t25 + t27;
+  const double t30 = (t25 + t26)*0.5;
+  C[2] = -qd[2]*t26 + (t16*qd[0] + qd[1]*t29)*0.5;  // (0, 2)
+  C[5] = (t28*qd[0] + qd[1]*t15)*0.5 + c_q3*(qd[2]*k11);  // (1, 2)
+  C[7] = qd[1]*k12*c_q3 + t30*qd[0];  // (2, 1)
+  const double t31 = t20 + t24;
+  const double t32 = t20 + t24 - t31;
+  C[1] = 0.5*(t29*qd[2] + t12*qd[0]) - t31*qd[1];  // (0, 1)
+  C[4] = (qd[2]*t15 + t32*qd[0])*0.5;  // (1, 1)
+  const double t33 = -0.5*qd[0];
+  C[3] = t33*t12 + (qd[1]*t32 + qd[2]*t28)*0.5;  // (1, 0)
+  C[6] = t16*t33 + qd[1]*t30;  // (2, 0)
   C[8] = 0.0;  // (2, 2)
 }
 

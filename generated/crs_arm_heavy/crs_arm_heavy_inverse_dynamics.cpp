@@ -69,6 +69,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t17 = (-s_q2*k12 - c_q2*k18)*qd[0] - qd[1]*k14;
   const double t18 = k6*qdd[0] - c_q2*(qd[1]*t13 - k14*qdd[1] + t14*t0 + (t3*k12 + t1*k18) - t12*s_q3 - t16*c_q3)
       + s_q2*(qd[1]*t17 + t14*t2 + (k13*qdd[1] - k12*t1) + (t8*t7 + t10)*k19 + t12*c_q3 - t16*s_q3);
+  tau[0] = (-k0 + qd[0] > 0.0 ? k1*qd[0] + k2 : (-k0 - qd[0] > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) - t18;  // q1
   const double t19 = qd[0]*qd[0];
   const double t20 = (k16*(-(k_l2*qdd[1] + (k26 - c_q2*(k_l2*t19))*s_q2)*s_q3
                            + (k26*c_q2 + k_l2*(qd[1]*qd[1] + t19*(s_q2*s_q2)))*c_q3) + k11*t6)
@@ -77,7 +78,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t22 = (qd[1] - k20 > 0.0 ? qd[1]*k21 + k22 : (-qd[1] - k20 > 0.0 ? k23 + qd[1]*k24 : qd[1]*k25))
       + qdd[1]*k15 - t2*t13 + (k13*t3 + k14*t1) + (k27 + t17*qd[0])*s_q2
       - k_l2*(c_q3*k16*(t4*t4 + t7*t7) + (t6*k16 - t8*k16*t4)*s_q3) + t21;
-  tau[0] = (-k0 + qd[0] > 0.0 ? k1*qd[0] + k2 : (-k0 - qd[0] > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) - t18;  // q1
   tau[1] = t22;  // q2
   tau[2] = t21 + (qd[2] - k28 > 0.0 ? k29 + k30*qd[2] : (-qd[2] - k28 > 0.0 ? k31 + qd[2]*k32 : k33*qd[2]));  // q3
 }
@@ -145,13 +145,13 @@ void bias(const double* q, const double* qd, double* h) noexcept {
   const double t17 = (-s_q2*k15 - c_q2*k16)*qd[0] - qd[1]*k13;
   const double t18 = -c_q2*(t14*t2 + qd[1]*(t15 + t16 + (s_q2*k16 - c_q2*k15)*qd[0]) - t11*s_q3 - c_q3*t13)
       + s_q2*(t14*t0 + qd[1]*(-k15*t2 + t17) + k17*(t6*t8 + t7) + t11*c_q3 - t13*s_q3);
+  h[0] = (-k0 + qd[0] > 0.0 ? k1*qd[0] + k2 : (-k0 - qd[0] > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) - t18;
   const double t19 = qd[0]*qd[0];
   const double t20 = -t12*t4 + (k24*((k25*c_q2 + k_l2*(qd[1]*qd[1] + t19*(s_q2*s_q2)))*c_q3
                                      - (k25 - c_q2*(k_l2*t19))*(s_q2*s_q3)) + ((t7*k8 - t6*t9) + k10*t5));
   const double t21 = (qd[1] - k18 > 0.0 ? qd[1]*k19 + k20 : (-qd[1] - k18 > 0.0 ? k21 + qd[1]*k22 : qd[1]*k23))
       + s_q2*k27 - k_l2*(c_q3*k24*(t4*t4 + t8*t8) - t6*(k24*s_q3)*t4)
       + ((t17 + k13*qd[1])*s_q2 + c_q2*(-(t15 + t16) + t16))*qd[0] + t20;
-  h[0] = (-k0 + qd[0] > 0.0 ? k1*qd[0] + k2 : (-k0 - qd[0] > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) - t18;
   h[1] = t21;
   h[2] = (qd[2] - k28 > 0.0 ? k29 + k30*qd[2] : (-qd[2] - k28 > 0.0 ? k31 + qd[2]*k32 : k33*qd[2])) + t20;
 }
@@ -211,123 +211,123 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t5 = c_q3*t3;
   const double t6 = t0*s_q3;
   const double t7 = -t5 + t6;
-  const double t8 = qd[1] + qd[2];
-  const double t9 = c_q2*s_q3 + s_q2*c_q3;
-  const double t10 = t9*qd[0];
-  const double t11 = k3*t7 + k4*t8 - t10*k5;
-  const double t12 = qd[1]*t0;
-  const double t13 = t12 - c_q2*qdd[0];
-  const double t14 = t10*qd[2] + c_q3*t13;
-  const double t15 = qdd[0]*s_q2;
-  const double t16 = qd[1]*t3;
-  const double t17 = -t15 - t16;
-  const double t18 = t14 - t17*s_q3;
-  const double t19 = -t18*k6;
-  const double t20 = qdd[1] + qdd[2];
-  const double t21 = t13*s_q3;
-  const double t22 = c_q3*t17;
-  const double t23 = t21 + qd[2]*t7 + t22;
-  const double t24 = k3*t8 + t10*k6;
-  const double t25 = t11*t7 + t19 + (k5*t20 - t24*t8 - t23*k7);
-  const double t26 = c_q3*t25;
-  const double t27 = (k1*c_q2 + s_q2*k9)*qd[0];
-  const double t28 = -qd[1]*k8 + t27;
-  const double t29 = t28*t3;
-  const double t30 = -t7*k6;
-  const double t31 = k5*t8;
-  const double t32 = t10*k7 + t31 + t30;
-  const double t33 = t10*t11;
-  const double t34 = k3*t20 + k11*(-qd[1]*k_l2*t3 + k_l2*t17) - t23*k6 + (t32*t8 + t33);
-  const double t35 = s_q3*t34;
-  const double t36 = -t6 + t5;
-  const double t37 = t10*k3 - t36*k5;
-  const double t38 = -t36*k6;
-  const double t39 = (t37*t7 + t33) + t8*t38;
-  const double t40 = qd[2]*t36 - t21;
-  const double t41 = t15 + t16;
-  const double t42 = t40 + c_q3*t41;
-  const double t43 = s_q3*t41 + t14;
-  const double t44 = t39 - (t42*k6 + t43*k7);
-  const double t45 = -t10*k6;
-  const double t46 = t45 + t36*k7;
-  const double t47 = (t10*t37 + t46*t8) + t36*t11;
-  const double t48 = t47 + (k10*(t12 + t13) - t43*k6);
-  const double t49 = (c_q2*k9 - s_q2*k1)*qd[0];
-  const double t50 = qd[1]*t4 + t29 + (k9*qdd[1] - k0*t13) + (t10*t8 + t18)*k10 + t26 - t35
-      - (t29 + (qd[1]*k0*t0 + t0*t49) + (t13*k0 + k2*t41) - t48*c_q3 - s_q3*t44);
-  const double t51 = -c_q3*t34 - t25*s_q3;
-  const double t52 = -k0*t3;
-  const double t53 = t52 + t0*k2;
-  const double t54 = k11*t8*t36;
-  const double t55 = -qd[1]*k9;
-  const double t56 = t52 + t55;
-  const double t57 = c_q2*t50 + s_q2*(t51 + (t13*k2 - (k0*t41 + k1*qdd[1]) + (t49*t3 + qd[1]*t53 + (qd[1]*t56 + t17*k0))
-                                             + k_l2*(k11*t42 + t54) - t48*s_q3) + c_q3*t44);
-  const double t58 = t40 - t22;
-  const double t59 = t19 + t47;
-  const double t60 = t39 - (t58*k6 + k7*t18);
-  const double t61 = -k11*s_q3;
-  const double t62 = t61*(t10*t10 + t36*t7);
-  const double t63 = c_q3*(k13*t7);
-  const double t64 = t10*t63;
-  const double t65 = (-t24*t36 + t10*t38) + (-t10*t32 - t46*t7);
-  const double t66 = t65 + k3*t42;
-  const double t67 = qd[0]*qd[0];
-  const double t68 = k15*c_q2;
-  const double t69 = -c_q2*k_l2;
-  const double t70 = (s_q2*c_q3*(-k15 + c_q2*(k16*t67)) - (t68 + (c_q2*t69 + k_l2*s_q2*s_q2)*t67)*s_q3)*k11 + t43*k5;
-  const double t71 = k3*t58;
-  const double t72 = s_q2*s_q2;
-  const double t73 = t65 + ((-(k_l2*qdd[1] + s_q2*(k15 + t69*t67))*c_q3 - (t68 + k_l2*(qd[1]*qd[1] + t67*t72))*s_q3)*k11
-                            + k5*t18);
-  const double t74 = -s_q2*k0;
-  const double t75 = t74 - c_q2*k2;
-  const double t76 = c_q2*qd[1];
-  const double t77 = qd[1]*s_q2;
-  const double t78 = qd[2]*t9 + (t76*s_q3 + c_q3*t77);
-  const double t79 = s_q2*s_q3 - c_q2*c_q3;
-  const double t80 = t77*s_q3 - t76*c_q3 + qd[2]*t79;
-  const double t81 = k3*t79 - t9*k5;
-  const double t82 = -t9*k6;
-  const double t83 = t79*t11 + (t8*t82 - t78*k6 + (t81*t7 - t80*k7));
-  const double t84 = t28 + t27;
-  const double t85 = -t79*k6 + t9*k7;
-  const double t86 = t10*t81 - c_q2*(k21*qd[1]) + (t8*t85 - t80*k6) + t9*t11;
-  const double t87 = s_q2*((t74 + t75)*qd[1] + (t78 + t9*t8)*k10 + c_q2*t84 + t83*c_q3 - t86*s_q3)
-      - c_q2*(s_q2*t84 + qd[1]*(s_q2*k2 + c_q2*k22) - t86*c_q3 - t83*s_q3);
-  const double t88 = t10*k4 + (t32 + t31);
-  const double t89 = t88 + (t30 - k21*t3);
-  const double t90 = c_q3*t0 + s_q3*t3;
-  const double t91 = -t24 - k3*t8;
-  const double t92 = k4*t7 - (t90*k6 + k7*t7) + t91;
-  const double t93 = t88 + t30;
-  const double t94 = t91 + (k25*t7 + t45);
-  const double t95 = (t10*t82 - t24*t9) + (t78*k3 + (k5*t80 + (-t85*t7 - t32*t79)));
-  const double t96 = (c_q2*s_q2*s_q3 + c_q3*t72)*(qd[0]*k26);
-  const double t97 = (-k5*t7 + (-k3*t10 + qd[1]*k27*c_q3)) + k5*t7;
-  const double t98 = -c_q3*(t8*k28);
-  const double t99 = k3*t90;
+  const double t8 = -t6 + t5;
+  const double t9 = qd[1] + qd[2];
+  const double t10 = c_q2*s_q3 + s_q2*c_q3;
+  const double t11 = t10*qd[0];
+  const double t12 = k3*t7 + k4*t9 - t11*k5;
+  const double t13 = qd[1]*t0;
+  const double t14 = t13 - c_q2*qdd[0];
+  const double t15 = t11*qd[2] + c_q3*t14;
+  const double t16 = qdd[0]*s_q2;
+  const double t17 = qd[1]*t3;
+  const double t18 = -t16 - t17;
+  const double t19 = t16 + t17;
+  const double t20 = t15 - t18*s_q3;
+  const double t21 = s_q3*t19 + t15;
+  const double t22 = -t20*k6;
+  const double t23 = qdd[1] + qdd[2];
+  const double t24 = t14*s_q3;
+  const double t25 = c_q3*t18;
+  const double t26 = t24 + qd[2]*t7 + t25;
+  const double t27 = qd[2]*t8 - t24;
+  const double t28 = t27 - t25;
+  const double t29 = t27 + c_q3*t19;
+  const double t30 = k3*t9 + t11*k6;
+  const double t31 = t12*t7 + t22 + (k5*t23 - t30*t9 - t26*k7);
+  const double t32 = c_q3*t31;
+  const double t33 = (k1*c_q2 + s_q2*k9)*qd[0];
+  const double t34 = -qd[1]*k8 + t33;
+  const double t35 = t34 + t33;
+  const double t36 = t34*t3;
+  const double t37 = -t7*k6;
+  const double t38 = k5*t9;
+  const double t39 = t11*k7 + t38 + t37;
+  const double t40 = t11*k4 + (t39 + t38);
+  const double t41 = t11*t12;
+  const double t42 = k3*t23 + k11*(-qd[1]*k_l2*t3 + k_l2*t18) - t26*k6 + (t39*t9 + t41);
+  const double t43 = -c_q3*t42 - t31*s_q3;
+  const double t44 = s_q3*t42;
+  const double t45 = t11*k3 - t8*k5;
+  const double t46 = -t8*k6;
+  const double t47 = (t45*t7 + t41) + t9*t46;
+  const double t48 = t47 - (t29*k6 + t21*k7);
+  const double t49 = t47 - (t28*k6 + k7*t20);
+  const double t50 = -t11*k6;
+  const double t51 = t50 + t8*k7;
+  const double t52 = (t11*t45 + t51*t9) + t8*t12;
+  const double t53 = (-t30*t8 + t11*t46) + (-t11*t39 - t51*t7);
+  const double t54 = t52 + (k10*(t13 + t14) - t21*k6);
+  const double t55 = t22 + t52;
+  const double t56 = (c_q2*k9 - s_q2*k1)*qd[0];
+  const double t57 = qd[1]*t4 + t36 + (k9*qdd[1] - k0*t14) + (t11*t9 + t20)*k10 + t32 - t44
+      - (t36 + (qd[1]*k0*t0 + t0*t56) + (t14*k0 + k2*t19) - t54*c_q3 - s_q3*t48);
+  const double t58 = -k0*t3;
+  const double t59 = t58 + t0*k2;
+  const double t60 = k11*t9*t8;
+  dtau_dq[2] = -(s_q2*(t43 + (k_l2*(k11*t28 + t60) - t55*s_q3) + t49*c_q3)
+                 - c_q2*(t44 - (c_q3*t55 + t32) - t49*s_q3));  // (0, 2)
+  const double t61 = k3*t28;
+  const double t62 = -qd[1]*k9;
+  const double t63 = t58 + t62;
+  const double t64 = c_q2*t57 + s_q2*(t43 + (t14*k2 - (k0*t19 + k1*qdd[1]) + (t56*t3 + qd[1]*t59 + (qd[1]*t63 + t18*k0))
+                                             + k_l2*(k11*t29 + t60) - t54*s_q3) + c_q3*t48);
+  dtau_dq[1] = -t64;  // (0, 1)
+  const double t65 = t53 + k3*t29;
+  const double t66 = -k11*s_q3;
+  const double t67 = t66*(t11*t11 + t8*t7);
+  const double t68 = c_q3*(k13*t7);
+  const double t69 = t11*t68;
+  const double t70 = qd[0]*qd[0];
+  const double t71 = k15*c_q2;
+  const double t72 = -c_q2*k_l2;
+  const double t73 = (s_q2*c_q3*(-k15 + c_q2*(k16*t70)) - (t71 + (c_q2*t72 + k_l2*s_q2*s_q2)*t70)*s_q3)*k11 + t21*k5;
+  dtau_dq[4] = k9*t14 + c_q2*k14 + k1*t19 - k_l2*(t67 + t69) + (c_q2*(t1 + t4) + s_q2*(t59 + t63))*qd[0]
+      + t73 + t65;  // (1, 1)
+  dtau_dq[7] = t65 + t73;  // (2, 1)
+  const double t74 = s_q2*s_q2;
+  const double t75 = t53 + ((-(k_l2*qdd[1] + s_q2*(k15 + t72*t70))*c_q3 - (t71 + k_l2*(qd[1]*qd[1] + t70*t74))*s_q3)*k11
+                            + k5*t20);
+  dtau_dq[5] = t61 + t75 - (t67 + t69 + (t7*t7 + t9*t9)*t66 + (t23*k11 - t11*k11*t7)*c_q3)*k_l2;  // (1, 2)
+  dtau_dq[8] = t61 + t75;  // (2, 2)
+  const double t76 = (c_q2*s_q2*s_q3 + c_q3*t74)*(qd[0]*k26);
+  const double t77 = -s_q2*k0;
+  const double t78 = t77 - c_q2*k2;
+  const double t79 = c_q2*qd[1];
+  const double t80 = qd[1]*s_q2;
+  const double t81 = qd[2]*t10 + (t79*s_q3 + c_q3*t80);
+  const double t82 = s_q2*s_q3 - c_q2*c_q3;
+  const double t83 = t80*s_q3 - t79*c_q3 + qd[2]*t82;
+  const double t84 = k3*t82 - t10*k5;
+  const double t85 = -t10*k6;
+  const double t86 = t82*t12 + (t9*t85 - t81*k6 + (t84*t7 - t83*k7));
+  const double t87 = -t82*k6 + t10*k7;
+  const double t88 = t11*t84 - c_q2*(k21*qd[1]) + (t9*t87 - t83*k6) + t10*t12;
+  const double t89 = s_q2*((t77 + t78)*qd[1] + (t81 + t10*t9)*k10 + c_q2*t35 + t86*c_q3 - t88*s_q3)
+      - c_q2*(s_q2*t35 + qd[1]*(s_q2*k2 + c_q2*k22) - t88*c_q3 - t86*s_q3);
+  const double t90 = (t11*t85 - t30*t10) + (t81*k3 + (k5*t83 + (-t87*t7 - t39*t82)));
+  dtau_dqd[3] = t90 + (t76 + c_q2*(t62 + k0*t3 - t63) + (t78*qd[0] + k1*qd[1] + t4)*s_q2
+                       - (t66*(t10*t7 + t11*t82) + t82*t68)*k_l2);  // (1, 0)
+  dtau_dqd[6] = t90 + t76;  // (2, 0)
+  dtau_dqd[0] = (-k17 + qd[0] > 0.0 ? k18 : (-k17 - qd[0] > 0.0 ? k19 : k20)) - t89;  // (0, 0)
+  const double t91 = -t30 - k3*t9;
+  const double t92 = t91 + (k25*t7 + t50);
+  const double t93 = -c_q3*(t9*k28);
+  dtau_dqd[5] = t93;  // (1, 2)
+  const double t94 = t40 + (t37 - k21*t3);
+  const double t95 = t40 + t37;
+  dtau_dqd[2] = -(s_q2*(t11*k24 + c_q3*t92 - s_q3*t95) - c_q2*(-t92*s_q3 - c_q3*t95));  // (0, 2)
+  const double t96 = c_q3*t0 + s_q3*t3;
+  const double t97 = k4*t7 - (t96*k6 + k7*t7) + t91;
+  dtau_dqd[1] = -(s_q2*(t2 - k8*t3 + t4 + k10*(t11 + t96) + c_q3*t97 - s_q3*t94)
+                  - c_q2*(t58 + t62 + t0*k23 + t63 - t97*s_q3 - c_q3*t94));  // (0, 1)
+  const double t98 = (-k5*t7 + (-k3*t11 + qd[1]*k27*c_q3)) + k5*t7;
+  const double t99 = k3*t96;
+  dtau_dqd[4] = t98 + (t93 + (qd[1] - k29 > 0.0 ? k30 : (-qd[1] - k29 > 0.0 ? k31 : k32)) + t99);  // (1, 1)
+  dtau_dqd[7] = t98 + t99;  // (2, 1)
   dtau_dq[0] = 0.0;  // (0, 0)
-  dtau_dq[1] = -t57;  // (0, 1)
-  dtau_dq[2] = -(s_q2*(t51 + (k_l2*(k11*t58 + t54) - t59*s_q3) + t60*c_q3)
-                 - c_q2*(t35 - (c_q3*t59 + t26) - t60*s_q3));  // (0, 2)
   dtau_dq[3] = 0.0;  // (1, 0)
-  dtau_dq[4] = k9*t13 + c_q2*k14 + k1*t41 - k_l2*(t62 + t64) + (c_q2*(t1 + t4) + s_q2*(t53 + t56))*qd[0]
-      + t70 + t66;  // (1, 1)
-  dtau_dq[5] = t71 + t73 - (t62 + t64 + (t7*t7 + t8*t8)*t61 + (t20*k11 - t10*k11*t7)*c_q3)*k_l2;  // (1, 2)
   dtau_dq[6] = 0.0;  // (2, 0)
-  dtau_dq[7] = t66 + t70;  // (2, 1)
-  dtau_dq[8] = t71 + t73;  // (2, 2)
-  dtau_dqd[0] = (-k17 + qd[0] > 0.0 ? k18 : (-k17 - qd[0] > 0.0 ? k19 : k20)) - t87;  // (0, 0)
-  dtau_dqd[1] = -(s_q2*(t2 - k8*t3 + t4 + k10*(t10 + t90) + c_q3*t92 - s_q3*t89)
-                  - c_q2*(t52 + t55 + t0*k23 + t56 - t92*s_q3 - c_q3*t89));  // (0, 1)
-  dtau_dqd[2] = -(s_q2*(t10*k24 + c_q3*t94 - s_q3*t93) - c_q2*(-t94*s_q3 - c_q3*t93));  // (0, 2)
-  dtau_dqd[3] = t95 + (t96 + c_q2*(t55 + k0*t3 - t56) + (t75*qd[0] + k1*qd[1] + t4)*s_q2
-                       - (t61*(t9*t7 + t10*t79) + t79*t63)*k_l2);  // (1, 0)
-  dtau_dqd[4] = t97 + (t98 + (qd[1] - k29 > 0.0 ? k30 : (-qd[1] - k29 > 0.0 ? k31 : k32)) + t99);  // (1, 1)
-  dtau_dqd[5] = t98;  // (1, 2)
-  dtau_dqd[6] = t95 + t96;  // (2, 0)
-  dtau_dqd[7] = t97 + t99;  // (2, 1)
   dtau_dqd[8] = (qd[2] - k33 > 0.0 ? k34 : (-qd[2] - k33 > 0.0 ? k35 : k36));  // (2, 2)
 }
 

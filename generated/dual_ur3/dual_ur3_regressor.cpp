@@ -42,1152 +42,1404 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t2 = c_left_shoulder_pan*t1;
   const double t3 = c_left_shoulder_pan*qd[0];
   const double t4 = qd[1]*t3;
+  Y[5] = s_left_shoulder_pan*t4 - t2;  // (0, 5)
   const double t5 = qdd[0]*s_left_shoulder_pan + t4;
+  Y[1] = t2 + s_left_shoulder_pan*t5;  // (0, 1)
+  Y[88] = -t5 + t4;  // (1, 3)
   const double t6 = c_left_shoulder_pan*qdd[0];
   const double t7 = t1 - t6;
-  const double t8 = qd[1]*qd[1];
-  const double t9 = -t8;
-  const double t10 = t0*t0;
-  const double t11 = t0*t3;
-  const double t12 = s_left_shoulder_pan*(qdd[1] + t11);
-  const double t13 = t3*t3;
-  const double t14 = qd[0]*qd[0];
-  const double t15 = k0*t14;
-  const double t16 = -t11;
-  const double t17 = c_left_shoulder_lift*t0 - qd[1]*s_left_shoulder_lift;
-  const double t18 = qd[1]*c_left_shoulder_lift + t0*s_left_shoulder_lift;
-  const double t19 = t17*t18;
-  const double t20 = t18*qd[2] + qdd[1]*s_left_shoulder_lift - c_left_shoulder_lift*t5;
-  const double t21 = qd[2] + t3;
-  const double t22 = t21*t17;
-  const double t23 = s_left_shoulder_lift*t22;
-  const double t24 = s_left_shoulder_lift*t5 + c_left_shoulder_lift*qdd[1] + t17*qd[2];
-  const double t25 = t24 + t22;
-  const double t26 = t21*t18;
-  const double t27 = t20 + t26;
-  const double t28 = t17*t17;
-  const double t29 = t18*t18;
-  const double t30 = t28 - t29;
-  const double t31 = t21*t21;
-  const double t32 = -t28 + t31;
-  const double t33 = -t1;
-  const double t34 = t33 + qdd[2];
-  const double t35 = t34 + t6;
-  const double t36 = -t19 + t35;
-  const double t37 = -t26;
-  const double t38 = t20 + t37;
-  const double t39 = t24 - t22;
-  const double t40 = t19 + t35;
-  const double t41 = t29 - t31;
-  const double t42 = s_left_shoulder_lift*(-t35 + t19);
-  const double t43 = c_left_shoulder_lift*(t29 + t31);
-  const double t44 = qdd[0]*k0;
-  const double t45 = c_left_shoulder_pan*t44;
-  const double t46 = -s_left_shoulder_pan*k2;
-  const double t47 = qd[1]*k1*t0 + (t45 + t46) - t7*k1;
-  const double t48 = s_left_shoulder_lift*t47;
-  const double t49 = qd[0]*qd[0];
-  const double t50 = t49*k1 + t15;
-  const double t51 = c_left_shoulder_lift*t50;
-  const double t52 = t48 - t51;
-  const double t53 = c_left_shoulder_pan*k2;
-  const double t54 = (-qd[1]*k1*t3 + t53) + k1*t5;
-  const double t55 = s_left_shoulder_pan*t44;
-  const double t56 = t54 + t55;
-  const double t57 = -s_left_shoulder_lift*t56;
-  const double t58 = c_left_shoulder_pan*(-k1*(t42 - t43) + t52) - s_left_shoulder_pan*(-t25*k1 + t57)
-      + (s_left_shoulder_pan*t25 + c_left_shoulder_pan*(-t42 + t43))*k0;
-  const double t59 = -t20 + t37;
-  const double t60 = c_left_shoulder_lift*t56;
-  const double t61 = c_left_shoulder_lift*t40;
-  const double t62 = s_left_shoulder_lift*(t28 + t31);
-  const double t63 = t50*s_left_shoulder_lift;
-  const double t64 = c_left_shoulder_lift*t47;
-  const double t65 = t63 + t64;
-  const double t66 = (s_left_shoulder_pan*t59 + c_left_shoulder_pan*(t61 - t62))*k0
-      - s_left_shoulder_pan*(-t59*k1 - t60) + c_left_shoulder_pan*(t65 - (t62 - t61)*k1);
-  const double t67 = -s_left_elbow*t18 + t17*c_left_elbow;
-  const double t68 = c_left_elbow*t18 + t17*s_left_elbow;
-  const double t69 = t67*t68;
-  const double t70 = s_left_elbow*t24 + t68*qd[3] + t20*c_left_elbow;
-  const double t71 = qd[2] + qd[3];
-  const double t72 = t71 + t3;
-  const double t73 = t67*t72;
-  const double t74 = c_left_elbow*t73;
-  const double t75 = s_left_elbow*t70 - t74;
-  const double t76 = s_left_elbow*t73;
-  const double t77 = t76 + c_left_elbow*t70;
-  const double t78 = t67*qd[3] - s_left_elbow*t20 + c_left_elbow*t24;
-  const double t79 = t78 + t73;
-  const double t80 = t68*t72;
-  const double t81 = t80 + t70;
-  const double t82 = s_left_elbow*t79 + c_left_elbow*t81;
-  const double t83 = -s_left_elbow*t81 + c_left_elbow*t79;
-  const double t84 = t67*t67;
-  const double t85 = t68*t68;
-  const double t86 = t84 - t85;
-  const double t87 = -t80;
-  const double t88 = t87 + t70;
-  const double t89 = qdd[3] + t6;
-  const double t90 = t34 + t89;
-  const double t91 = -t69 + t90;
-  const double t92 = t72*t72;
-  const double t93 = -t84 + t92;
-  const double t94 = c_left_elbow*t91 - t93*s_left_elbow;
-  const double t95 = s_left_elbow*t91 + t93*c_left_elbow;
-  const double t96 = t69 + t90;
-  const double t97 = s_left_elbow*t96;
-  const double t98 = -t92 + t85;
-  const double t99 = -t97 + c_left_elbow*t98;
-  const double t100 = c_left_elbow*t96;
-  const double t101 = t100 + s_left_elbow*t98;
-  const double t102 = t78 - t73;
-  const double t103 = s_left_elbow*t80 + t74;
-  const double t104 = c_left_elbow*t80 - t76;
-  const double t105 = t69 - t90;
-  const double t106 = t85 + t92;
-  const double t107 = c_left_elbow*t105 + s_left_elbow*t106;
-  const double t108 = -t107*k3;
-  const double t109 = t17*k3;
-  const double t110 = t51 + t18*t109 - (t48 + k3*t35);
-  const double t111 = c_left_elbow*t110;
-  const double t112 = (t18*t18 + t21*t21)*k3 + t63 + t64;
-  const double t113 = -s_left_elbow*t112;
-  const double t114 = -(t111 + t113);
-  const double t115 = c_left_shoulder_lift*(-s_left_elbow*t105 + c_left_elbow*t106);
-  const double t116 = t107*s_left_shoulder_lift;
-  const double t117 = (t54 + t24*k3) + t21*t109;
-  const double t118 = t117 + t55;
-  const double t119 = c_left_elbow*t118;
-  const double t120 = t79*k3 + t119;
-  const double t121 = s_left_elbow*t118;
-  const double t122 = (t108 + t114 - (-t115 + t116)*k1)*c_left_shoulder_pan
-      + (c_left_shoulder_pan*(t115 - t116) + s_left_shoulder_pan*t79)*k0
-      + s_left_shoulder_pan*(s_left_shoulder_lift*t120 + (k1*t79 + c_left_shoulder_lift*t121));
-  const double t123 = c_left_elbow*t112;
-  const double t124 = s_left_elbow*t110;
-  const double t125 = t123 + t124;
-  const double t126 = t84 + t92;
-  const double t127 = t97 + c_left_elbow*t126;
-  const double t128 = -t127*k3;
-  const double t129 = (t100 - s_left_elbow*t126)*c_left_shoulder_lift;
-  const double t130 = t127*s_left_shoulder_lift;
-  const double t131 = t87 - t70;
-  const double t132 = t131*k3 - t121;
-  const double t133 = c_left_shoulder_pan*(t125 + t128 - (-t129 + t130)*k1)
-      + (t131*s_left_shoulder_pan + c_left_shoulder_pan*(t129 - t130))*k0
-      + (t131*k1 + c_left_shoulder_lift*t119 + t132*s_left_shoulder_lift)*s_left_shoulder_pan;
-  const double t134 = t67*s_left_wrist_1;
-  const double t135 = t68*c_left_wrist_1;
-  const double t136 = t134 + t135;
-  const double t137 = c_left_wrist_1*t70 + t136*qd[4] + t78*s_left_wrist_1;
-  const double t138 = -t67*c_left_wrist_1 + t68*s_left_wrist_1;
-  const double t139 = t71 + qd[4] + t3;
-  const double t140 = t138*t139;
-  const double t141 = t140*c_left_wrist_1;
-  const double t142 = s_left_wrist_1*t137 + t141;
-  const double t143 = t140*s_left_wrist_1;
-  const double t144 = -t143 + c_left_wrist_1*t137;
-  const double t145 = -s_left_elbow*t142 + c_left_elbow*t144;
-  const double t146 = s_left_elbow*t144 + c_left_elbow*t142;
-  const double t147 = t138*t136;
-  const double t148 = -t78*c_left_wrist_1;
-  const double t149 = s_left_wrist_1*t70 + t138*qd[4];
-  const double t150 = t148 + t149;
-  const double t151 = t140 + t150;
-  const double t152 = t136*t139;
-  const double t153 = -t152;
-  const double t154 = -t137 + t153;
-  const double t155 = -t151*c_left_wrist_1 + s_left_wrist_1*t154;
-  const double t156 = -t151*s_left_wrist_1 - c_left_wrist_1*t154;
-  const double t157 = t155*c_left_elbow - s_left_elbow*t156;
-  const double t158 = t155*s_left_elbow + c_left_elbow*t156;
-  const double t159 = t136*t136;
-  const double t160 = -t159;
-  const double t161 = t138*t138;
-  const double t162 = t160 + t161;
-  const double t163 = -t147;
-  const double t164 = t34 + (qdd[4] + t89);
-  const double t165 = -t164;
-  const double t166 = t163 + t165;
-  const double t167 = -t166*s_left_wrist_1;
-  const double t168 = t139*t139;
-  const double t169 = -t168 + t161;
-  const double t170 = t167 - c_left_wrist_1*t169;
-  const double t171 = t166*c_left_wrist_1;
-  const double t172 = s_left_wrist_1*t169 - t171;
-  const double t173 = -s_left_elbow*t170 + c_left_elbow*t172;
-  const double t174 = c_left_elbow*t170 + s_left_elbow*t172;
-  const double t175 = t153 + t137;
-  const double t176 = -t150;
-  const double t177 = t140 + t176;
-  const double t178 = t168 + t160;
-  const double t179 = t147 + t165;
-  const double t180 = -t178*c_left_wrist_1 + s_left_wrist_1*t179;
-  const double t181 = -c_left_wrist_1*t179 - t178*s_left_wrist_1;
-  const double t182 = c_left_elbow*t180 - s_left_elbow*t181;
-  const double t183 = s_left_elbow*t180 + c_left_elbow*t181;
-  const double t184 = -t141 + t152*s_left_wrist_1;
-  const double t185 = t152*c_left_wrist_1 + t143;
-  const double t186 = -t184*s_left_elbow + c_left_elbow*t185;
-  const double t187 = t184*c_left_elbow + s_left_elbow*t185;
-  const double t188 = t123 + (t72*t72 + t68*t68)*k4 + t124;
-  const double t189 = t188*s_left_wrist_1;
-  const double t190 = k4*t67;
-  const double t191 = t111 + (t68*t190 - k4*t90) + t113;
-  const double t192 = t191*c_left_wrist_1;
-  const double t193 = -(-t189 + t192);
-  const double t194 = t159 + t168;
-  const double t195 = t194*s_left_wrist_1 + t171;
-  const double t196 = t167 + t194*c_left_wrist_1;
-  const double t197 = c_left_elbow*t195 + s_left_elbow*t196;
-  const double t198 = -k4*t195;
-  const double t199 = -t197*k3 + t198;
-  const double t200 = t197*s_left_shoulder_lift;
-  const double t201 = (-s_left_elbow*t195 + c_left_elbow*t196)*c_left_shoulder_lift;
-  const double t202 = t117 + t72*t190;
-  const double t203 = k4*t78 + t55;
-  const double t204 = t202 + t203;
-  const double t205 = s_left_wrist_1*t204;
-  const double t206 = -t140 + t176;
-  const double t207 = c_left_wrist_1*t204;
-  const double t208 = k4*t206 + t207;
-  const double t209 = -t205*c_left_elbow - s_left_elbow*t208;
-  const double t210 = c_left_elbow*t208 + (k3*t206 - t205*s_left_elbow);
-  const double t211 = c_left_shoulder_pan*(t193 + t199 - k1*(t200 - t201))
-      + (s_left_shoulder_pan*t206 + c_left_shoulder_pan*(-t200 + t201))*k0
-      - s_left_shoulder_pan*(t209*c_left_shoulder_lift - k1*t206 - t210*s_left_shoulder_lift);
-  const double t212 = t168 + t161;
-  const double t213 = t163 + t164;
-  const double t214 = c_left_wrist_1*t212 + t213*s_left_wrist_1;
-  const double t215 = t213*c_left_wrist_1 - s_left_wrist_1*t212;
-  const double t216 = c_left_elbow*t214 + s_left_elbow*t215;
-  const double t217 = t191*s_left_wrist_1;
-  const double t218 = t188*c_left_wrist_1;
-  const double t219 = t217 + t218;
-  const double t220 = -t216*k3 + t219;
-  const double t221 = t216*s_left_shoulder_lift;
-  const double t222 = c_left_shoulder_lift*(-s_left_elbow*t214 + c_left_elbow*t215);
-  const double t223 = -k4*t214;
-  const double t224 = k4*t154 - t205;
-  const double t225 = t154*k3 - s_left_elbow*t207 + c_left_elbow*t224;
-  const double t226 = -s_left_elbow*t224 - c_left_elbow*t207;
-  const double t227 = (t220 + t223 - (t221 - t222)*k1)*c_left_shoulder_pan
-      + k0*(s_left_shoulder_pan*t154 + c_left_shoulder_pan*(-t221 + t222))
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t226 - (s_left_shoulder_lift*t225 + k1*t154));
-  const double t228 = t138*s_left_wrist_2;
-  const double t229 = t139*c_left_wrist_2;
-  const double t230 = t228 - t229;
-  const double t231 = t164*s_left_wrist_2 - qd[5]*t230 + c_left_wrist_2*t137;
-  const double t232 = t139*s_left_wrist_2 + t138*c_left_wrist_2;
-  const double t233 = t134 - qd[5] + t135;
-  const double t234 = t232*t233;
-  const double t235 = t234*c_left_wrist_2;
-  const double t236 = t231*s_left_wrist_2 - t235;
-  const double t237 = t234*s_left_wrist_2;
-  const double t238 = -t231*c_left_wrist_2 - t237;
-  const double t239 = t230*t232;
-  const double t240 = -s_left_wrist_1*t238 - c_left_wrist_1*t239;
-  const double t241 = s_left_wrist_1*t239 - c_left_wrist_1*t238;
-  const double t242 = c_left_elbow*t240 + s_left_elbow*t241;
-  const double t243 = c_left_elbow*t241 - s_left_elbow*t240;
-  const double t244 = t230*t233;
-  const double t245 = t231 + t244;
-  const double t246 = -c_left_wrist_2*t164;
-  const double t247 = t137*s_left_wrist_2 + qd[5]*t232;
-  const double t248 = t246 + t247;
-  const double t249 = -t234;
-  const double t250 = t248 + t249;
-  const double t251 = t245*s_left_wrist_2 + t250*c_left_wrist_2;
-  const double t252 = t232*t232;
-  const double t253 = t230*t230;
-  const double t254 = -t253;
-  const double t255 = t252 + t254;
-  const double t256 = -t251*s_left_wrist_1 - t255*c_left_wrist_1;
-  const double t257 = -t251*c_left_wrist_1 + t255*s_left_wrist_1;
-  const double t258 = c_left_elbow*t256 + t257*s_left_elbow;
-  const double t259 = t257*c_left_elbow - s_left_elbow*t256;
-  const double t260 = -t250*s_left_wrist_2 + t245*c_left_wrist_2;
-  const double t261 = t231 - t244;
-  const double t262 = t148 + qdd[5] + t149;
-  const double t263 = -t262 + t239;
-  const double t264 = t233*t233;
-  const double t265 = -t252;
-  const double t266 = t264 + t265;
-  const double t267 = t263*c_left_wrist_2 + s_left_wrist_2*t266;
-  const double t268 = -c_left_wrist_1*t261 - t267*s_left_wrist_1;
-  const double t269 = -c_left_wrist_1*t267 + s_left_wrist_1*t261;
-  const double t270 = -t268*s_left_elbow + c_left_elbow*t269;
-  const double t271 = s_left_elbow*t269 + t268*c_left_elbow;
-  const double t272 = -t263*s_left_wrist_2 + c_left_wrist_2*t266;
-  const double t273 = t264 + t254;
-  const double t274 = t262 + t239;
-  const double t275 = t274*c_left_wrist_2;
-  const double t276 = -t273*s_left_wrist_2 + t275;
-  const double t277 = t249 - t248;
-  const double t278 = t274*s_left_wrist_2;
-  const double t279 = t273*c_left_wrist_2 + t278;
-  const double t280 = -t277*c_left_wrist_1 - t279*s_left_wrist_1;
-  const double t281 = -t279*c_left_wrist_1 + t277*s_left_wrist_1;
-  const double t282 = -s_left_elbow*t280 + c_left_elbow*t281;
-  const double t283 = s_left_elbow*t281 + c_left_elbow*t280;
-  const double t284 = -t244*c_left_wrist_2 + t237;
-  const double t285 = -c_left_wrist_1*t284 + t262*s_left_wrist_1;
-  const double t286 = -t262*c_left_wrist_1 - s_left_wrist_1*t284;
-  const double t287 = c_left_elbow*t285 - s_left_elbow*t286;
-  const double t288 = s_left_elbow*t285 + c_left_elbow*t286;
-  const double t289 = t244*s_left_wrist_2 + t235;
-  const double t290 = -k5*t137;
-  const double t291 = t136*(k5*t139) + (t189 - t192);
-  const double t292 = t290 + t291;
-  const double t293 = t292*s_left_wrist_2;
-  const double t294 = t293 - t250*k5;
-  const double t295 = t217 - t138*(t139*k5) + t218 + k5*t150;
-  const double t296 = t295*s_left_wrist_2;
-  const double t297 = t202 + (t138*t138 + t136*t136)*k5 + t203;
-  const double t298 = -t297*c_left_wrist_2;
-  const double t299 = t296 + t298;
-  const double t300 = t264 + t253;
-  const double t301 = -t239 + t262;
-  const double t302 = t300*c_left_wrist_2 + t301*s_left_wrist_2;
-  const double t303 = t299 + k5*t302;
-  const double t304 = t300*s_left_wrist_2 - t301*c_left_wrist_2;
-  const double t305 = k4*t304 - t294*s_left_wrist_1 - c_left_wrist_1*t303;
-  const double t306 = s_left_wrist_1*t303 - c_left_wrist_1*t294;
-  const double t307 = -s_left_elbow*t305 + c_left_elbow*t306;
-  const double t308 = t304*k3 + s_left_elbow*t306 + c_left_elbow*t305;
-  const double t309 = -t250*s_left_wrist_1 + c_left_wrist_1*t302;
-  const double t310 = t250*c_left_wrist_1 + s_left_wrist_1*t302;
-  const double t311 = s_left_elbow*t309 + c_left_elbow*t310;
-  const double t312 = t311*s_left_shoulder_lift;
-  const double t313 = c_left_shoulder_lift*(c_left_elbow*t309 - s_left_elbow*t310);
-  const double t314 = t292*c_left_wrist_2;
-  const double t315 = t314 - t311*k3;
-  const double t316 = -k4*t310;
-  const double t317 = k0*(t304*s_left_shoulder_pan + c_left_shoulder_pan*(-t312 + t313))
-      + c_left_shoulder_pan*(t315 + t316 - (t312 - t313)*k1) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t307 - t304*k1 - s_left_shoulder_lift*t308);
-  const double t318 = -t264 + t265;
-  const double t319 = t318*s_left_wrist_2 + t275;
-  const double t320 = t245*c_left_wrist_1 + s_left_wrist_1*t319;
-  const double t321 = -t245*s_left_wrist_1 + c_left_wrist_1*t319;
-  const double t322 = c_left_elbow*t320 + s_left_elbow*t321;
-  const double t323 = t322*s_left_shoulder_lift;
-  const double t324 = c_left_shoulder_lift*(-s_left_elbow*t320 + c_left_elbow*t321);
-  const double t325 = t278 - t318*c_left_wrist_2;
-  const double t326 = t295*c_left_wrist_2;
-  const double t327 = t297*s_left_wrist_2;
-  const double t328 = t326 + t327;
-  const double t329 = t328 + k5*t319;
-  const double t330 = -t245*k5 + t314;
-  const double t331 = s_left_wrist_1*t329 - c_left_wrist_1*t330;
-  const double t332 = k4*t325 - s_left_wrist_1*t330 - c_left_wrist_1*t329;
-  const double t333 = s_left_elbow*t331 + t325*k3 + c_left_elbow*t332;
-  const double t334 = -s_left_elbow*t332 + c_left_elbow*t331;
-  const double t335 = -k4*t320;
-  const double t336 = -t322*k3 + t335;
-  const double t337 = -t293;
-  const double t338 = k0*(c_left_shoulder_pan*(-t323 + t324) + s_left_shoulder_pan*t325)
-      + (t336 + t337 - (t323 - t324)*k1)*c_left_shoulder_pan - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t334 - t325*k1 - t333*s_left_shoulder_lift);
-  const double t339 = -t232*s_left_wrist_3 + c_left_wrist_3*t233;
-  const double t340 = t231*c_left_wrist_3 + (t339*qd[6] - t262*s_left_wrist_3);
-  const double t341 = t232*c_left_wrist_3 + t233*s_left_wrist_3;
-  const double t342 = qd[6] + t229 - t228;
-  const double t343 = t341*t342;
-  const double t344 = t343*s_left_wrist_3;
-  const double t345 = -t340*c_left_wrist_3 + t344;
-  const double t346 = t341*t339;
-  const double t347 = -s_left_wrist_2*t345 - c_left_wrist_2*t346;
-  const double t348 = t343*c_left_wrist_3;
-  const double t349 = -t348 - t340*s_left_wrist_3;
-  const double t350 = c_left_wrist_2*t345 - t346*s_left_wrist_2;
-  const double t351 = s_left_wrist_1*t349 - c_left_wrist_1*t350;
-  const double t352 = -c_left_wrist_1*t349 - t350*s_left_wrist_1;
-  const double t353 = c_left_elbow*t351 - s_left_elbow*t352;
-  const double t354 = t352*c_left_elbow + s_left_elbow*t351;
-  const double t355 = t341*t341;
-  const double t356 = t339*t339;
-  const double t357 = -t356;
-  const double t358 = t355 + t357;
-  const double t359 = t339*t342;
-  const double t360 = -t359;
-  const double t361 = -t340;
-  const double t362 = t360 + t361;
-  const double t363 = t231*s_left_wrist_3 + (t341*qd[6] + t262*c_left_wrist_3);
-  const double t364 = t363 + t343;
-  const double t365 = -t362*s_left_wrist_3 + c_left_wrist_3*t364;
-  const double t366 = t358*c_left_wrist_2 - t365*s_left_wrist_2;
-  const double t367 = t364*s_left_wrist_3 + c_left_wrist_3*t362;
-  const double t368 = t365*c_left_wrist_2 + t358*s_left_wrist_2;
-  const double t369 = t367*s_left_wrist_1 - t368*c_left_wrist_1;
-  const double t370 = -t368*s_left_wrist_1 - t367*c_left_wrist_1;
-  const double t371 = c_left_elbow*t369 - s_left_elbow*t370;
-  const double t372 = s_left_elbow*t369 + c_left_elbow*t370;
-  const double t373 = t342*t342;
-  const double t374 = -t373;
-  const double t375 = t374 + t355;
-  const double t376 = -t346;
-  const double t377 = t246 - qdd[6] + t247;
-  const double t378 = t376 + t377;
-  const double t379 = t378*c_left_wrist_3;
-  const double t380 = -t375*s_left_wrist_3 + t379;
-  const double t381 = t360 + t340;
-  const double t382 = -t380*s_left_wrist_2 + t381*c_left_wrist_2;
-  const double t383 = t378*s_left_wrist_3;
-  const double t384 = c_left_wrist_3*t375 + t383;
-  const double t385 = t381*s_left_wrist_2 + t380*c_left_wrist_2;
-  const double t386 = -t384*c_left_wrist_1 - t385*s_left_wrist_1;
-  const double t387 = -t385*c_left_wrist_1 + t384*s_left_wrist_1;
-  const double t388 = c_left_elbow*t386 + s_left_elbow*t387;
-  const double t389 = c_left_elbow*t387 - s_left_elbow*t386;
-  const double t390 = t377 + t346;
-  const double t391 = c_left_wrist_3*t390;
-  const double t392 = t373 + t357;
-  const double t393 = t391 + t392*s_left_wrist_3;
-  const double t394 = t343 - t363;
-  const double t395 = -t390*s_left_wrist_3;
-  const double t396 = t395 + c_left_wrist_3*t392;
-  const double t397 = t394*s_left_wrist_2 + t396*c_left_wrist_2;
-  const double t398 = -t393*c_left_wrist_1 - t397*s_left_wrist_1;
-  const double t399 = t393*s_left_wrist_1 - t397*c_left_wrist_1;
-  const double t400 = c_left_elbow*t398 + s_left_elbow*t399;
-  const double t401 = -s_left_elbow*t398 + c_left_elbow*t399;
-  const double t402 = -t396*s_left_wrist_2 + t394*c_left_wrist_2;
-  const double t403 = -t344 - t359*c_left_wrist_3;
-  const double t404 = -t377*s_left_wrist_2 + c_left_wrist_2*t403;
-  const double t405 = -t359*s_left_wrist_3 + t348;
-  const double t406 = -c_left_wrist_1*t404 + t405*s_left_wrist_1;
-  const double t407 = -t405*c_left_wrist_1 - s_left_wrist_1*t404;
-  const double t408 = s_left_elbow*t406 + t407*c_left_elbow;
-  const double t409 = c_left_elbow*t406 - t407*s_left_elbow;
-  const double t410 = -t377*c_left_wrist_2 - t403*s_left_wrist_2;
-  const double t411 = t374 + t357;
-  const double t412 = -t411*s_left_wrist_3 + t379;
-  const double t413 = c_left_wrist_3*t411;
-  const double t414 = -t413 - t383;
-  const double t415 = c_left_wrist_2*t414 + t364*s_left_wrist_2;
-  const double t416 = -t412*s_left_wrist_1 + c_left_wrist_1*t415;
-  const double t417 = s_left_wrist_1*t415 + c_left_wrist_1*t412;
-  const double t418 = t416*s_left_elbow + c_left_elbow*t417;
-  const double t419 = t418*s_left_shoulder_lift;
-  const double t420 = c_left_shoulder_lift*(-s_left_elbow*t417 + t416*c_left_elbow);
-  const double t421 = t296 + (t230*(t233*k6) + t298 - t231*k6);
-  const double t422 = -t421*s_left_wrist_3;
-  const double t423 = t364*k6 + t422;
-  const double t424 = -t423*s_left_wrist_2;
-  const double t425 = t424 - k4*t417;
-  const double t426 = (t234 + t248)*k6 + (t326 + t327);
-  const double t427 = (t230*t230 + t232*t232)*k6 + t290 + t291;
-  const double t428 = t426*s_left_wrist_3 + t427*c_left_wrist_3;
-  const double t429 = (t413 + t383)*k6 + t428;
-  const double t430 = t429*c_left_wrist_2;
-  const double t431 = -t418*k3 + t430;
-  const double t432 = -t364*c_left_wrist_2 + s_left_wrist_2*t414;
-  const double t433 = t423*c_left_wrist_2 - t412*k5 + t429*s_left_wrist_2;
-  const double t434 = c_left_wrist_3*t421;
-  const double t435 = t434 + k5*t415;
-  const double t436 = -c_left_wrist_1*t433 + s_left_wrist_1*t435;
-  const double t437 = k4*t432 - c_left_wrist_1*t435 - s_left_wrist_1*t433;
-  const double t438 = c_left_elbow*t436 - t437*s_left_elbow;
-  const double t439 = t437*c_left_elbow + t432*k3 + s_left_elbow*t436;
-  const double t440 = c_left_shoulder_pan*(t425 + t431 - k1*(t419 - t420))
-      + k0*(c_left_shoulder_pan*(t420 - t419) + s_left_shoulder_pan*t432)
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t438 - t432*k1 - t439*s_left_shoulder_lift);
-  const double t441 = t373 + t355;
-  const double t442 = t395 + c_left_wrist_3*t441;
-  const double t443 = t359 + t340;
-  const double t444 = t441*s_left_wrist_3;
-  const double t445 = -t391 - t444;
-  const double t446 = t443*s_left_wrist_2 + t445*c_left_wrist_2;
-  const double t447 = -t442*s_left_wrist_1 + c_left_wrist_1*t446;
-  const double t448 = t442*c_left_wrist_1 + s_left_wrist_1*t446;
-  const double t449 = s_left_elbow*t447 + t448*c_left_elbow;
-  const double t450 = t449*s_left_shoulder_lift;
-  const double t451 = c_left_shoulder_lift*(c_left_elbow*t447 - s_left_elbow*t448);
-  const double t452 = t445*s_left_wrist_2 - c_left_wrist_2*t443;
-  const double t453 = -t434 + t443*k6;
-  const double t454 = -(-c_left_wrist_3*t426 + t427*s_left_wrist_3);
-  const double t455 = (t391 + t444)*k6 + t454;
-  const double t456 = c_left_wrist_2*t453 - t442*k5 + s_left_wrist_2*t455;
-  const double t457 = k5*t446 + t422;
-  const double t458 = -t456*c_left_wrist_1 + s_left_wrist_1*t457;
-  const double t459 = k4*t452 - c_left_wrist_1*t457 - t456*s_left_wrist_1;
-  const double t460 = s_left_elbow*t458 + t452*k3 + c_left_elbow*t459;
-  const double t461 = -s_left_elbow*t459 + c_left_elbow*t458;
-  const double t462 = c_left_wrist_2*t455;
-  const double t463 = t462 - t449*k3;
-  const double t464 = -t453*s_left_wrist_2;
-  const double t465 = -t448*k4 + t464;
-  const double t466 = k0*(c_left_shoulder_pan*(-t450 + t451) + s_left_shoulder_pan*t452)
-      + c_left_shoulder_pan*(t463 + t465 - (t450 - t451)*k1) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t461 - k1*t452 - s_left_shoulder_lift*t460);
-  const double t467 = s_right_shoulder_pan*qd[0];
-  const double t468 = qd[7]*t467;
-  const double t469 = c_right_shoulder_pan*t468;
-  const double t470 = c_right_shoulder_pan*qd[0];
-  const double t471 = t470*qd[7];
-  const double t472 = t471 + qdd[0]*s_right_shoulder_pan;
-  const double t473 = -qdd[0]*c_right_shoulder_pan;
-  const double t474 = t473 + t468;
-  const double t475 = -t474;
-  const double t476 = -t471;
-  const double t477 = t467*t467;
-  const double t478 = qd[7]*qd[7];
-  const double t479 = -t478;
-  const double t480 = t470*t467;
-  const double t481 = -qdd[7];
-  const double t482 = t470*t470;
-  const double t483 = -t480;
-  const double t484 = k7*t14;
-  const double t485 = t470 - qd[8];
-  const double t486 = qd[7]*s_right_shoulder_lift + c_right_shoulder_lift*t467;
-  const double t487 = t485*t486;
-  const double t488 = t487*s_right_shoulder_lift;
-  const double t489 = c_right_shoulder_lift*qd[7] - t467*s_right_shoulder_lift;
-  const double t490 = c_right_shoulder_lift*t472 + s_right_shoulder_lift*qdd[7] + t489*qd[8];
-  const double t491 = t489*t486;
-  const double t492 = t489*t489;
-  const double t493 = t486*t486;
-  const double t494 = -t492 + t493;
-  const double t495 = t485*t489;
-  const double t496 = t495 - t490;
-  const double t497 = qd[8]*t486 - c_right_shoulder_lift*qdd[7] + s_right_shoulder_lift*t472;
-  const double t498 = -t497;
-  const double t499 = t498 + t487;
-  const double t500 = qdd[8] + t468;
-  const double t501 = t473 + t500;
-  const double t502 = t491 + t501;
-  const double t503 = t485*t485;
-  const double t504 = -t503;
-  const double t505 = t504 + t493;
-  const double t506 = t495 + t490;
-  const double t507 = -t487;
-  const double t508 = t507 + t498;
-  const double t509 = t492 + t504;
-  const double t510 = -t501;
-  const double t511 = t510 + t491;
-  const double t512 = -t491;
-  const double t513 = -(t512 + t510)*s_right_shoulder_lift + c_right_shoulder_lift*(t492 + t503);
-  const double t514 = t507 + t497;
-  const double t515 = -k7*qdd[0]*s_right_shoulder_pan;
-  const double t516 = c_right_shoulder_pan*k2;
-  const double t517 = -qd[7]*k8;
-  const double t518 = t515 + (t516 + (t470*t517 + k8*t472));
-  const double t519 = t518*s_right_shoulder_lift;
-  const double t520 = qdd[0]*k7*c_right_shoulder_pan;
-  const double t521 = k2*s_right_shoulder_pan;
-  const double t522 = t520 + t521 + t517*t467 + k8*t474;
-  const double t523 = s_right_shoulder_lift*t522;
-  const double t524 = -k7*t14 + t49*k8;
-  const double t525 = c_right_shoulder_lift*t524;
-  const double t526 = -(-t523 + t525);
-  const double t527 = -t495 + t490;
-  const double t528 = c_right_shoulder_lift*(t512 + t501) - s_right_shoulder_lift*(t503 + t493);
-  const double t529 = t518*c_right_shoulder_lift;
-  const double t530 = c_right_shoulder_lift*t522;
-  const double t531 = t524*s_right_shoulder_lift;
-  const double t532 = t530 + t531;
-  const double t533 = -t470 + qd[9];
-  const double t534 = t533 + qd[8];
-  const double t535 = t489*s_right_elbow + c_right_elbow*t486;
-  const double t536 = t534*t535;
-  const double t537 = t536*s_right_elbow;
-  const double t538 = t489*c_right_elbow - s_right_elbow*t486;
-  const double t539 = c_right_elbow*t490 + qd[9]*t538 - s_right_elbow*t497;
-  const double t540 = -t537 + t539*c_right_elbow;
-  const double t541 = t536*c_right_elbow;
-  const double t542 = -t539*s_right_elbow - t541;
-  const double t543 = t535*t538;
-  const double t544 = t534*t538;
-  const double t545 = -t544;
-  const double t546 = t545 - t539;
-  const double t547 = qd[9]*t535 + s_right_elbow*t490 + c_right_elbow*t497;
-  const double t548 = -t547;
-  const double t549 = t548 - t536;
-  const double t550 = c_right_elbow*t546 - t549*s_right_elbow;
-  const double t551 = t549*c_right_elbow + s_right_elbow*t546;
-  const double t552 = t538*t538;
-  const double t553 = t535*t535;
-  const double t554 = -t552 + t553;
-  const double t555 = t539 + t545;
-  const double t556 = t500 + qdd[9];
-  const double t557 = t473 + t556;
-  const double t558 = t543 + t557;
-  const double t559 = t558*c_right_elbow;
-  const double t560 = t534*t534;
-  const double t561 = -t560;
-  const double t562 = t561 + t553;
-  const double t563 = t559 + s_right_elbow*t562;
-  const double t564 = s_right_elbow*t558;
-  const double t565 = t562*c_right_elbow - t564;
-  const double t566 = t536 + t548;
-  const double t567 = t543 - t557;
-  const double t568 = t552 + t561;
-  const double t569 = t567*c_right_elbow - t568*s_right_elbow;
-  const double t570 = t568*c_right_elbow + t567*s_right_elbow;
-  const double t571 = -s_right_elbow*t544 + t541;
-  const double t572 = c_right_elbow*t544 + t537;
-  const double t573 = t552 + t560;
-  const double t574 = t573*s_right_elbow - t559;
-  const double t575 = c_right_shoulder_lift*(t564 + t573*c_right_elbow) - t574*s_right_shoulder_lift;
-  const double t576 = t536 + t547;
-  const double t577 = -t485*k9*t486;
-  const double t578 = t518 + k9*t497;
-  const double t579 = t577 + t578;
-  const double t580 = t579*s_right_elbow;
-  const double t581 = t579*c_right_elbow;
-  const double t582 = k9*t576 + t581;
-  const double t583 = -t574*k9;
-  const double t584 = (t489*t489 + t485*t485)*k9 + t531 + t530;
-  const double t585 = s_right_elbow*t584;
-  const double t586 = t523 - t525 + k9*t502;
-  const double t587 = c_right_elbow*t586;
-  const double t588 = t585 + t587;
-  const double t589 = s_right_shoulder_pan*(t580*c_right_shoulder_lift + k8*t576 + s_right_shoulder_lift*t582)
-      - (k7*(-c_right_shoulder_pan*t575 + t576*s_right_shoulder_pan) + (k8*t575 + (t583 + t588))*c_right_shoulder_pan);
-  const double t590 = -t553 + t561;
-  const double t591 = -t543;
-  const double t592 = t591 + t557;
-  const double t593 = -c_right_elbow*t590 + t592*s_right_elbow;
-  const double t594 = -s_right_shoulder_lift*t593 + (t592*c_right_elbow + s_right_elbow*t590)*c_right_shoulder_lift;
-  const double t595 = t539 + t544;
-  const double t596 = k9*t595 - t580;
-  const double t597 = c_right_elbow*t584;
-  const double t598 = -s_right_elbow*t586;
-  const double t599 = t597 + t598;
-  const double t600 = -k9*t593;
-  const double t601 = s_right_shoulder_pan*(s_right_shoulder_lift*t596 + (k8*t595 + c_right_shoulder_lift*t581))
-      - (k7*(-c_right_shoulder_pan*t594 + t595*s_right_shoulder_pan) + c_right_shoulder_pan*(t599 + t600 + k8*t594));
-  const double t602 = s_right_wrist_1*t535;
-  const double t603 = -c_right_wrist_1*t538;
-  const double t604 = t602 + t603;
-  const double t605 = s_right_wrist_1*t538 + c_right_wrist_1*t535;
-  const double t606 = t604*t605;
-  const double t607 = t533 + (qd[8] + qd[10]);
-  const double t608 = t605*t607;
-  const double t609 = c_right_wrist_1*t608;
-  const double t610 = s_right_wrist_1*t547 + t604*qd[10] - t539*c_right_wrist_1;
-  const double t611 = -t609 + t610*s_right_wrist_1;
-  const double t612 = s_right_wrist_1*t608;
-  const double t613 = -c_right_wrist_1*t610 - t612;
-  const double t614 = c_right_elbow*t611 - t613*s_right_elbow;
-  const double t615 = t613*c_right_elbow + s_right_elbow*t611;
-  const double t616 = c_right_wrist_1*t547 + t539*s_right_wrist_1;
-  const double t617 = t605*qd[10];
-  const double t618 = t616 + t617;
-  const double t619 = t608 + t618;
-  const double t620 = t604*t607;
-  const double t621 = t610 + t620;
-  const double t622 = -c_right_wrist_1*t619 + t621*s_right_wrist_1;
-  const double t623 = t621*c_right_wrist_1 + s_right_wrist_1*t619;
-  const double t624 = t622*c_right_elbow + s_right_elbow*t623;
-  const double t625 = -s_right_elbow*t622 + c_right_elbow*t623;
-  const double t626 = t605*t605;
-  const double t627 = t604*t604;
-  const double t628 = -t627;
-  const double t629 = t626 + t628;
-  const double t630 = -t610;
-  const double t631 = t620 + t630;
-  const double t632 = t607*t607;
-  const double t633 = -t632;
-  const double t634 = t626 + t633;
-  const double t635 = t473 + qdd[10] + t556;
-  const double t636 = -t635;
-  const double t637 = t606 + t636;
-  const double t638 = c_right_wrist_1*t634 + s_right_wrist_1*t637;
-  const double t639 = s_right_wrist_1*t634 - c_right_wrist_1*t637;
-  const double t640 = t638*c_right_elbow - t639*s_right_elbow;
-  const double t641 = t638*s_right_elbow + t639*c_right_elbow;
-  const double t642 = -t606;
-  const double t643 = t642 + t636;
-  const double t644 = t632 + t628;
-  const double t645 = t643*s_right_wrist_1 - c_right_wrist_1*t644;
-  const double t646 = t643*c_right_wrist_1 + s_right_wrist_1*t644;
-  const double t647 = -t645*s_right_elbow + c_right_elbow*t646;
-  const double t648 = t645*c_right_elbow + s_right_elbow*t646;
-  const double t649 = -t618;
-  const double t650 = t649 + t608;
-  const double t651 = -c_right_wrist_1*t620 + t612;
-  const double t652 = t609 + s_right_wrist_1*t620;
-  const double t653 = c_right_elbow*t651 + s_right_elbow*t652;
-  const double t654 = t652*c_right_elbow - s_right_elbow*t651;
-  const double t655 = t632 + t627;
-  const double t656 = s_right_wrist_1*t655;
-  const double t657 = t642 + t635;
-  const double t658 = c_right_wrist_1*t657;
-  const double t659 = -t656 + t658;
-  const double t660 = s_right_wrist_1*t657 + c_right_wrist_1*t655;
-  const double t661 = -t659*c_right_elbow + s_right_elbow*t660;
-  const double t662 = -t661*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t660 + s_right_elbow*t659);
-  const double t663 = (t534*k10*t535 + t578) + t547*k10;
-  const double t664 = t577 + t663;
-  const double t665 = t664*s_right_wrist_1;
-  const double t666 = t664*c_right_wrist_1;
-  const double t667 = t666 - (t649 - t608)*k10;
-  const double t668 = t665*c_right_elbow + t667*s_right_elbow;
-  const double t669 = t667*c_right_elbow + (k9*t619 - t665*s_right_elbow);
-  const double t670 = -(-t658 + t656)*k10;
-  const double t671 = -t661*k9 + t670;
-  const double t672 = k10*(t538*t538 + t534*t534) + t597 + t598;
-  const double t673 = s_right_wrist_1*t672;
-  const double t674 = t558*k10 + t585 + t587;
-  const double t675 = c_right_wrist_1*t674;
-  const double t676 = t673 + t675;
-  const double t677 = (t668*c_right_shoulder_lift + k8*t619 + t669*s_right_shoulder_lift)*s_right_shoulder_pan
-      - (k7*(s_right_shoulder_pan*t619 - t662*c_right_shoulder_pan) + c_right_shoulder_pan*(t662*k8 + (t671 + t676)));
-  const double t678 = -t621*k10 - t665;
-  const double t679 = t678*s_right_elbow + t666*c_right_elbow;
-  const double t680 = t630 - t620;
-  const double t681 = k9*t680 - t666*s_right_elbow + t678*c_right_elbow;
-  const double t682 = t606 + t635;
-  const double t683 = t633 - t626;
-  const double t684 = t682*c_right_wrist_1 + t683*s_right_wrist_1;
-  const double t685 = t682*s_right_wrist_1;
-  const double t686 = t683*c_right_wrist_1;
-  const double t687 = -t685 + t686;
-  const double t688 = t684*s_right_elbow - c_right_elbow*t687;
-  const double t689 = -s_right_shoulder_lift*t688 + (t684*c_right_elbow + s_right_elbow*t687)*c_right_shoulder_lift;
-  const double t690 = -k9*t688;
-  const double t691 = s_right_wrist_1*t674;
-  const double t692 = c_right_wrist_1*t672;
-  const double t693 = -(t691 - t692);
-  const double t694 = t693 - (t685 - t686)*k10;
-  const double t695 = s_right_shoulder_pan*(c_right_shoulder_lift*t679 + k8*t680 + t681*s_right_shoulder_lift)
-      - ((t680*s_right_shoulder_pan - t689*c_right_shoulder_pan)*k7 + c_right_shoulder_pan*(t690 + t694 + k8*t689));
-  const double t696 = s_right_wrist_2*t607 + c_right_wrist_2*t605;
-  const double t697 = t602 + qd[11] + t603;
-  const double t698 = t696*t697;
-  const double t699 = s_right_wrist_2*t698;
-  const double t700 = -t605*s_right_wrist_2;
-  const double t701 = c_right_wrist_2*t607;
-  const double t702 = t700 + t701;
-  const double t703 = t635*s_right_wrist_2 + t702*qd[11] - t610*c_right_wrist_2;
-  const double t704 = t699 - c_right_wrist_2*t703;
-  const double t705 = t696*t702;
-  const double t706 = -t704*c_right_wrist_1 - s_right_wrist_1*t705;
-  const double t707 = -c_right_wrist_1*t705 + t704*s_right_wrist_1;
-  const double t708 = t706*c_right_elbow + t707*s_right_elbow;
-  const double t709 = -t706*s_right_elbow + t707*c_right_elbow;
-  const double t710 = c_right_wrist_2*t698;
-  const double t711 = t710 + s_right_wrist_2*t703;
-  const double t712 = t696*t696;
-  const double t713 = t702*t702;
-  const double t714 = t712 - t713;
-  const double t715 = t702*t697;
-  const double t716 = t715 + t703;
-  const double t717 = t610*s_right_wrist_2;
-  const double t718 = -t696*qd[11] + c_right_wrist_2*t635;
-  const double t719 = t717 + t718;
-  const double t720 = t719 - t698;
-  const double t721 = t716*s_right_wrist_2 - c_right_wrist_2*t720;
-  const double t722 = c_right_wrist_1*t714 + s_right_wrist_1*t721;
-  const double t723 = s_right_wrist_1*t714 - c_right_wrist_1*t721;
-  const double t724 = t722*c_right_elbow - s_right_elbow*t723;
-  const double t725 = t722*s_right_elbow + c_right_elbow*t723;
-  const double t726 = c_right_wrist_2*t716 + s_right_wrist_2*t720;
-  const double t727 = t697*t697;
-  const double t728 = -t712;
-  const double t729 = t727 + t728;
-  const double t730 = t616 + (t617 + qdd[11]);
-  const double t731 = t705 + t730;
-  const double t732 = t731*s_right_wrist_2;
-  const double t733 = c_right_wrist_2*t729 + t732;
-  const double t734 = c_right_wrist_2*t731;
-  const double t735 = -t734;
-  const double t736 = t729*s_right_wrist_2 + t735;
-  const double t737 = -t715;
-  const double t738 = t737 + t703;
-  const double t739 = -c_right_wrist_1*t736 + t738*s_right_wrist_1;
-  const double t740 = s_right_wrist_1*t736 + c_right_wrist_1*t738;
-  const double t741 = c_right_elbow*t739 + t740*s_right_elbow;
-  const double t742 = t740*c_right_elbow - s_right_elbow*t739;
-  const double t743 = -t727;
-  const double t744 = t743 + t713;
-  const double t745 = -t705;
-  const double t746 = t745 + t730;
-  const double t747 = t746*s_right_wrist_2;
-  const double t748 = -c_right_wrist_2*t744 + t747;
-  const double t749 = t719 + t698;
-  const double t750 = -c_right_wrist_1*t748 + t749*s_right_wrist_1;
-  const double t751 = t748*s_right_wrist_1 + c_right_wrist_1*t749;
-  const double t752 = -t750*s_right_elbow + c_right_elbow*t751;
-  const double t753 = t750*c_right_elbow + s_right_elbow*t751;
-  const double t754 = c_right_wrist_2*t746;
-  const double t755 = t754 + s_right_wrist_2*t744;
-  const double t756 = t715*s_right_wrist_2 - t710;
-  const double t757 = -t699 - c_right_wrist_2*t715;
-  const double t758 = t757*s_right_wrist_1 + c_right_wrist_1*t730;
-  const double t759 = -c_right_wrist_1*t757 + s_right_wrist_1*t730;
-  const double t760 = s_right_elbow*t758 + t759*c_right_elbow;
-  const double t761 = c_right_elbow*t758 - t759*s_right_elbow;
-  const double t762 = t727 + t713;
-  const double t763 = t732 + c_right_wrist_2*t762;
-  const double t764 = -t607*k11;
-  const double t765 = t605*t764 - t691 + t692 + t618*k11;
-  const double t766 = s_right_wrist_2*t765;
-  const double t767 = t577 - (t605*t605 + t604*t604)*k11 + t663;
-  const double t768 = c_right_wrist_2*t767;
-  const double t769 = t766 + t768;
-  const double t770 = t763*k11 + t769;
-  const double t771 = t604*t764 + (t673 + t610*k11);
-  const double t772 = t675 + t771;
-  const double t773 = t772*s_right_wrist_2;
-  const double t774 = t773 + t720*k11;
-  const double t775 = t770*s_right_wrist_1 - c_right_wrist_1*t774;
-  const double t776 = s_right_wrist_2*t762;
-  const double t777 = c_right_wrist_1*t770 - k10*(t735 + t776) + t774*s_right_wrist_1;
-  const double t778 = t734 - t776;
-  const double t779 = t778*k9 - t775*s_right_elbow + t777*c_right_elbow;
-  const double t780 = t777*s_right_elbow + t775*c_right_elbow;
-  const double t781 = s_right_wrist_1*t720 + c_right_wrist_1*t763;
-  const double t782 = c_right_wrist_1*t720;
-  const double t783 = s_right_wrist_1*t763;
-  const double t784 = t782 - t783;
-  const double t785 = t781*s_right_elbow - c_right_elbow*t784;
-  const double t786 = c_right_shoulder_lift*(t781*c_right_elbow + s_right_elbow*t784) - t785*s_right_shoulder_lift;
-  const double t787 = -t785*k9;
-  const double t788 = c_right_wrist_2*t772;
-  const double t789 = -(t783 - t782)*k10 + t788;
-  const double t790 = s_right_shoulder_pan*(s_right_shoulder_lift*t779 + t778*k8 + c_right_shoulder_lift*t780)
-      - (k7*(-c_right_shoulder_pan*t786 + t778*s_right_shoulder_pan) + c_right_shoulder_pan*(t787 + t789 + k8*t786));
-  const double t791 = t737 - t703;
-  const double t792 = c_right_wrist_1*t791;
-  const double t793 = t743 + t728;
-  const double t794 = t754 + t793*s_right_wrist_2;
-  const double t795 = s_right_wrist_1*t794;
-  const double t796 = t792 - t795;
-  const double t797 = s_right_wrist_1*t791 + c_right_wrist_1*t794;
-  const double t798 = -t796*c_right_elbow + t797*s_right_elbow;
-  const double t799 = -t798*s_right_shoulder_lift + c_right_shoulder_lift*(t796*s_right_elbow + t797*c_right_elbow);
-  const double t800 = t793*c_right_wrist_2;
-  const double t801 = -t747 + t800;
-  const double t802 = -k10*(t795 - t792);
-  const double t803 = -t773;
-  const double t804 = t803 - t798*k9;
-  const double t805 = s_right_wrist_2*t767;
-  const double t806 = c_right_wrist_2*t765;
-  const double t807 = -t805 + t806;
-  const double t808 = t794*k11 + t807;
-  const double t809 = t791*k11 + t788;
-  const double t810 = c_right_wrist_1*t808 - (t747 - t800)*k10 + s_right_wrist_1*t809;
-  const double t811 = s_right_wrist_1*t808 - c_right_wrist_1*t809;
-  const double t812 = c_right_elbow*t810 + (t801*k9 - s_right_elbow*t811);
-  const double t813 = s_right_elbow*t810 + c_right_elbow*t811;
-  const double t814 = (t801*k8 + s_right_shoulder_lift*t812 + c_right_shoulder_lift*t813)*s_right_shoulder_pan
-      - (k7*(-t799*c_right_shoulder_pan + t801*s_right_shoulder_pan) + c_right_shoulder_pan*(t802 + t804 + t799*k8));
-  const double t815 = t697*c_right_wrist_3 + t696*s_right_wrist_3;
-  const double t816 = -t697*s_right_wrist_3 + t696*c_right_wrist_3;
-  const double t817 = t815*t816;
-  const double t818 = t730*s_right_wrist_3 + t815*qd[12] - t703*c_right_wrist_3;
-  const double t819 = t700 + (t701 + qd[12]);
-  const double t820 = t819*t816;
-  const double t821 = t820*s_right_wrist_3;
-  const double t822 = -t818*c_right_wrist_3 - t821;
-  const double t823 = t817*s_right_wrist_2 - c_right_wrist_2*t822;
-  const double t824 = t820*c_right_wrist_3;
-  const double t825 = t818*s_right_wrist_3 - t824;
-  const double t826 = -c_right_wrist_1*t823 + s_right_wrist_1*t825;
-  const double t827 = c_right_wrist_1*t825 + s_right_wrist_1*t823;
-  const double t828 = c_right_elbow*t826 + s_right_elbow*t827;
-  const double t829 = t827*c_right_elbow - s_right_elbow*t826;
-  const double t830 = t817*c_right_wrist_2 + s_right_wrist_2*t822;
-  const double t831 = t816*t816;
-  const double t832 = t815*t815;
-  const double t833 = -t832;
-  const double t834 = t831 + t833;
-  const double t835 = t703*s_right_wrist_3 + (t730*c_right_wrist_3 + t816*qd[12]);
-  const double t836 = t835 + t820;
-  const double t837 = t819*t815;
-  const double t838 = t818 + t837;
-  const double t839 = -c_right_wrist_3*t836 + t838*s_right_wrist_3;
-  const double t840 = t834*c_right_wrist_2 + t839*s_right_wrist_2;
-  const double t841 = t838*c_right_wrist_3 + t836*s_right_wrist_3;
-  const double t842 = -c_right_wrist_2*t839 + t834*s_right_wrist_2;
-  const double t843 = t841*s_right_wrist_1 - c_right_wrist_1*t842;
-  const double t844 = c_right_wrist_1*t841 + s_right_wrist_1*t842;
-  const double t845 = -s_right_elbow*t843 + t844*c_right_elbow;
-  const double t846 = t844*s_right_elbow + c_right_elbow*t843;
-  const double t847 = qdd[12] + t718 + t717;
-  const double t848 = -t847;
-  const double t849 = t817 + t848;
-  const double t850 = t819*t819;
-  const double t851 = -t850;
-  const double t852 = t831 + t851;
-  const double t853 = -t849*c_right_wrist_3 + t852*s_right_wrist_3;
-  const double t854 = -t818;
-  const double t855 = t837 + t854;
-  const double t856 = s_right_wrist_2*t853 + c_right_wrist_2*t855;
-  const double t857 = s_right_wrist_2*t855 - c_right_wrist_2*t853;
-  const double t858 = t852*c_right_wrist_3 + t849*s_right_wrist_3;
-  const double t859 = -c_right_wrist_1*t857 + t858*s_right_wrist_1;
-  const double t860 = s_right_wrist_1*t857 + c_right_wrist_1*t858;
-  const double t861 = -t859*s_right_elbow + t860*c_right_elbow;
-  const double t862 = t860*s_right_elbow + t859*c_right_elbow;
-  const double t863 = t833 + t850;
-  const double t864 = -t817;
-  const double t865 = t848 + t864;
-  const double t866 = t863*s_right_wrist_3 + t865*c_right_wrist_3;
-  const double t867 = -t863*c_right_wrist_3 + t865*s_right_wrist_3;
-  const double t868 = t820 - t835;
-  const double t869 = -c_right_wrist_2*t867 + t868*s_right_wrist_2;
-  const double t870 = c_right_wrist_1*t866 + s_right_wrist_1*t869;
-  const double t871 = -c_right_wrist_1*t869 + s_right_wrist_1*t866;
-  const double t872 = t870*s_right_elbow + c_right_elbow*t871;
-  const double t873 = -s_right_elbow*t871 + t870*c_right_elbow;
-  const double t874 = s_right_wrist_2*t867 + t868*c_right_wrist_2;
-  const double t875 = -t837*c_right_wrist_3 + t821;
-  const double t876 = s_right_wrist_2*t875 + t847*c_right_wrist_2;
-  const double t877 = -c_right_wrist_2*t875 + t847*s_right_wrist_2;
-  const double t878 = t824 + t837*s_right_wrist_3;
-  const double t879 = s_right_wrist_1*t877 + c_right_wrist_1*t878;
-  const double t880 = -c_right_wrist_1*t877 + s_right_wrist_1*t878;
-  const double t881 = t879*s_right_elbow + c_right_elbow*t880;
-  const double t882 = -s_right_elbow*t880 + t879*c_right_elbow;
-  const double t883 = k12*t697*t702 + t768 - k12*t703 + t766;
-  const double t884 = t883*c_right_wrist_3;
-  const double t885 = t847 + t864;
-  const double t886 = t832 + t850;
-  const double t887 = t885*s_right_wrist_3 + t886*c_right_wrist_3;
-  const double t888 = s_right_wrist_2*t836 + t887*c_right_wrist_2;
-  const double t889 = t884 + t888*k11;
-  const double t890 = -t886*s_right_wrist_3 + t885*c_right_wrist_3;
-  const double t891 = t883*s_right_wrist_3;
-  const double t892 = t891 - k12*t836;
-  const double t893 = t749*k12 + t805 - t806;
-  const double t894 = t675 + k12*(t702*t702 + t696*t696) + t771;
-  const double t895 = -t893*s_right_wrist_3 + t894*c_right_wrist_3;
-  const double t896 = t895 - t887*k12;
-  const double t897 = t890*k11 - c_right_wrist_2*t892 + t896*s_right_wrist_2;
-  const double t898 = s_right_wrist_1*t889 - c_right_wrist_1*t897;
-  const double t899 = t887*s_right_wrist_2;
-  const double t900 = c_right_wrist_2*t836;
-  const double t901 = s_right_wrist_1*t897 + (c_right_wrist_1*t889 - k10*(t899 - t900));
-  const double t902 = t898*c_right_elbow + t901*s_right_elbow;
-  const double t903 = -t899 + t900;
-  const double t904 = t901*c_right_elbow + k9*t903 - t898*s_right_elbow;
-  const double t905 = t888*c_right_wrist_1 + s_right_wrist_1*t890;
-  const double t906 = t888*s_right_wrist_1;
-  const double t907 = c_right_wrist_1*t890;
-  const double t908 = -t906 + t907;
-  const double t909 = t905*s_right_elbow - t908*c_right_elbow;
-  const double t910 = c_right_shoulder_lift*(t905*c_right_elbow + t908*s_right_elbow) - s_right_shoulder_lift*t909;
-  const double t911 = -(-t907 + t906)*k10;
-  const double t912 = t892*s_right_wrist_2 + t896*c_right_wrist_2;
-  const double t913 = t912 - k9*t909;
-  const double t914 = s_right_shoulder_pan*(t902*c_right_shoulder_lift + k8*t903 + t904*s_right_shoulder_lift)
-      - (k7*(-t910*c_right_shoulder_pan + s_right_shoulder_pan*t903) + c_right_shoulder_pan*(k8*t910 + (t911 + t913)));
-  const double t915 = t847 + t817;
-  const double t916 = -t831 + t851;
-  const double t917 = -s_right_wrist_3*t915 + c_right_wrist_3*t916;
-  const double t918 = c_right_wrist_3*t915 + t916*s_right_wrist_3;
-  const double t919 = -t837 + t854;
-  const double t920 = c_right_wrist_2*t918 + t919*s_right_wrist_2;
-  const double t921 = s_right_wrist_1*t917 + c_right_wrist_1*t920;
-  const double t922 = c_right_wrist_1*t917;
-  const double t923 = s_right_wrist_1*t920;
-  const double t924 = t922 - t923;
-  const double t925 = t921*s_right_elbow - t924*c_right_elbow;
-  const double t926 = -t925*s_right_shoulder_lift + (t921*c_right_elbow + t924*s_right_elbow)*c_right_shoulder_lift;
-  const double t927 = s_right_wrist_2*t918;
-  const double t928 = c_right_wrist_2*t919;
-  const double t929 = -t927 + t928;
-  const double t930 = -(c_right_wrist_3*t893 + t894*s_right_wrist_3);
-  const double t931 = -k12*t918 + t930;
-  const double t932 = t931*c_right_wrist_2;
-  const double t933 = t884 - k12*t919;
-  const double t934 = s_right_wrist_2*t933;
-  const double t935 = t934 - k10*(-t922 + t923);
-  const double t936 = t935 - t925*k9;
-  const double t937 = -t891;
-  const double t938 = t920*k11 + t937;
-  const double t939 = t917*k11 - c_right_wrist_2*t933 + t931*s_right_wrist_2;
-  const double t940 = s_right_wrist_1*t938 - c_right_wrist_1*t939;
-  const double t941 = c_right_wrist_1*t938 - k10*(-t928 + t927) + s_right_wrist_1*t939;
-  const double t942 = k9*t929 - s_right_elbow*t940 + t941*c_right_elbow;
-  const double t943 = t941*s_right_elbow + c_right_elbow*t940;
-  const double t944 = s_right_shoulder_pan*(s_right_shoulder_lift*t942 + (k8*t929 + c_right_shoulder_lift*t943))
-      - (k7*(-t926*c_right_shoulder_pan + s_right_shoulder_pan*t929) + (k8*t926 + (t932 + t936))*c_right_shoulder_pan);
-  const double t945 = c_left_shoulder_lift*t22;
-  const double t946 = c_right_shoulder_lift*t487;
-  Y[0] = qdd[0];  // (0, 0)
-  Y[1] = t2 + s_left_shoulder_pan*t5;  // (0, 1)
   Y[2] = c_left_shoulder_pan*(t4 + t5) - s_left_shoulder_pan*(t1 + t7);  // (0, 2)
-  Y[3] = c_left_shoulder_pan*(t9 + t10) - t12;  // (0, 3)
-  Y[4] = c_left_shoulder_pan*(-qdd[1] + t11) - (t13 + t9)*s_left_shoulder_pan;  // (0, 4)
-  Y[5] = s_left_shoulder_pan*t4 - t2;  // (0, 5)
-  Y[6] = -c_left_shoulder_pan*t15 + (t12 + c_left_shoulder_pan*(t13 + t8))*k0;  // (0, 6)
-  Y[7] = s_left_shoulder_pan*t15 + (c_left_shoulder_pan*(t16 + qdd[1]) + s_left_shoulder_pan*(-t10 + t9))*k0;  // (0, 7)
-  Y[8] = c_left_shoulder_pan*t19 - s_left_shoulder_pan*(t20*c_left_shoulder_lift + t23);  // (0, 8)
-  Y[9] = -s_left_shoulder_pan*(c_left_shoulder_lift*t25 - s_left_shoulder_lift*t27)
-      + c_left_shoulder_pan*t30;  // (0, 9)
-  Y[10] = -s_left_shoulder_pan*(-t32*s_left_shoulder_lift + t36*c_left_shoulder_lift)
-      + t38*c_left_shoulder_pan;  // (0, 10)
-  Y[11] = c_left_shoulder_pan*t39 - s_left_shoulder_pan*
-      (-s_left_shoulder_lift*t40 + t41*c_left_shoulder_lift);  // (0, 11)
-  Y[12] = -s_left_shoulder_pan*(-t23 + c_left_shoulder_lift*t26) + c_left_shoulder_pan*t35;  // (0, 12)
-  Y[13] = t58;  // (0, 13)
-  Y[14] = t66;  // (0, 14)
-  Y[15] = c_left_shoulder_pan*t69 - (-s_left_shoulder_lift*t75 + c_left_shoulder_lift*t77)*
-      s_left_shoulder_pan;  // (0, 15)
-  Y[16] = -s_left_shoulder_pan*(-t82*s_left_shoulder_lift + c_left_shoulder_lift*t83)
-      + c_left_shoulder_pan*t86;  // (0, 16)
-  Y[17] = c_left_shoulder_pan*t88 - s_left_shoulder_pan*
-      (t94*c_left_shoulder_lift - t95*s_left_shoulder_lift);  // (0, 17)
-  Y[18] = -(c_left_shoulder_lift*t99 - s_left_shoulder_lift*t101)*s_left_shoulder_pan
-      + c_left_shoulder_pan*t102;  // (0, 18)
-  Y[19] = -s_left_shoulder_pan*(-t103*s_left_shoulder_lift + c_left_shoulder_lift*t104)
-      + c_left_shoulder_pan*t90;  // (0, 19)
-  Y[20] = t122;  // (0, 20)
-  Y[21] = t133;  // (0, 21)
-  Y[22] = -s_left_shoulder_pan*(t145*c_left_shoulder_lift - t146*s_left_shoulder_lift)
-      - c_left_shoulder_pan*t147;  // (0, 22)
-  Y[23] = -(c_left_shoulder_lift*t157 - s_left_shoulder_lift*t158)*s_left_shoulder_pan
-      + c_left_shoulder_pan*t162;  // (0, 23)
-  Y[24] = -(t173*c_left_shoulder_lift - s_left_shoulder_lift*t174)*s_left_shoulder_pan
-      + c_left_shoulder_pan*t175;  // (0, 24)
-  Y[25] = c_left_shoulder_pan*t177 - s_left_shoulder_pan*
-      (t182*c_left_shoulder_lift - t183*s_left_shoulder_lift);  // (0, 25)
-  Y[26] = c_left_shoulder_pan*t164 - (c_left_shoulder_lift*t186 - s_left_shoulder_lift*t187)*
-      s_left_shoulder_pan;  // (0, 26)
-  Y[27] = t211;  // (0, 27)
-  Y[28] = t227;  // (0, 28)
-  Y[29] = c_left_shoulder_pan*t236 - s_left_shoulder_pan*
-      (-t242*s_left_shoulder_lift + c_left_shoulder_lift*t243);  // (0, 29)
-  Y[30] = -s_left_shoulder_pan*(-s_left_shoulder_lift*t258 + t259*c_left_shoulder_lift)
-      + c_left_shoulder_pan*t260;  // (0, 30)
-  Y[31] = -s_left_shoulder_pan*(c_left_shoulder_lift*t270 - t271*s_left_shoulder_lift)
-      + c_left_shoulder_pan*t272;  // (0, 31)
-  Y[32] = c_left_shoulder_pan*t276 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t282 - t283*s_left_shoulder_lift);  // (0, 32)
-  Y[33] = -s_left_shoulder_pan*(c_left_shoulder_lift*t287 - t288*s_left_shoulder_lift)
-      + c_left_shoulder_pan*t289;  // (0, 33)
-  Y[34] = t317;  // (0, 34)
-  Y[35] = t338;  // (0, 35)
-  Y[36] = c_left_shoulder_pan*t347 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t353 - s_left_shoulder_lift*t354);  // (0, 36)
-  Y[37] = c_left_shoulder_pan*t366 - s_left_shoulder_pan*
-      (t371*c_left_shoulder_lift - s_left_shoulder_lift*t372);  // (0, 37)
-  Y[38] = c_left_shoulder_pan*t382 - (-t388*s_left_shoulder_lift + c_left_shoulder_lift*t389)*
-      s_left_shoulder_pan;  // (0, 38)
-  Y[39] = -s_left_shoulder_pan*(-t400*s_left_shoulder_lift + c_left_shoulder_lift*t401)
-      + c_left_shoulder_pan*t402;  // (0, 39)
-  Y[40] = -s_left_shoulder_pan*(-s_left_shoulder_lift*t408 + t409*c_left_shoulder_lift)
-      + c_left_shoulder_pan*t410;  // (0, 40)
-  Y[41] = t440;  // (0, 41)
-  Y[42] = t466;  // (0, 42)
-  Y[43] = t469 + s_right_shoulder_pan*t472;  // (0, 43)
-  Y[44] = s_right_shoulder_pan*(-t468 + t475) - c_right_shoulder_pan*(t476 - t472);  // (0, 44)
-  Y[45] = -c_right_shoulder_pan*(t477 + t479) + s_right_shoulder_pan*(t480 + qdd[7]);  // (0, 45)
-  Y[46] = -c_right_shoulder_pan*(t481 + t480) + s_right_shoulder_pan*(t482 + t479);  // (0, 46)
-  Y[47] = t471*s_right_shoulder_pan - t469;  // (0, 47)
-  Y[48] = -k7*((t481 + t483)*s_right_shoulder_pan - (t482 + t478)*c_right_shoulder_pan)
-      - t484*c_right_shoulder_pan;  // (0, 48)
-  Y[49] = t484*s_right_shoulder_pan - k7*(s_right_shoulder_pan*(t477 + t478)
-                                          - (t483 + qdd[7])*c_right_shoulder_pan);  // (0, 49)
-  Y[50] = (t488 + c_right_shoulder_lift*t490)*s_right_shoulder_pan + c_right_shoulder_pan*t491;  // (0, 50)
-  Y[51] = -t494*c_right_shoulder_pan + (t496*s_right_shoulder_lift + c_right_shoulder_lift*t499)*
-      s_right_shoulder_pan;  // (0, 51)
-  Y[52] = s_right_shoulder_pan*(c_right_shoulder_lift*t502 + s_right_shoulder_lift*t505)
-      - c_right_shoulder_pan*t506;  // (0, 52)
-  Y[53] = -c_right_shoulder_pan*t508 + (c_right_shoulder_lift*t509 + t511*s_right_shoulder_lift)*
-      s_right_shoulder_pan;  // (0, 53)
-  Y[54] = -c_right_shoulder_pan*t501 + (-t495*c_right_shoulder_lift - t488)*s_right_shoulder_pan;  // (0, 54)
-  Y[55] = s_right_shoulder_pan*(k8*t514 + t519) - k7*(-c_right_shoulder_pan*t513 + t514*s_right_shoulder_pan)
-      - (k8*t513 + t526)*c_right_shoulder_pan;  // (0, 55)
-  Y[56] = (k8*t527 + t529)*s_right_shoulder_pan - k7*(s_right_shoulder_pan*t527 - c_right_shoulder_pan*t528)
-      - (t532 + k8*t528)*c_right_shoulder_pan;  // (0, 56)
-  Y[57] = (c_right_shoulder_lift*t540 + t542*s_right_shoulder_lift)*s_right_shoulder_pan
-      + c_right_shoulder_pan*t543;  // (0, 57)
-  Y[58] = (t550*s_right_shoulder_lift + c_right_shoulder_lift*t551)*s_right_shoulder_pan
-      - t554*c_right_shoulder_pan;  // (0, 58)
-  Y[59] = -c_right_shoulder_pan*t555 + (t563*c_right_shoulder_lift + s_right_shoulder_lift*t565)*
-      s_right_shoulder_pan;  // (0, 59)
-  Y[60] = -t566*c_right_shoulder_pan + s_right_shoulder_pan*
-      (s_right_shoulder_lift*t569 + t570*c_right_shoulder_lift);  // (0, 60)
-  Y[61] = -c_right_shoulder_pan*t557 + (t571*s_right_shoulder_lift + t572*c_right_shoulder_lift)*
-      s_right_shoulder_pan;  // (0, 61)
-  Y[62] = t589;  // (0, 62)
-  Y[63] = t601;  // (0, 63)
-  Y[64] = -t606*c_right_shoulder_pan + (s_right_shoulder_lift*t614 + c_right_shoulder_lift*t615)*
-      s_right_shoulder_pan;  // (0, 64)
-  Y[65] = s_right_shoulder_pan*(c_right_shoulder_lift*t624 + t625*s_right_shoulder_lift)
-      - c_right_shoulder_pan*t629;  // (0, 65)
-  Y[66] = -c_right_shoulder_pan*t631 + s_right_shoulder_pan*
-      (s_right_shoulder_lift*t640 + c_right_shoulder_lift*t641);  // (0, 66)
-  Y[67] = s_right_shoulder_pan*(s_right_shoulder_lift*t647 + c_right_shoulder_lift*t648)
-      - c_right_shoulder_pan*t650;  // (0, 67)
-  Y[68] = (c_right_shoulder_lift*t653 + t654*s_right_shoulder_lift)*s_right_shoulder_pan
-      - t635*c_right_shoulder_pan;  // (0, 68)
-  Y[69] = t677;  // (0, 69)
-  Y[70] = t695;  // (0, 70)
-  Y[71] = s_right_shoulder_pan*(c_right_shoulder_lift*t708 + s_right_shoulder_lift*t709)
-      - c_right_shoulder_pan*t711;  // (0, 71)
-  Y[72] = (t724*s_right_shoulder_lift + c_right_shoulder_lift*t725)*s_right_shoulder_pan
-      - t726*c_right_shoulder_pan;  // (0, 72)
-  Y[73] = -t733*c_right_shoulder_pan + (c_right_shoulder_lift*t741 + t742*s_right_shoulder_lift)*
-      s_right_shoulder_pan;  // (0, 73)
-  Y[74] = (s_right_shoulder_lift*t752 + t753*c_right_shoulder_lift)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t755;  // (0, 74)
-  Y[75] = -t756*c_right_shoulder_pan + (c_right_shoulder_lift*t760 + t761*s_right_shoulder_lift)*
-      s_right_shoulder_pan;  // (0, 75)
-  Y[76] = t790;  // (0, 76)
-  Y[77] = t814;  // (0, 77)
-  Y[78] = (c_right_shoulder_lift*t828 + t829*s_right_shoulder_lift)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t830;  // (0, 78)
-  Y[79] = -c_right_shoulder_pan*t840 + (t845*s_right_shoulder_lift + c_right_shoulder_lift*t846)*
-      s_right_shoulder_pan;  // (0, 79)
-  Y[80] = -c_right_shoulder_pan*t856 + (t861*s_right_shoulder_lift + c_right_shoulder_lift*t862)*
-      s_right_shoulder_pan;  // (0, 80)
-  Y[81] = (c_right_shoulder_lift*t872 + t873*s_right_shoulder_lift)*s_right_shoulder_pan
-      - t874*c_right_shoulder_pan;  // (0, 81)
-  Y[82] = -t876*c_right_shoulder_pan + (t881*c_right_shoulder_lift + t882*s_right_shoulder_lift)*
-      s_right_shoulder_pan;  // (0, 82)
-  Y[83] = t914;  // (0, 83)
-  Y[84] = t944;  // (0, 84)
-  Y[85] = 0.0;  // (1, 0)
+  const double t8 = -t1;
+  Y[89] = t8 + t7;  // (1, 4)
+  const double t9 = t8 + qdd[2];
+  const double t10 = qd[1]*qd[1];
+  const double t11 = -t10;
+  const double t12 = t0*t0;
+  const double t13 = t0*t3;
+  const double t14 = s_left_shoulder_pan*(qdd[1] + t13);
+  Y[3] = c_left_shoulder_pan*(t11 + t12) - t14;  // (0, 3)
+  const double t15 = t3*t3;
+  Y[4] = c_left_shoulder_pan*(-qdd[1] + t13) - (t15 + t11)*s_left_shoulder_pan;  // (0, 4)
+  const double t16 = -t13;
   Y[86] = t16;  // (1, 1)
-  Y[87] = t10 - t13;  // (1, 2)
-  Y[88] = -t5 + t4;  // (1, 3)
-  Y[89] = t33 + t7;  // (1, 4)
+  Y[87] = t12 - t15;  // (1, 2)
+  const double t17 = qd[0]*qd[0];
+  const double t18 = k0*t17;
+  Y[6] = -c_left_shoulder_pan*t18 + (t14 + c_left_shoulder_pan*(t15 + t10))*k0;  // (0, 6)
+  Y[7] = s_left_shoulder_pan*t18 + (c_left_shoulder_pan*(t16 + qdd[1]) + s_left_shoulder_pan*(-t12 + t11))*
+      k0;  // (0, 7)
+  const double t19 = c_left_shoulder_lift*t0 - qd[1]*s_left_shoulder_lift;
+  const double t20 = qd[1]*c_left_shoulder_lift + t0*s_left_shoulder_lift;
+  const double t21 = t19*t20;
+  Y[178] = t21;  // (2, 8)
+  const double t22 = t20*qd[2] + qdd[1]*s_left_shoulder_lift - c_left_shoulder_lift*t5;
+  const double t23 = qd[2] + t3;
+  const double t24 = t23*t19;
+  const double t25 = s_left_shoulder_lift*t24;
+  Y[8] = c_left_shoulder_pan*t21 - s_left_shoulder_pan*(t22*c_left_shoulder_lift + t25);  // (0, 8)
+  const double t26 = s_left_shoulder_lift*t5 + c_left_shoulder_lift*qdd[1] + t19*qd[2];
+  const double t27 = t26 + t24;
+  const double t28 = t23*t20;
+  const double t29 = t22 + t28;
+  Y[94] = c_left_shoulder_lift*t29 + t27*s_left_shoulder_lift;  // (1, 9)
+  const double t30 = t19*t19;
+  const double t31 = t20*t20;
+  const double t32 = t30 - t31;
+  Y[9] = -s_left_shoulder_pan*(c_left_shoulder_lift*t27 - s_left_shoulder_lift*t29)
+      + c_left_shoulder_pan*t32;  // (0, 9)
+  Y[179] = t32;  // (2, 9)
+  const double t33 = t23*t23;
+  const double t34 = -t30 + t33;
+  const double t35 = s_left_shoulder_lift*(t30 + t33);
+  const double t36 = t9 + t6;
+  Y[12] = -s_left_shoulder_pan*(-t25 + c_left_shoulder_lift*t28) + c_left_shoulder_pan*t36;  // (0, 12)
+  const double t37 = qdd[3] + t6;
+  Y[182] = t36;  // (2, 12)
+  const double t38 = -t21 + t36;
+  Y[95] = t38*s_left_shoulder_lift + t34*c_left_shoulder_lift;  // (1, 10)
+  const double t39 = -t28;
+  const double t40 = t22 + t39;
+  Y[10] = -s_left_shoulder_pan*(-t34*s_left_shoulder_lift + t38*c_left_shoulder_lift)
+      + t40*c_left_shoulder_pan;  // (0, 10)
+  Y[180] = t40;  // (2, 10)
+  const double t41 = -t22 + t39;
+  const double t42 = t26 - t24;
+  const double t43 = c_left_shoulder_lift*t24;
+  Y[97] = t43 + s_left_shoulder_lift*t28;  // (1, 12)
+  Y[93] = t22*s_left_shoulder_lift - t43;  // (1, 8)
+  Y[181] = t42;  // (2, 11)
+  const double t44 = t21 + t36;
+  const double t45 = s_left_shoulder_lift*(-t36 + t21);
+  const double t46 = t31 - t33;
+  const double t47 = c_left_shoulder_lift*(t31 + t33);
+  Y[11] = c_left_shoulder_pan*t42 - s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t44 + t46*c_left_shoulder_lift);  // (0, 11)
+  const double t48 = c_left_shoulder_lift*t44;
+  Y[96] = t46*s_left_shoulder_lift + t48;  // (1, 11)
+  const double t49 = qdd[0]*k0;
+  const double t50 = c_left_shoulder_pan*t49;
+  const double t51 = s_left_shoulder_pan*t49;
+  const double t52 = -s_left_shoulder_pan*k2;
+  const double t53 = qd[1]*k1*t0 + (t50 + t52) - t7*k1;
+  Y[92] = t50 + t52;  // (1, 7)
+  const double t54 = s_left_shoulder_lift*t53;
+  const double t55 = c_left_shoulder_lift*t53;
+  const double t56 = qd[0]*qd[0];
+  const double t57 = t56*k1 + t18;
+  const double t58 = -k7*t17 + t56*k8;
+  const double t59 = k7*t17;
+  const double t60 = c_left_shoulder_lift*t57;
+  const double t61 = t57*s_left_shoulder_lift;
+  const double t62 = t54 - t60;
+  Y[183] = t62;  // (2, 13)
+  const double t63 = c_left_shoulder_pan*k2;
+  const double t64 = (-qd[1]*k1*t3 + t63) + k1*t5;
+  Y[91] = t63 + t51;  // (1, 6)
+  const double t65 = t64 + t51;
+  const double t66 = -s_left_shoulder_lift*t65;
+  const double t67 = c_left_shoulder_pan*(-k1*(t45 - t47) + t62) - s_left_shoulder_pan*(-t27*k1 + t66)
+      + (s_left_shoulder_pan*t27 + c_left_shoulder_pan*(-t45 + t47))*k0;
+  Y[13] = t67;  // (0, 13)
+  Y[99] = t66;  // (1, 14)
+  const double t68 = c_left_shoulder_lift*t65;
+  Y[98] = t68;  // (1, 13)
+  const double t69 = t61 + t55;
+  const double t70 = (s_left_shoulder_pan*t41 + c_left_shoulder_pan*(t48 - t35))*k0
+      - s_left_shoulder_pan*(-t41*k1 - t68) + c_left_shoulder_pan*(t69 - (t35 - t48)*k1);
+  const double t71 = (t20*t20 + t23*t23)*k3 + t61 + t55;
+  Y[14] = t70;  // (0, 14)
+  Y[184] = t69;  // (2, 14)
+  const double t72 = -s_left_elbow*t20 + t19*c_left_elbow;
+  const double t73 = c_left_elbow*t20 + t19*s_left_elbow;
+  const double t74 = t19*k3;
+  const double t75 = t60 + t20*t74 - (t54 + k3*t36);
+  const double t76 = (t64 + t26*k3) + t23*t74;
+  const double t77 = t72*t73;
+  Y[185] = t77;  // (2, 15)
+  Y[270] = t77;  // (3, 15)
+  const double t78 = s_left_elbow*t26 + t73*qd[3] + t22*c_left_elbow;
+  const double t79 = t72*qd[3] - s_left_elbow*t22 + c_left_elbow*t26;
+  const double t80 = qd[2] + qd[3];
+  const double t81 = t80 + t3;
+  const double t82 = t80 + qd[4] + t3;
+  const double t83 = t72*t81;
+  const double t84 = c_left_elbow*t83;
+  const double t85 = s_left_elbow*t78 - t84;
+  const double t86 = s_left_elbow*t83;
+  const double t87 = t86 + c_left_elbow*t78;
+  Y[15] = c_left_shoulder_pan*t77 - (-s_left_shoulder_lift*t85 + c_left_shoulder_lift*t87)*
+      s_left_shoulder_pan;  // (0, 15)
+  Y[100] = s_left_shoulder_lift*t87 + c_left_shoulder_lift*t85;  // (1, 15)
+  const double t88 = t79 + t83;
+  const double t89 = t79 - t83;
+  Y[188] = t89;  // (2, 18)
+  Y[273] = t89;  // (3, 18)
+  const double t90 = t73*t81;
+  const double t91 = s_left_elbow*t90 + t84;
+  const double t92 = c_left_elbow*t90 - t86;
+  Y[104] = c_left_shoulder_lift*t91 + t92*s_left_shoulder_lift;  // (1, 19)
+  const double t93 = t90 + t78;
+  const double t94 = -t90;
+  const double t95 = s_left_elbow*t88 + c_left_elbow*t93;
+  const double t96 = -s_left_elbow*t93 + c_left_elbow*t88;
+  Y[101] = t95*c_left_shoulder_lift + s_left_shoulder_lift*t96;  // (1, 16)
+  const double t97 = t72*t72;
+  const double t98 = t73*t73;
+  const double t99 = t97 - t98;
+  Y[16] = -s_left_shoulder_pan*(-t95*s_left_shoulder_lift + c_left_shoulder_lift*t96)
+      + c_left_shoulder_pan*t99;  // (0, 16)
+  Y[186] = t99;  // (2, 16)
+  Y[271] = t99;  // (3, 16)
+  const double t100 = t94 + t78;
+  const double t101 = t94 - t78;
+  Y[187] = t100;  // (2, 17)
+  Y[272] = t100;  // (3, 17)
+  const double t102 = t9 + t37;
+  Y[19] = -s_left_shoulder_pan*(-t91*s_left_shoulder_lift + c_left_shoulder_lift*t92)
+      + c_left_shoulder_pan*t102;  // (0, 19)
+  const double t103 = t9 + (qdd[4] + t37);
+  Y[189] = t102;  // (2, 19)
+  Y[196] = t103;  // (2, 26)
+  Y[274] = t102;  // (3, 19)
+  Y[281] = t103;  // (3, 26)
+  Y[366] = t103;  // (4, 26)
+  const double t104 = -t77 + t102;
+  const double t105 = t81*t81;
+  const double t106 = -t97 + t105;
+  const double t107 = t97 + t105;
+  const double t108 = c_left_elbow*t104 - t106*s_left_elbow;
+  const double t109 = s_left_elbow*t104 + t106*c_left_elbow;
+  Y[17] = c_left_shoulder_pan*t100 - s_left_shoulder_pan*
+      (t108*c_left_shoulder_lift - t109*s_left_shoulder_lift);  // (0, 17)
+  Y[102] = t108*s_left_shoulder_lift + c_left_shoulder_lift*t109;  // (1, 17)
+  const double t110 = t77 + t102;
+  const double t111 = t77 - t102;
+  const double t112 = s_left_elbow*t110;
+  const double t113 = c_left_elbow*t110;
+  const double t114 = -t105 + t98;
+  const double t115 = t98 + t105;
+  const double t116 = -t112 + c_left_elbow*t114;
+  const double t117 = t113 + s_left_elbow*t114;
+  Y[18] = -(c_left_shoulder_lift*t116 - s_left_shoulder_lift*t117)*s_left_shoulder_pan
+      + c_left_shoulder_pan*t89;  // (0, 18)
+  Y[103] = t116*s_left_shoulder_lift + c_left_shoulder_lift*t117;  // (1, 18)
+  const double t118 = t112 + c_left_elbow*t107;
+  const double t119 = (t113 - s_left_elbow*t107)*c_left_shoulder_lift;
+  const double t120 = c_left_elbow*t111 + s_left_elbow*t115;
+  const double t121 = c_left_shoulder_lift*(-s_left_elbow*t111 + c_left_elbow*t115);
+  const double t122 = -t120*k3;
+  const double t123 = t120*s_left_shoulder_lift;
+  const double t124 = c_left_elbow*t75;
+  const double t125 = s_left_elbow*t75;
+  const double t126 = -s_left_elbow*t71;
+  const double t127 = c_left_elbow*t71;
+  const double t128 = -(t124 + t126);
+  Y[190] = t122 + t128;  // (2, 20)
+  Y[275] = t128;  // (3, 20)
+  const double t129 = t76 + t51;
+  const double t130 = k4*t79 + t51;
+  const double t131 = c_left_elbow*t129;
+  const double t132 = s_left_elbow*t129;
+  const double t133 = t88*k3 + t131;
+  const double t134 = (t122 + t128 - (-t121 + t123)*k1)*c_left_shoulder_pan
+      + (c_left_shoulder_pan*(t121 - t123) + s_left_shoulder_pan*t88)*k0
+      + s_left_shoulder_pan*(s_left_shoulder_lift*t133 + (k1*t88 + c_left_shoulder_lift*t132));
+  Y[20] = t134;  // (0, 20)
+  Y[105] = c_left_shoulder_lift*t133 - t132*s_left_shoulder_lift;  // (1, 20)
+  const double t135 = t101*k3 - t132;
+  Y[106] = -s_left_shoulder_lift*t131 + c_left_shoulder_lift*t135;  // (1, 21)
+  const double t136 = t127 + t125;
+  const double t137 = t127 + (t81*t81 + t73*t73)*k4 + t125;
+  Y[276] = t136;  // (3, 21)
+  const double t138 = -t118*k3;
+  const double t139 = t118*s_left_shoulder_lift;
+  const double t140 = c_left_shoulder_pan*(t136 + t138 - (-t119 + t139)*k1)
+      + (t101*s_left_shoulder_pan + c_left_shoulder_pan*(t119 - t139))*k0
+      + (t101*k1 + c_left_shoulder_lift*t131 + t135*s_left_shoulder_lift)*s_left_shoulder_pan;
+  Y[191] = t136 + t138;  // (2, 21)
+  Y[21] = t140;  // (0, 21)
+  const double t141 = t72*s_left_wrist_1;
+  const double t142 = t73*c_left_wrist_1;
+  const double t143 = t141 + t142;
+  const double t144 = t141 - qd[5] + t142;
+  const double t145 = c_left_wrist_1*t78 + t143*qd[4] + t79*s_left_wrist_1;
+  const double t146 = -t79*c_left_wrist_1;
+  const double t147 = -t72*c_left_wrist_1 + t73*s_left_wrist_1;
+  const double t148 = s_left_wrist_1*t78 + t147*qd[4];
+  const double t149 = k4*t72;
+  const double t150 = t124 + (t73*t149 - k4*t102) + t126;
+  const double t151 = t76 + t81*t149;
+  const double t152 = t147*t82;
+  const double t153 = t152*c_left_wrist_1;
+  const double t154 = s_left_wrist_1*t145 + t153;
+  const double t155 = t152*s_left_wrist_1;
+  const double t156 = -t155 + c_left_wrist_1*t145;
+  const double t157 = -s_left_elbow*t154 + c_left_elbow*t156;
+  const double t158 = s_left_elbow*t156 + c_left_elbow*t154;
+  Y[107] = t157*s_left_shoulder_lift + t158*c_left_shoulder_lift;  // (1, 22)
+  const double t159 = t147*t143;
+  Y[22] = -s_left_shoulder_pan*(t157*c_left_shoulder_lift - t158*s_left_shoulder_lift)
+      - c_left_shoulder_pan*t159;  // (0, 22)
+  const double t160 = t146 + t148;
+  const double t161 = t146 + qdd[5] + t148;
+  Y[458] = t161;  // (5, 33)
+  const double t162 = t152 + t160;
+  const double t163 = t143*t82;
+  const double t164 = -t153 + t163*s_left_wrist_1;
+  const double t165 = t163*c_left_wrist_1 + t155;
+  const double t166 = -t163;
+  const double t167 = -t145 + t166;
+  const double t168 = t166 + t145;
+  Y[194] = t168;  // (2, 24)
+  Y[279] = t168;  // (3, 24)
+  Y[364] = t168;  // (4, 24)
+  const double t169 = -t162*c_left_wrist_1 + s_left_wrist_1*t167;
+  const double t170 = -t162*s_left_wrist_1 - c_left_wrist_1*t167;
+  const double t171 = t169*c_left_elbow - s_left_elbow*t170;
+  const double t172 = t169*s_left_elbow + c_left_elbow*t170;
+  Y[108] = c_left_shoulder_lift*t172 + s_left_shoulder_lift*t171;  // (1, 23)
+  const double t173 = t143*t143;
+  const double t174 = -t173;
+  const double t175 = t147*t147;
+  const double t176 = t174 + t175;
+  Y[23] = -(c_left_shoulder_lift*t171 - s_left_shoulder_lift*t172)*s_left_shoulder_pan
+      + c_left_shoulder_pan*t176;  // (0, 23)
+  Y[193] = t176;  // (2, 23)
+  Y[278] = t176;  // (3, 23)
+  Y[363] = t176;  // (4, 23)
+  const double t177 = -t159;
+  Y[192] = t177;  // (2, 22)
+  Y[277] = t177;  // (3, 22)
+  Y[362] = t177;  // (4, 22)
+  const double t178 = -t103;
+  const double t179 = t159 + t178;
+  const double t180 = t177 + t178;
+  const double t181 = t177 + t103;
+  const double t182 = -t180*s_left_wrist_1;
+  const double t183 = t180*c_left_wrist_1;
+  const double t184 = t82*t82;
+  const double t185 = t184 + t174;
+  const double t186 = t173 + t184;
+  const double t187 = -t184 + t175;
+  const double t188 = t184 + t175;
+  const double t189 = t182 - c_left_wrist_1*t187;
+  const double t190 = s_left_wrist_1*t187 - t183;
+  const double t191 = t186*s_left_wrist_1 + t183;
+  const double t192 = t182 + t186*c_left_wrist_1;
+  const double t193 = -s_left_elbow*t189 + c_left_elbow*t190;
+  const double t194 = c_left_elbow*t189 + s_left_elbow*t190;
+  Y[24] = -(t193*c_left_shoulder_lift - s_left_shoulder_lift*t194)*s_left_shoulder_pan
+      + c_left_shoulder_pan*t168;  // (0, 24)
+  Y[109] = c_left_shoulder_lift*t194 + t193*s_left_shoulder_lift;  // (1, 24)
+  const double t195 = -t160;
+  const double t196 = t152 + t195;
+  const double t197 = -t152 + t195;
+  Y[195] = t196;  // (2, 25)
+  Y[280] = t196;  // (3, 25)
+  Y[365] = t196;  // (4, 25)
+  const double t198 = -t185*c_left_wrist_1 + s_left_wrist_1*t179;
+  const double t199 = -c_left_wrist_1*t179 - t185*s_left_wrist_1;
+  const double t200 = c_left_elbow*t198 - s_left_elbow*t199;
+  const double t201 = s_left_elbow*t198 + c_left_elbow*t199;
+  Y[25] = c_left_shoulder_pan*t196 - s_left_shoulder_pan*
+      (t200*c_left_shoulder_lift - t201*s_left_shoulder_lift);  // (0, 25)
+  Y[110] = t200*s_left_shoulder_lift + c_left_shoulder_lift*t201;  // (1, 25)
+  const double t202 = -t164*s_left_elbow + c_left_elbow*t165;
+  const double t203 = t164*c_left_elbow + s_left_elbow*t165;
+  Y[26] = c_left_shoulder_pan*t103 - (c_left_shoulder_lift*t202 - s_left_shoulder_lift*t203)*
+      s_left_shoulder_pan;  // (0, 26)
+  Y[111] = t202*s_left_shoulder_lift + c_left_shoulder_lift*t203;  // (1, 26)
+  const double t204 = t137*s_left_wrist_1;
+  const double t205 = t137*c_left_wrist_1;
+  const double t206 = t150*c_left_wrist_1;
+  const double t207 = t150*s_left_wrist_1;
+  const double t208 = t207 - t147*(t82*k5) + t205 + k5*t160;
+  const double t209 = t207 + t205;
+  Y[368] = t209;  // (4, 28)
+  const double t210 = -(-t204 + t206);
+  const double t211 = t143*(k5*t82) + (t204 - t206);
+  const double t212 = t151 + (t147*t147 + t143*t143)*k5 + t130;
+  const double t213 = t151 + t130;
+  Y[367] = t210;  // (4, 27)
+  const double t214 = c_left_elbow*t191 + s_left_elbow*t192;
+  const double t215 = (-s_left_elbow*t191 + c_left_elbow*t192)*c_left_shoulder_lift;
+  const double t216 = -k4*t191;
+  Y[282] = t210 + t216;  // (3, 27)
+  const double t217 = -t214*k3 + t216;
+  const double t218 = t214*s_left_shoulder_lift;
+  Y[197] = t210 + t217;  // (2, 27)
+  const double t219 = s_left_wrist_1*t213;
+  const double t220 = c_left_wrist_1*t213;
+  const double t221 = k4*t197 + t220;
+  const double t222 = -t219*c_left_elbow - s_left_elbow*t221;
+  const double t223 = c_left_elbow*t221 + (k3*t197 - t219*s_left_elbow);
+  const double t224 = c_left_shoulder_pan*(t210 + t217 - k1*(t218 - t215))
+      + (s_left_shoulder_pan*t197 + c_left_shoulder_pan*(-t218 + t215))*k0
+      - s_left_shoulder_pan*(t222*c_left_shoulder_lift - k1*t197 - t223*s_left_shoulder_lift);
+  Y[112] = t222*s_left_shoulder_lift + c_left_shoulder_lift*t223;  // (1, 27)
+  Y[27] = t224;  // (0, 27)
+  const double t225 = k4*t167 - t219;
+  const double t226 = c_left_wrist_1*t188 + t181*s_left_wrist_1;
+  const double t227 = t181*c_left_wrist_1 - s_left_wrist_1*t188;
+  const double t228 = c_left_elbow*t226 + s_left_elbow*t227;
+  const double t229 = c_left_shoulder_lift*(-s_left_elbow*t226 + c_left_elbow*t227);
+  const double t230 = -k4*t226;
+  Y[283] = t209 + t230;  // (3, 28)
+  const double t231 = -t228*k3 + t209;
+  const double t232 = t228*s_left_shoulder_lift;
+  Y[198] = t231 + t230;  // (2, 28)
+  const double t233 = t167*k3 - s_left_elbow*t220 + c_left_elbow*t225;
+  const double t234 = -s_left_elbow*t225 - c_left_elbow*t220;
+  const double t235 = (t231 + t230 - (t232 - t229)*k1)*c_left_shoulder_pan
+      + k0*(s_left_shoulder_pan*t167 + c_left_shoulder_pan*(-t232 + t229))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t234 - (s_left_shoulder_lift*t233 + k1*t167));
+  Y[113] = s_left_shoulder_lift*t234 + c_left_shoulder_lift*t233;  // (1, 28)
+  Y[28] = t235;  // (0, 28)
+  const double t236 = t147*s_left_wrist_2;
+  const double t237 = t82*s_left_wrist_2 + t147*c_left_wrist_2;
+  const double t238 = t82*c_left_wrist_2;
+  const double t239 = t236 - t238;
+  const double t240 = qd[6] + t238 - t236;
+  const double t241 = t103*s_left_wrist_2 - qd[5]*t239 + c_left_wrist_2*t145;
+  const double t242 = -c_left_wrist_2*t103;
+  const double t243 = t237*t144;
+  const double t244 = t243*c_left_wrist_2;
+  const double t245 = t241*s_left_wrist_2 - t244;
+  Y[199] = t245;  // (2, 29)
+  Y[284] = t245;  // (3, 29)
+  Y[369] = t245;  // (4, 29)
+  const double t246 = t243*s_left_wrist_2;
+  const double t247 = -t241*c_left_wrist_2 - t246;
+  const double t248 = t239*t237;
+  Y[454] = t248;  // (5, 29)
+  const double t249 = -s_left_wrist_1*t247 - c_left_wrist_1*t248;
+  const double t250 = s_left_wrist_1*t248 - c_left_wrist_1*t247;
+  const double t251 = c_left_elbow*t249 + s_left_elbow*t250;
+  const double t252 = c_left_elbow*t250 - s_left_elbow*t249;
+  Y[29] = c_left_shoulder_pan*t245 - s_left_shoulder_pan*
+      (-t251*s_left_shoulder_lift + c_left_shoulder_lift*t252);  // (0, 29)
+  Y[114] = t252*s_left_shoulder_lift + t251*c_left_shoulder_lift;  // (1, 29)
+  const double t253 = t239*t144;
+  const double t254 = -t253*c_left_wrist_2 + t246;
+  const double t255 = t253*s_left_wrist_2 + t244;
+  Y[203] = t255;  // (2, 33)
+  Y[288] = t255;  // (3, 33)
+  Y[373] = t255;  // (4, 33)
+  const double t256 = t241 + t253;
+  const double t257 = t241 - t253;
+  Y[456] = t257;  // (5, 31)
+  const double t258 = t145*s_left_wrist_2 + qd[5]*t237;
+  const double t259 = -k5*t145;
+  const double t260 = t242 + t258;
+  const double t261 = t242 - qdd[6] + t258;
+  Y[550] = -t261;  // (6, 40)
+  const double t262 = -t243;
+  const double t263 = t260 + t262;
+  const double t264 = t262 - t260;
+  Y[457] = t264;  // (5, 32)
+  const double t265 = t256*s_left_wrist_2 + t263*c_left_wrist_2;
+  const double t266 = t237*t237;
+  const double t267 = t239*t239;
+  const double t268 = -t267;
+  const double t269 = t266 + t268;
+  const double t270 = -t266;
+  Y[455] = t269;  // (5, 30)
+  const double t271 = -t265*s_left_wrist_1 - t269*c_left_wrist_1;
+  const double t272 = -t265*c_left_wrist_1 + t269*s_left_wrist_1;
+  const double t273 = c_left_elbow*t271 + t272*s_left_elbow;
+  const double t274 = t272*c_left_elbow - s_left_elbow*t271;
+  Y[115] = t274*s_left_shoulder_lift + c_left_shoulder_lift*t273;  // (1, 30)
+  const double t275 = -t263*s_left_wrist_2 + t256*c_left_wrist_2;
+  Y[30] = -s_left_shoulder_pan*(-s_left_shoulder_lift*t273 + t274*c_left_shoulder_lift)
+      + c_left_shoulder_pan*t275;  // (0, 30)
+  Y[200] = t275;  // (2, 30)
+  Y[285] = t275;  // (3, 30)
+  Y[370] = t275;  // (4, 30)
+  const double t276 = -t161 + t248;
+  const double t277 = t144*t144;
+  const double t278 = t277 + t268;
+  const double t279 = t277 + t267;
+  const double t280 = t277 + t270;
+  const double t281 = -t277 + t270;
+  const double t282 = t276*c_left_wrist_2 + s_left_wrist_2*t280;
+  const double t283 = -t276*s_left_wrist_2 + c_left_wrist_2*t280;
+  Y[201] = t283;  // (2, 31)
+  Y[286] = t283;  // (3, 31)
+  Y[371] = t283;  // (4, 31)
+  const double t284 = -c_left_wrist_1*t257 - t282*s_left_wrist_1;
+  const double t285 = -c_left_wrist_1*t282 + s_left_wrist_1*t257;
+  const double t286 = -t284*s_left_elbow + c_left_elbow*t285;
+  const double t287 = s_left_elbow*t285 + t284*c_left_elbow;
+  Y[31] = -s_left_shoulder_pan*(c_left_shoulder_lift*t286 - t287*s_left_shoulder_lift)
+      + c_left_shoulder_pan*t283;  // (0, 31)
+  Y[116] = c_left_shoulder_lift*t287 + t286*s_left_shoulder_lift;  // (1, 31)
+  const double t288 = t161 + t248;
+  const double t289 = -t248 + t161;
+  const double t290 = t288*c_left_wrist_2;
+  const double t291 = t288*s_left_wrist_2;
+  const double t292 = -t278*s_left_wrist_2 + t290;
+  const double t293 = t278*c_left_wrist_2 + t291;
+  const double t294 = t281*s_left_wrist_2 + t290;
+  const double t295 = t291 - t281*c_left_wrist_2;
+  Y[202] = t292;  // (2, 32)
+  Y[287] = t292;  // (3, 32)
+  Y[372] = t292;  // (4, 32)
+  const double t296 = -t264*c_left_wrist_1 - t293*s_left_wrist_1;
+  const double t297 = -t293*c_left_wrist_1 + t264*s_left_wrist_1;
+  const double t298 = -s_left_elbow*t296 + c_left_elbow*t297;
+  const double t299 = s_left_elbow*t297 + c_left_elbow*t296;
+  Y[32] = c_left_shoulder_pan*t292 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t298 - t299*s_left_shoulder_lift);  // (0, 32)
+  Y[117] = c_left_shoulder_lift*t299 + s_left_shoulder_lift*t298;  // (1, 32)
+  const double t300 = -c_left_wrist_1*t254 + t161*s_left_wrist_1;
+  const double t301 = -t161*c_left_wrist_1 - s_left_wrist_1*t254;
+  const double t302 = c_left_elbow*t300 - s_left_elbow*t301;
+  const double t303 = s_left_elbow*t300 + c_left_elbow*t301;
+  Y[33] = -s_left_shoulder_pan*(c_left_shoulder_lift*t302 - t303*s_left_shoulder_lift)
+      + c_left_shoulder_pan*t255;  // (0, 33)
+  Y[118] = t303*c_left_shoulder_lift + s_left_shoulder_lift*t302;  // (1, 33)
+  const double t304 = t259 + t211;
+  const double t305 = (t239*t239 + t237*t237)*k6 + t259 + t211;
+  const double t306 = t304*s_left_wrist_2;
+  const double t307 = t304*c_left_wrist_2;
+  Y[374] = t307;  // (4, 34)
+  const double t308 = t306 - t263*k5;
+  const double t309 = -t306;
+  Y[375] = t309;  // (4, 35)
+  const double t310 = t208*s_left_wrist_2;
+  const double t311 = t208*c_left_wrist_2;
+  const double t312 = -t212*c_left_wrist_2;
+  const double t313 = t212*s_left_wrist_2;
+  const double t314 = (t243 + t260)*k6 + (t311 + t313);
+  const double t315 = t311 + t313;
+  const double t316 = t310 + (t239*(t144*k6) + t312 - t241*k6);
+  const double t317 = t310 + t312;
+  Y[459] = t317;  // (5, 34)
+  Y[460] = t315;  // (5, 35)
+  const double t318 = t315 + k5*t294;
+  const double t319 = t279*c_left_wrist_2 + t289*s_left_wrist_2;
+  const double t320 = t279*s_left_wrist_2 - t289*c_left_wrist_2;
+  const double t321 = t317 + k5*t319;
+  const double t322 = k4*t320 - t308*s_left_wrist_1 - c_left_wrist_1*t321;
+  const double t323 = s_left_wrist_1*t321 - c_left_wrist_1*t308;
+  const double t324 = -s_left_elbow*t322 + c_left_elbow*t323;
+  const double t325 = t320*k3 + s_left_elbow*t323 + c_left_elbow*t322;
+  Y[119] = t324*s_left_shoulder_lift + c_left_shoulder_lift*t325;  // (1, 34)
+  const double t326 = -t263*s_left_wrist_1 + c_left_wrist_1*t319;
+  const double t327 = t263*c_left_wrist_1 + s_left_wrist_1*t319;
+  const double t328 = s_left_elbow*t326 + c_left_elbow*t327;
+  const double t329 = c_left_shoulder_lift*(c_left_elbow*t326 - s_left_elbow*t327);
+  const double t330 = -k4*t327;
+  Y[289] = t307 + t330;  // (3, 34)
+  const double t331 = t328*s_left_shoulder_lift;
+  const double t332 = t307 - t328*k3;
+  const double t333 = k0*(t320*s_left_shoulder_pan + c_left_shoulder_pan*(-t331 + t329))
+      + c_left_shoulder_pan*(t332 + t330 - (t331 - t329)*k1) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t324 - t320*k1 - s_left_shoulder_lift*t325);
+  Y[204] = t332 + t330;  // (2, 34)
+  Y[34] = t333;  // (0, 34)
+  const double t334 = -t256*k5 + t307;
+  const double t335 = t256*c_left_wrist_1 + s_left_wrist_1*t294;
+  const double t336 = -t256*s_left_wrist_1 + c_left_wrist_1*t294;
+  const double t337 = c_left_elbow*t335 + s_left_elbow*t336;
+  const double t338 = c_left_shoulder_lift*(-s_left_elbow*t335 + c_left_elbow*t336);
+  const double t339 = -k4*t335;
+  Y[290] = t309 + t339;  // (3, 35)
+  const double t340 = -t337*k3 + t339;
+  const double t341 = t337*s_left_shoulder_lift;
+  Y[205] = t340 + t309;  // (2, 35)
+  const double t342 = s_left_wrist_1*t318 - c_left_wrist_1*t334;
+  const double t343 = k4*t295 - s_left_wrist_1*t334 - c_left_wrist_1*t318;
+  const double t344 = s_left_elbow*t342 + t295*k3 + c_left_elbow*t343;
+  const double t345 = -s_left_elbow*t343 + c_left_elbow*t342;
+  const double t346 = k0*(c_left_shoulder_pan*(-t341 + t338) + s_left_shoulder_pan*t295)
+      + (t340 + t309 - (t341 - t338)*k1)*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t345 - t295*k1 - t344*s_left_shoulder_lift);
+  Y[120] = c_left_shoulder_lift*t344 + t345*s_left_shoulder_lift;  // (1, 35)
+  Y[35] = t346;  // (0, 35)
+  const double t347 = -t237*s_left_wrist_3 + c_left_wrist_3*t144;
+  const double t348 = t237*c_left_wrist_3 + t144*s_left_wrist_3;
+  const double t349 = t241*c_left_wrist_3 + (t347*qd[6] - t161*s_left_wrist_3);
+  const double t350 = t241*s_left_wrist_3 + (t348*qd[6] + t161*c_left_wrist_3);
+  const double t351 = t348*t240;
+  Y[549] = -(-t351 + t350);  // (6, 39)
+  const double t352 = t351*s_left_wrist_3;
+  const double t353 = -t349*c_left_wrist_3 + t352;
+  const double t354 = t348*t347;
+  const double t355 = t348*t348;
+  const double t356 = -s_left_wrist_2*t353 - c_left_wrist_2*t354;
+  const double t357 = c_left_wrist_2*t353 - t354*s_left_wrist_2;
+  Y[206] = t356;  // (2, 36)
+  Y[291] = t356;  // (3, 36)
+  Y[376] = t356;  // (4, 36)
+  const double t358 = t351*c_left_wrist_3;
+  const double t359 = -t358 - t349*s_left_wrist_3;
+  Y[461] = t359;  // (5, 36)
+  const double t360 = s_left_wrist_1*t359 - c_left_wrist_1*t357;
+  const double t361 = -c_left_wrist_1*t359 - t357*s_left_wrist_1;
+  const double t362 = c_left_elbow*t360 - s_left_elbow*t361;
+  const double t363 = t361*c_left_elbow + s_left_elbow*t360;
+  Y[36] = c_left_shoulder_pan*t356 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t362 - s_left_shoulder_lift*t363);  // (0, 36)
+  Y[121] = t362*s_left_shoulder_lift + c_left_shoulder_lift*t363;  // (1, 36)
+  const double t364 = t347*t347;
+  const double t365 = t347*t240;
+  const double t366 = t240*t240;
+  const double t367 = -t352 - t365*c_left_wrist_3;
+  const double t368 = -t365*s_left_wrist_3 + t358;
+  Y[465] = t368;  // (5, 40)
+  Y[547] = -(t364 - t355);  // (6, 37)
+  const double t369 = -t364;
+  const double t370 = t355 + t369;
+  const double t371 = -t365;
+  const double t372 = -t349;
+  Y[548] = -(t365 + t372);  // (6, 38)
+  const double t373 = t371 + t372;
+  const double t374 = t371 + t349;
+  const double t375 = t365 + t349;
+  const double t376 = t350 + t351;
+  const double t377 = t351 - t350;
+  const double t378 = -t373*s_left_wrist_3 + c_left_wrist_3*t376;
+  const double t379 = t376*s_left_wrist_3 + c_left_wrist_3*t373;
+  Y[462] = t379;  // (5, 37)
+  const double t380 = t370*c_left_wrist_2 - t378*s_left_wrist_2;
+  const double t381 = t378*c_left_wrist_2 + t370*s_left_wrist_2;
+  Y[207] = t380;  // (2, 37)
+  Y[292] = t380;  // (3, 37)
+  Y[377] = t380;  // (4, 37)
+  const double t382 = t379*s_left_wrist_1 - t381*c_left_wrist_1;
+  const double t383 = -t381*s_left_wrist_1 - t379*c_left_wrist_1;
+  const double t384 = c_left_elbow*t382 - s_left_elbow*t383;
+  const double t385 = s_left_elbow*t382 + c_left_elbow*t383;
+  Y[37] = c_left_shoulder_pan*t380 - s_left_shoulder_pan*
+      (t384*c_left_shoulder_lift - s_left_shoulder_lift*t385);  // (0, 37)
+  Y[122] = c_left_shoulder_lift*t385 + t384*s_left_shoulder_lift;  // (1, 37)
+  const double t386 = -t366;
+  const double t387 = t386 + t355;
+  const double t388 = t386 + t369;
+  const double t389 = t366 + t369;
+  const double t390 = t366 + t355;
+  const double t391 = -t354;
+  const double t392 = t261 + t354;
+  Y[546] = t391;  // (6, 36)
+  const double t393 = t391 + t261;
+  const double t394 = t393*c_left_wrist_3;
+  const double t395 = t393*s_left_wrist_3;
+  const double t396 = -t387*s_left_wrist_3 + t394;
+  const double t397 = c_left_wrist_3*t387 + t395;
+  const double t398 = -t388*s_left_wrist_3 + t394;
+  const double t399 = c_left_wrist_3*t388;
+  Y[463] = t397;  // (5, 38)
+  const double t400 = -t396*s_left_wrist_2 + t374*c_left_wrist_2;
+  const double t401 = t374*s_left_wrist_2 + t396*c_left_wrist_2;
+  Y[208] = t400;  // (2, 38)
+  Y[293] = t400;  // (3, 38)
+  Y[378] = t400;  // (4, 38)
+  const double t402 = -t397*c_left_wrist_1 - t401*s_left_wrist_1;
+  const double t403 = -t401*c_left_wrist_1 + t397*s_left_wrist_1;
+  const double t404 = c_left_elbow*t402 + s_left_elbow*t403;
+  const double t405 = c_left_elbow*t403 - s_left_elbow*t402;
+  Y[38] = c_left_shoulder_pan*t400 - (-t404*s_left_shoulder_lift + c_left_shoulder_lift*t405)*
+      s_left_shoulder_pan;  // (0, 38)
+  Y[123] = s_left_shoulder_lift*t405 + t404*c_left_shoulder_lift;  // (1, 38)
+  const double t406 = c_left_wrist_3*t392;
+  const double t407 = -t392*s_left_wrist_3;
+  const double t408 = t406 + t389*s_left_wrist_3;
+  const double t409 = t407 + c_left_wrist_3*t389;
+  const double t410 = t407 + c_left_wrist_3*t390;
+  const double t411 = t390*s_left_wrist_3;
+  Y[464] = t408;  // (5, 39)
+  const double t412 = t377*s_left_wrist_2 + t409*c_left_wrist_2;
+  const double t413 = -t409*s_left_wrist_2 + t377*c_left_wrist_2;
+  Y[209] = t413;  // (2, 39)
+  Y[294] = t413;  // (3, 39)
+  Y[379] = t413;  // (4, 39)
+  const double t414 = -t408*c_left_wrist_1 - t412*s_left_wrist_1;
+  const double t415 = t408*s_left_wrist_1 - t412*c_left_wrist_1;
+  const double t416 = c_left_elbow*t414 + s_left_elbow*t415;
+  const double t417 = -s_left_elbow*t414 + c_left_elbow*t415;
+  Y[39] = -s_left_shoulder_pan*(-t416*s_left_shoulder_lift + c_left_shoulder_lift*t417)
+      + c_left_shoulder_pan*t413;  // (0, 39)
+  Y[124] = s_left_shoulder_lift*t417 + c_left_shoulder_lift*t416;  // (1, 39)
+  const double t418 = -t261*s_left_wrist_2 + c_left_wrist_2*t367;
+  const double t419 = -t261*c_left_wrist_2 - t367*s_left_wrist_2;
+  Y[210] = t419;  // (2, 40)
+  Y[295] = t419;  // (3, 40)
+  Y[380] = t419;  // (4, 40)
+  const double t420 = -c_left_wrist_1*t418 + t368*s_left_wrist_1;
+  const double t421 = -t368*c_left_wrist_1 - s_left_wrist_1*t418;
+  const double t422 = s_left_elbow*t420 + t421*c_left_elbow;
+  const double t423 = c_left_elbow*t420 - t421*s_left_elbow;
+  Y[40] = -s_left_shoulder_pan*(-s_left_shoulder_lift*t422 + t423*c_left_shoulder_lift)
+      + c_left_shoulder_pan*t419;  // (0, 40)
+  Y[125] = t423*s_left_shoulder_lift + c_left_shoulder_lift*t422;  // (1, 40)
+  const double t424 = -t399 - t395;
+  const double t425 = c_left_wrist_2*t424 + t376*s_left_wrist_2;
+  const double t426 = -t376*c_left_wrist_2 + s_left_wrist_2*t424;
+  const double t427 = -t398*s_left_wrist_1 + c_left_wrist_1*t425;
+  const double t428 = s_left_wrist_1*t425 + c_left_wrist_1*t398;
+  const double t429 = t427*s_left_elbow + c_left_elbow*t428;
+  const double t430 = c_left_shoulder_lift*(-s_left_elbow*t428 + t427*c_left_elbow);
+  const double t431 = t429*s_left_shoulder_lift;
+  const double t432 = -t316*s_left_wrist_3;
+  const double t433 = t376*k6 + t432;
+  const double t434 = c_left_wrist_3*t316;
+  const double t435 = t434 + k5*t425;
+  Y[466] = t434;  // (5, 41)
+  const double t436 = -t434 + t375*k6;
+  Y[467] = t432;  // (5, 42)
+  const double t437 = -t433*s_left_wrist_2;
+  const double t438 = t437 - k4*t428;
+  const double t439 = t314*s_left_wrist_3 + t305*c_left_wrist_3;
+  const double t440 = (t399 + t395)*k6 + t439;
+  const double t441 = t433*c_left_wrist_2 - t398*k5 + t440*s_left_wrist_2;
+  const double t442 = -(-c_left_wrist_3*t314 + t305*s_left_wrist_3);
+  Y[551] = t439;  // (6, 41)
+  const double t443 = t440*c_left_wrist_2;
+  Y[381] = t437 + t443;  // (4, 41)
+  const double t444 = -t429*k3 + t443;
+  Y[296] = t438 + t443;  // (3, 41)
+  Y[211] = t438 + t444;  // (2, 41)
+  Y[552] = t442;  // (6, 42)
+  const double t445 = (t406 + t411)*k6 + t442;
+  const double t446 = -t406 - t411;
+  const double t447 = -c_left_wrist_1*t441 + s_left_wrist_1*t435;
+  const double t448 = k4*t426 - c_left_wrist_1*t435 - s_left_wrist_1*t441;
+  const double t449 = c_left_elbow*t447 - t448*s_left_elbow;
+  const double t450 = t448*c_left_elbow + t426*k3 + s_left_elbow*t447;
+  const double t451 = c_left_shoulder_pan*(t438 + t444 - k1*(t431 - t430))
+      + k0*(c_left_shoulder_pan*(t430 - t431) + s_left_shoulder_pan*t426)
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t449 - t426*k1 - t450*s_left_shoulder_lift);
+  Y[126] = c_left_shoulder_lift*t450 + s_left_shoulder_lift*t449;  // (1, 41)
+  Y[41] = t451;  // (0, 41)
+  const double t452 = t375*s_left_wrist_2 + t446*c_left_wrist_2;
+  const double t453 = t446*s_left_wrist_2 - c_left_wrist_2*t375;
+  const double t454 = k5*t452 + t432;
+  const double t455 = -t410*s_left_wrist_1 + c_left_wrist_1*t452;
+  const double t456 = t410*c_left_wrist_1 + s_left_wrist_1*t452;
+  const double t457 = c_left_wrist_2*t436 - t410*k5 + s_left_wrist_2*t445;
+  const double t458 = c_left_wrist_2*t445;
+  const double t459 = -t436*s_left_wrist_2;
+  Y[382] = t458 + t459;  // (4, 42)
+  const double t460 = -t456*k4 + t459;
+  Y[297] = t460 + t458;  // (3, 42)
+  const double t461 = s_left_elbow*t455 + t456*c_left_elbow;
+  const double t462 = c_left_shoulder_lift*(c_left_elbow*t455 - s_left_elbow*t456);
+  const double t463 = t458 - t461*k3;
+  const double t464 = t461*s_left_shoulder_lift;
+  Y[212] = t463 + t460;  // (2, 42)
+  const double t465 = -t457*c_left_wrist_1 + s_left_wrist_1*t454;
+  const double t466 = k4*t453 - c_left_wrist_1*t454 - t457*s_left_wrist_1;
+  const double t467 = s_left_elbow*t465 + t453*k3 + c_left_elbow*t466;
+  const double t468 = -s_left_elbow*t466 + c_left_elbow*t465;
+  const double t469 = k0*(c_left_shoulder_pan*(-t464 + t462) + s_left_shoulder_pan*t453)
+      + c_left_shoulder_pan*(t463 + t460 - (t464 - t462)*k1) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t468 - k1*t453 - s_left_shoulder_lift*t467);
+  Y[127] = s_left_shoulder_lift*t468 + c_left_shoulder_lift*t467;  // (1, 42)
+  Y[42] = t469;  // (0, 42)
+  const double t470 = s_right_shoulder_pan*qd[0];
+  const double t471 = qd[7]*t470;
+  const double t472 = c_right_shoulder_pan*t471;
+  const double t473 = c_right_shoulder_pan*qd[0];
+  const double t474 = t473*qd[7];
+  Y[47] = t474*s_right_shoulder_pan - t472;  // (0, 47)
+  const double t475 = t474 + qdd[0]*s_right_shoulder_pan;
+  Y[43] = t472 + s_right_shoulder_pan*t475;  // (0, 43)
+  const double t476 = -t474;
+  Y[640] = t476 + t475;  // (7, 45)
+  const double t477 = -qdd[0]*c_right_shoulder_pan;
+  const double t478 = t477 + t471;
+  const double t479 = -t478;
+  Y[44] = s_right_shoulder_pan*(-t471 + t479) - c_right_shoulder_pan*(t476 - t475);  // (0, 44)
+  Y[641] = t479 + t471;  // (7, 46)
+  const double t480 = qdd[8] + t471;
+  const double t481 = t470*t470;
+  const double t482 = qd[7]*qd[7];
+  const double t483 = -t482;
+  const double t484 = t473*t470;
+  Y[45] = -c_right_shoulder_pan*(t481 + t483) + s_right_shoulder_pan*(t484 + qdd[7]);  // (0, 45)
+  const double t485 = -qdd[7];
+  const double t486 = t473*t473;
+  Y[46] = -c_right_shoulder_pan*(t485 + t484) + s_right_shoulder_pan*(t486 + t483);  // (0, 46)
+  const double t487 = -t484;
+  Y[48] = -k7*((t485 + t487)*s_right_shoulder_pan - (t486 + t482)*c_right_shoulder_pan)
+      - t59*c_right_shoulder_pan;  // (0, 48)
+  Y[49] = t59*s_right_shoulder_pan - k7*(s_right_shoulder_pan*(t481 + t482)
+                                         - (t487 + qdd[7])*c_right_shoulder_pan);  // (0, 49)
+  Y[639] = -t486 + t481;  // (7, 44)
+  Y[638] = t487;  // (7, 43)
+  const double t488 = t473 - qd[8];
+  const double t489 = qd[7]*s_right_shoulder_lift + c_right_shoulder_lift*t470;
+  const double t490 = t488*t489;
+  const double t491 = t490*s_right_shoulder_lift;
+  const double t492 = c_right_shoulder_lift*qd[7] - t470*s_right_shoulder_lift;
+  const double t493 = c_right_shoulder_lift*t475 + s_right_shoulder_lift*qdd[7] + t492*qd[8];
+  const double t494 = t492*t489;
+  Y[50] = (t491 + c_right_shoulder_lift*t493)*s_right_shoulder_pan + c_right_shoulder_pan*t494;  // (0, 50)
+  const double t495 = t492*t492;
+  const double t496 = t489*t489;
+  const double t497 = -t495 + t496;
+  Y[731] = t497;  // (8, 51)
+  const double t498 = t488*t492;
+  const double t499 = t498 - t493;
+  const double t500 = qd[8]*t489 - c_right_shoulder_lift*qdd[7] + s_right_shoulder_lift*t475;
+  const double t501 = -t500;
+  const double t502 = t501 + t490;
+  Y[51] = -t497*c_right_shoulder_pan + (t499*s_right_shoulder_lift + c_right_shoulder_lift*t502)*
+      s_right_shoulder_pan;  // (0, 51)
+  Y[646] = -c_right_shoulder_lift*t499 + s_right_shoulder_lift*t502;  // (7, 51)
+  const double t503 = t477 + t480;
+  Y[54] = -c_right_shoulder_pan*t503 + (-t498*c_right_shoulder_lift - t491)*s_right_shoulder_pan;  // (0, 54)
+  const double t504 = t480 + qdd[9];
+  Y[734] = t503;  // (8, 54)
+  const double t505 = t494 + t503;
+  const double t506 = t488*t488;
+  const double t507 = -t506;
+  const double t508 = t507 + t496;
+  const double t509 = t495 + t507;
+  Y[647] = -c_right_shoulder_lift*t508 + t505*s_right_shoulder_lift;  // (7, 52)
+  const double t510 = t498 + t493;
+  Y[52] = s_right_shoulder_pan*(c_right_shoulder_lift*t505 + s_right_shoulder_lift*t508)
+      - c_right_shoulder_pan*t510;  // (0, 52)
+  Y[732] = t510;  // (8, 52)
+  const double t511 = -t490;
+  const double t512 = t511 + t501;
+  const double t513 = t511 + t500;
+  const double t514 = c_right_shoulder_lift*t490;
+  Y[645] = s_right_shoulder_lift*t493 - t514;  // (7, 50)
+  Y[649] = t514 - t498*s_right_shoulder_lift;  // (7, 54)
+  const double t515 = -t498 + t493;
+  Y[733] = t512;  // (8, 53)
+  const double t516 = -t503;
+  const double t517 = t516 + t494;
+  Y[53] = -c_right_shoulder_pan*t512 + (c_right_shoulder_lift*t509 + t517*s_right_shoulder_lift)*
+      s_right_shoulder_pan;  // (0, 53)
+  Y[648] = s_right_shoulder_lift*t509 - c_right_shoulder_lift*t517;  // (7, 53)
+  const double t518 = -t494;
+  const double t519 = -(t518 + t516)*s_right_shoulder_lift + c_right_shoulder_lift*(t495 + t506);
+  const double t520 = c_right_shoulder_lift*(t518 + t503) - s_right_shoulder_lift*(t506 + t496);
+  Y[730] = t518;  // (8, 50)
+  const double t521 = -k7*qdd[0]*s_right_shoulder_pan;
+  const double t522 = c_right_shoulder_pan*k2;
+  Y[643] = -(t521 + t522);  // (7, 48)
+  const double t523 = -qd[7]*k8;
+  const double t524 = t521 + (t522 + (t473*t523 + k8*t475));
+  const double t525 = -t473 + qd[9];
+  const double t526 = t524*s_right_shoulder_lift;
+  Y[651] = t526;  // (7, 56)
+  const double t527 = qdd[0]*k7*c_right_shoulder_pan;
+  const double t528 = k2*s_right_shoulder_pan;
+  const double t529 = t527 + t528 + t523*t470 + k8*t478;
+  Y[644] = t527 + t528;  // (7, 49)
+  const double t530 = s_right_shoulder_lift*t529;
+  const double t531 = c_right_shoulder_lift*t529;
+  const double t532 = c_right_shoulder_lift*t58;
+  const double t533 = t58*s_right_shoulder_lift;
+  const double t534 = t530 - t532 + k9*t505;
+  const double t535 = -(-t530 + t532);
+  Y[55] = s_right_shoulder_pan*(k8*t513 + t526) - k7*(-c_right_shoulder_pan*t519 + t513*s_right_shoulder_pan)
+      - (k8*t519 + t535)*c_right_shoulder_pan;  // (0, 55)
+  Y[735] = t535;  // (8, 55)
+  const double t536 = t524*c_right_shoulder_lift;
+  const double t537 = t524 + k9*t500;
+  Y[650] = -t536;  // (7, 55)
+  const double t538 = t531 + t533;
+  Y[56] = (k8*t515 + t536)*s_right_shoulder_pan - k7*(s_right_shoulder_pan*t515 - c_right_shoulder_pan*t520)
+      - (t538 + k8*t520)*c_right_shoulder_pan;  // (0, 56)
+  const double t539 = (t492*t492 + t488*t488)*k9 + t533 + t531;
+  Y[736] = t538;  // (8, 56)
+  const double t540 = -t488*k9*t489;
+  const double t541 = t525 + qd[8];
+  const double t542 = t525 + (qd[8] + qd[10]);
+  const double t543 = t492*s_right_elbow + c_right_elbow*t489;
+  const double t544 = t492*c_right_elbow - s_right_elbow*t489;
+  const double t545 = t541*t543;
+  const double t546 = t545*s_right_elbow;
+  const double t547 = c_right_elbow*t493 + qd[9]*t544 - s_right_elbow*t500;
+  const double t548 = qd[9]*t543 + s_right_elbow*t493 + c_right_elbow*t500;
+  const double t549 = -t546 + t547*c_right_elbow;
+  const double t550 = t545*c_right_elbow;
+  const double t551 = -t547*s_right_elbow - t550;
+  Y[652] = s_right_shoulder_lift*t549 - t551*c_right_shoulder_lift;  // (7, 57)
+  const double t552 = t543*t544;
+  Y[57] = (c_right_shoulder_lift*t549 + t551*s_right_shoulder_lift)*s_right_shoulder_pan
+      + c_right_shoulder_pan*t552;  // (0, 57)
+  const double t553 = t541*t544;
+  const double t554 = -s_right_elbow*t553 + t550;
+  const double t555 = c_right_elbow*t553 + t546;
+  Y[656] = -t554*c_right_shoulder_lift + t555*s_right_shoulder_lift;  // (7, 61)
+  const double t556 = -t553;
+  const double t557 = t547 + t553;
+  const double t558 = t556 - t547;
+  const double t559 = t547 + t556;
+  Y[739] = t559;  // (8, 59)
+  Y[824] = t559;  // (9, 59)
+  const double t560 = -t548;
+  const double t561 = t560 - t545;
+  const double t562 = t545 + t560;
+  const double t563 = t545 + t548;
+  Y[740] = t562;  // (8, 60)
+  Y[825] = t562;  // (9, 60)
+  const double t564 = c_right_elbow*t558 - t561*s_right_elbow;
+  const double t565 = t561*c_right_elbow + s_right_elbow*t558;
+  Y[653] = s_right_shoulder_lift*t565 - t564*c_right_shoulder_lift;  // (7, 58)
+  const double t566 = t544*t544;
+  const double t567 = t543*t543;
+  const double t568 = -t566 + t567;
+  Y[58] = (t564*s_right_shoulder_lift + c_right_shoulder_lift*t565)*s_right_shoulder_pan
+      - t568*c_right_shoulder_pan;  // (0, 58)
+  Y[738] = t568;  // (8, 58)
+  Y[823] = t568;  // (9, 58)
+  const double t569 = t477 + t504;
+  Y[61] = -c_right_shoulder_pan*t569 + (t554*s_right_shoulder_lift + t555*c_right_shoulder_lift)*
+      s_right_shoulder_pan;  // (0, 61)
+  const double t570 = t477 + qdd[10] + t504;
+  Y[741] = t569;  // (8, 61)
+  Y[748] = t570;  // (8, 68)
+  Y[826] = t569;  // (9, 61)
+  Y[833] = t570;  // (9, 68)
+  Y[918] = t570;  // (10, 68)
+  const double t571 = t552 + t569;
+  const double t572 = t571*c_right_elbow;
+  const double t573 = t541*t541;
+  const double t574 = -t573;
+  const double t575 = t566 + t573;
+  const double t576 = t566 + t574;
+  const double t577 = t574 + t567;
+  const double t578 = -t567 + t574;
+  const double t579 = t572 + s_right_elbow*t577;
+  const double t580 = t575*s_right_elbow - t572;
+  const double t581 = s_right_elbow*t571;
+  const double t582 = t577*c_right_elbow - t581;
+  const double t583 = c_right_shoulder_lift*(t581 + t575*c_right_elbow) - t580*s_right_shoulder_lift;
+  Y[59] = -c_right_shoulder_pan*t559 + (t579*c_right_shoulder_lift + s_right_shoulder_lift*t582)*
+      s_right_shoulder_pan;  // (0, 59)
+  Y[654] = -c_right_shoulder_lift*t582 + t579*s_right_shoulder_lift;  // (7, 59)
+  const double t584 = -t580*k9;
+  const double t585 = t552 - t569;
+  const double t586 = -t552;
+  const double t587 = t586 + t569;
+  Y[737] = t586;  // (8, 57)
+  Y[822] = t586;  // (9, 57)
+  const double t588 = t585*c_right_elbow - t576*s_right_elbow;
+  const double t589 = t576*c_right_elbow + t585*s_right_elbow;
+  Y[60] = -t562*c_right_shoulder_pan + s_right_shoulder_pan*
+      (s_right_shoulder_lift*t588 + t589*c_right_shoulder_lift);  // (0, 60)
+  Y[655] = t589*s_right_shoulder_lift - c_right_shoulder_lift*t588;  // (7, 60)
+  const double t590 = t540 + t537;
+  const double t591 = (t541*k10*t543 + t537) + t548*k10;
+  const double t592 = t590*s_right_elbow;
+  const double t593 = t590*c_right_elbow;
+  const double t594 = k9*t563 + t593;
+  Y[657] = t592*s_right_shoulder_lift - c_right_shoulder_lift*t594;  // (7, 62)
+  const double t595 = s_right_elbow*t539;
+  const double t596 = c_right_elbow*t539;
+  const double t597 = c_right_elbow*t534;
+  const double t598 = -s_right_elbow*t534;
+  const double t599 = k10*(t544*t544 + t541*t541) + t596 + t598;
+  const double t600 = t596 + t598;
+  const double t601 = t571*k10 + t595 + t597;
+  const double t602 = t595 + t597;
+  const double t603 = s_right_shoulder_pan*(t592*c_right_shoulder_lift + k8*t563 + s_right_shoulder_lift*t594)
+      - (k7*(-c_right_shoulder_pan*t583 + t563*s_right_shoulder_pan) + (k8*t583 + (t584 + t602))*c_right_shoulder_pan);
+  Y[62] = t603;  // (0, 62)
+  Y[742] = t584 + t602;  // (8, 62)
+  Y[827] = t602;  // (9, 62)
+  const double t604 = k9*t557 - t592;
+  Y[658] = -c_right_shoulder_lift*t604 + s_right_shoulder_lift*t593;  // (7, 63)
+  Y[828] = t600;  // (9, 63)
+  const double t605 = -c_right_elbow*t578 + t587*s_right_elbow;
+  const double t606 = -s_right_shoulder_lift*t605 + (t587*c_right_elbow + s_right_elbow*t578)*c_right_shoulder_lift;
+  const double t607 = -k9*t605;
+  const double t608 = s_right_shoulder_pan*(s_right_shoulder_lift*t604 + (k8*t557 + c_right_shoulder_lift*t593))
+      - (k7*(-c_right_shoulder_pan*t606 + t557*s_right_shoulder_pan) + c_right_shoulder_pan*(t600 + t607 + k8*t606));
+  Y[743] = t600 + t607;  // (8, 63)
+  Y[63] = t608;  // (0, 63)
+  const double t609 = s_right_wrist_1*t543;
+  const double t610 = s_right_wrist_1*t544 + c_right_wrist_1*t543;
+  const double t611 = -c_right_wrist_1*t544;
+  const double t612 = t609 + t611;
+  const double t613 = t609 + qd[11] + t611;
+  const double t614 = t612*t610;
+  Y[744] = t614;  // (8, 64)
+  Y[829] = t614;  // (9, 64)
+  Y[914] = t614;  // (10, 64)
+  const double t615 = t610*t542;
+  const double t616 = c_right_wrist_1*t615;
+  const double t617 = s_right_wrist_1*t548 + t612*qd[10] - t547*c_right_wrist_1;
+  const double t618 = c_right_wrist_1*t548 + t547*s_right_wrist_1;
+  const double t619 = -t616 + t617*s_right_wrist_1;
+  const double t620 = s_right_wrist_1*t615;
+  const double t621 = -c_right_wrist_1*t617 - t620;
+  const double t622 = c_right_elbow*t619 - t621*s_right_elbow;
+  const double t623 = t621*c_right_elbow + s_right_elbow*t619;
+  Y[64] = -t614*c_right_shoulder_pan + (s_right_shoulder_lift*t622 + c_right_shoulder_lift*t623)*
+      s_right_shoulder_pan;  // (0, 64)
+  Y[659] = s_right_shoulder_lift*t623 - c_right_shoulder_lift*t622;  // (7, 64)
+  const double t624 = t610*qd[10];
+  const double t625 = t618 + t624;
+  const double t626 = t618 + (t624 + qdd[11]);
+  Y[1010] = t626;  // (11, 75)
+  const double t627 = t615 + t625;
+  const double t628 = t612*t542;
+  const double t629 = -c_right_wrist_1*t628 + t620;
+  const double t630 = t616 + s_right_wrist_1*t628;
+  const double t631 = t617 + t628;
+  const double t632 = -c_right_wrist_1*t627 + t631*s_right_wrist_1;
+  const double t633 = t631*c_right_wrist_1 + s_right_wrist_1*t627;
+  const double t634 = t632*c_right_elbow + s_right_elbow*t633;
+  const double t635 = -s_right_elbow*t632 + c_right_elbow*t633;
+  Y[660] = -c_right_shoulder_lift*t635 + s_right_shoulder_lift*t634;  // (7, 65)
+  const double t636 = t610*t610;
+  const double t637 = t612*t612;
+  const double t638 = -t637;
+  const double t639 = t636 + t638;
+  Y[65] = s_right_shoulder_pan*(c_right_shoulder_lift*t634 + t635*s_right_shoulder_lift)
+      - c_right_shoulder_pan*t639;  // (0, 65)
+  Y[745] = t639;  // (8, 65)
+  Y[830] = t639;  // (9, 65)
+  Y[915] = t639;  // (10, 65)
+  const double t640 = -t617;
+  const double t641 = t628 + t640;
+  const double t642 = t640 - t628;
+  Y[746] = t641;  // (8, 66)
+  Y[831] = t641;  // (9, 66)
+  Y[916] = t641;  // (10, 66)
+  const double t643 = t542*t542;
+  const double t644 = t643 + t638;
+  const double t645 = t643 + t637;
+  const double t646 = -t643;
+  const double t647 = t636 + t646;
+  const double t648 = t646 - t636;
+  const double t649 = -t570;
+  const double t650 = t614 + t649;
+  const double t651 = c_right_wrist_1*t647 + s_right_wrist_1*t650;
+  const double t652 = s_right_wrist_1*t647 - c_right_wrist_1*t650;
+  const double t653 = t651*c_right_elbow - t652*s_right_elbow;
+  const double t654 = t651*s_right_elbow + t652*c_right_elbow;
+  Y[66] = -c_right_shoulder_pan*t641 + s_right_shoulder_pan*
+      (s_right_shoulder_lift*t653 + c_right_shoulder_lift*t654);  // (0, 66)
+  Y[661] = -c_right_shoulder_lift*t653 + s_right_shoulder_lift*t654;  // (7, 66)
+  const double t655 = -t614;
+  const double t656 = t655 + t649;
+  const double t657 = t655 + t570;
+  const double t658 = t614 + t570;
+  const double t659 = t656*s_right_wrist_1 - c_right_wrist_1*t644;
+  const double t660 = t656*c_right_wrist_1 + s_right_wrist_1*t644;
+  const double t661 = -t659*s_right_elbow + c_right_elbow*t660;
+  const double t662 = t659*c_right_elbow + s_right_elbow*t660;
+  Y[662] = -c_right_shoulder_lift*t661 + t662*s_right_shoulder_lift;  // (7, 67)
+  const double t663 = -t625;
+  const double t664 = t663 + t615;
+  Y[67] = s_right_shoulder_pan*(s_right_shoulder_lift*t661 + c_right_shoulder_lift*t662)
+      - c_right_shoulder_pan*t664;  // (0, 67)
+  Y[747] = t664;  // (8, 67)
+  Y[832] = t664;  // (9, 67)
+  Y[917] = t664;  // (10, 67)
+  const double t665 = c_right_elbow*t629 + s_right_elbow*t630;
+  const double t666 = t630*c_right_elbow - s_right_elbow*t629;
+  Y[68] = (c_right_shoulder_lift*t665 + t666*s_right_shoulder_lift)*s_right_shoulder_pan
+      - t570*c_right_shoulder_pan;  // (0, 68)
+  Y[663] = -t666*c_right_shoulder_lift + t665*s_right_shoulder_lift;  // (7, 68)
+  const double t667 = s_right_wrist_1*t645;
+  const double t668 = s_right_wrist_1*t657 + c_right_wrist_1*t645;
+  const double t669 = c_right_wrist_1*t657;
+  const double t670 = -t667 + t669;
+  const double t671 = -(-t669 + t667)*k10;
+  const double t672 = -t670*c_right_elbow + s_right_elbow*t668;
+  const double t673 = -t672*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t668 + s_right_elbow*t670);
+  const double t674 = -t672*k9 + t671;
+  const double t675 = t540 + t591;
+  const double t676 = t540 - (t610*t610 + t612*t612)*k11 + t591;
+  const double t677 = t675*s_right_wrist_1;
+  const double t678 = t675*c_right_wrist_1;
+  const double t679 = t678 - (t663 - t615)*k10;
+  const double t680 = -t631*k10 - t677;
+  const double t681 = t677*c_right_elbow + t679*s_right_elbow;
+  const double t682 = t679*c_right_elbow + (k9*t627 - t677*s_right_elbow);
+  Y[664] = t681*s_right_shoulder_lift - c_right_shoulder_lift*t682;  // (7, 69)
+  const double t683 = s_right_wrist_1*t599;
+  const double t684 = c_right_wrist_1*t599;
+  const double t685 = c_right_wrist_1*t601;
+  const double t686 = s_right_wrist_1*t601;
+  const double t687 = t683 + t685;
+  const double t688 = (t681*c_right_shoulder_lift + k8*t627 + t682*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (k7*(s_right_shoulder_pan*t627 - t673*c_right_shoulder_pan) + c_right_shoulder_pan*(t673*k8 + (t674 + t687)));
+  Y[69] = t688;  // (0, 69)
+  Y[749] = t674 + t687;  // (8, 69)
+  Y[834] = t671 + t687;  // (9, 69)
+  Y[919] = t687;  // (10, 69)
+  const double t689 = t680*s_right_elbow + t678*c_right_elbow;
+  const double t690 = k9*t642 - t678*s_right_elbow + t680*c_right_elbow;
+  Y[665] = t689*s_right_shoulder_lift - t690*c_right_shoulder_lift;  // (7, 70)
+  const double t691 = t658*c_right_wrist_1 + t648*s_right_wrist_1;
+  const double t692 = t658*s_right_wrist_1;
+  const double t693 = t648*c_right_wrist_1;
+  const double t694 = -t692 + t693;
+  const double t695 = t691*s_right_elbow - c_right_elbow*t694;
+  const double t696 = -s_right_shoulder_lift*t695 + (t691*c_right_elbow + s_right_elbow*t694)*c_right_shoulder_lift;
+  const double t697 = -k9*t695;
+  const double t698 = -(t686 - t684);
+  const double t699 = t698 - (t692 - t693)*k10;
+  const double t700 = s_right_shoulder_pan*(c_right_shoulder_lift*t689 + k8*t642 + t690*s_right_shoulder_lift)
+      - ((t642*s_right_shoulder_pan - t696*c_right_shoulder_pan)*k7 + c_right_shoulder_pan*(t697 + t699 + k8*t696));
+  Y[70] = t700;  // (0, 70)
+  Y[750] = t697 + t699;  // (8, 70)
+  Y[835] = t699;  // (9, 70)
+  Y[920] = t698;  // (10, 70)
+  const double t701 = s_right_wrist_2*t542 + c_right_wrist_2*t610;
+  const double t702 = t701*t613;
+  const double t703 = s_right_wrist_2*t702;
+  const double t704 = -t610*s_right_wrist_2;
+  const double t705 = c_right_wrist_2*t542;
+  const double t706 = -t542*k11;
+  const double t707 = t610*t706 - t686 + t684 + t625*k11;
+  const double t708 = t612*t706 + (t683 + t617*k11);
+  const double t709 = t704 + t705;
+  const double t710 = t704 + (t705 + qd[12]);
+  const double t711 = t570*s_right_wrist_2 + t709*qd[11] - t617*c_right_wrist_2;
+  const double t712 = t617*s_right_wrist_2;
+  const double t713 = -t701*qd[11] + c_right_wrist_2*t570;
+  const double t714 = t703 - c_right_wrist_2*t711;
+  const double t715 = t701*t709;
+  const double t716 = -t714*c_right_wrist_1 - s_right_wrist_1*t715;
+  const double t717 = -c_right_wrist_1*t715 + t714*s_right_wrist_1;
+  const double t718 = t716*c_right_elbow + t717*s_right_elbow;
+  const double t719 = -t716*s_right_elbow + t717*c_right_elbow;
+  Y[666] = s_right_shoulder_lift*t718 - c_right_shoulder_lift*t719;  // (7, 71)
+  const double t720 = c_right_wrist_2*t702;
+  const double t721 = t720 + s_right_wrist_2*t711;
+  Y[71] = s_right_shoulder_pan*(c_right_shoulder_lift*t718 + s_right_shoulder_lift*t719)
+      - c_right_shoulder_pan*t721;  // (0, 71)
+  Y[751] = t721;  // (8, 71)
+  Y[836] = t721;  // (9, 71)
+  Y[921] = t721;  // (10, 71)
+  const double t722 = t701*t701;
+  const double t723 = t709*t709;
+  const double t724 = t722 - t723;
+  const double t725 = -t722;
+  Y[1007] = t724;  // (11, 72)
+  const double t726 = t709*t613;
+  const double t727 = t726*s_right_wrist_2 - t720;
+  const double t728 = -t703 - c_right_wrist_2*t726;
+  Y[755] = t727;  // (8, 75)
+  Y[840] = t727;  // (9, 75)
+  Y[925] = t727;  // (10, 75)
+  const double t729 = t726 + t711;
+  const double t730 = -t726;
+  const double t731 = t712 + t713;
+  const double t732 = qdd[12] + t713 + t712;
+  Y[1102] = t732;  // (12, 82)
+  const double t733 = t731 - t702;
+  const double t734 = t731 + t702;
+  Y[1009] = t734;  // (11, 74)
+  const double t735 = t729*s_right_wrist_2 - c_right_wrist_2*t733;
+  const double t736 = c_right_wrist_2*t729 + s_right_wrist_2*t733;
+  Y[752] = t736;  // (8, 72)
+  Y[837] = t736;  // (9, 72)
+  Y[922] = t736;  // (10, 72)
+  const double t737 = c_right_wrist_1*t724 + s_right_wrist_1*t735;
+  const double t738 = s_right_wrist_1*t724 - c_right_wrist_1*t735;
+  const double t739 = t737*c_right_elbow - s_right_elbow*t738;
+  const double t740 = t737*s_right_elbow + c_right_elbow*t738;
+  Y[72] = (t739*s_right_shoulder_lift + c_right_shoulder_lift*t740)*s_right_shoulder_pan
+      - t736*c_right_shoulder_pan;  // (0, 72)
+  Y[667] = -t739*c_right_shoulder_lift + s_right_shoulder_lift*t740;  // (7, 72)
+  const double t741 = t613*t613;
+  const double t742 = t741 + t725;
+  const double t743 = t715 + t626;
+  const double t744 = -t715;
+  Y[1006] = t744;  // (11, 71)
+  const double t745 = t744 + t626;
+  const double t746 = t743*s_right_wrist_2;
+  const double t747 = c_right_wrist_2*t743;
+  const double t748 = c_right_wrist_2*t742 + t746;
+  Y[753] = t748;  // (8, 73)
+  Y[838] = t748;  // (9, 73)
+  Y[923] = t748;  // (10, 73)
+  const double t749 = -t747;
+  const double t750 = t742*s_right_wrist_2 + t749;
+  const double t751 = t730 + t711;
+  const double t752 = t730 - t711;
+  Y[1008] = t751;  // (11, 73)
+  const double t753 = -c_right_wrist_1*t750 + t751*s_right_wrist_1;
+  const double t754 = s_right_wrist_1*t750 + c_right_wrist_1*t751;
+  const double t755 = c_right_elbow*t753 + t754*s_right_elbow;
+  const double t756 = t754*c_right_elbow - s_right_elbow*t753;
+  Y[73] = -t748*c_right_shoulder_pan + (c_right_shoulder_lift*t755 + t756*s_right_shoulder_lift)*
+      s_right_shoulder_pan;  // (0, 73)
+  Y[668] = -t756*c_right_shoulder_lift + s_right_shoulder_lift*t755;  // (7, 73)
+  const double t757 = -t741;
+  const double t758 = t741 + t723;
+  const double t759 = t757 + t723;
+  const double t760 = t757 + t725;
+  const double t761 = t746 + c_right_wrist_2*t758;
+  const double t762 = s_right_wrist_2*t758;
+  const double t763 = t747 - t762;
+  const double t764 = t745*s_right_wrist_2;
+  const double t765 = c_right_wrist_2*t745;
+  const double t766 = -c_right_wrist_2*t759 + t764;
+  const double t767 = t765 + s_right_wrist_2*t759;
+  const double t768 = t765 + t760*s_right_wrist_2;
+  const double t769 = t760*c_right_wrist_2;
+  Y[754] = t767;  // (8, 74)
+  Y[839] = t767;  // (9, 74)
+  Y[924] = t767;  // (10, 74)
+  const double t770 = -c_right_wrist_1*t766 + t734*s_right_wrist_1;
+  const double t771 = t766*s_right_wrist_1 + c_right_wrist_1*t734;
+  const double t772 = -t770*s_right_elbow + c_right_elbow*t771;
+  const double t773 = t770*c_right_elbow + s_right_elbow*t771;
+  Y[74] = (s_right_shoulder_lift*t772 + t773*c_right_shoulder_lift)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t767;  // (0, 74)
+  Y[669] = -c_right_shoulder_lift*t772 + t773*s_right_shoulder_lift;  // (7, 74)
+  const double t774 = t728*s_right_wrist_1 + c_right_wrist_1*t626;
+  const double t775 = -c_right_wrist_1*t728 + s_right_wrist_1*t626;
+  const double t776 = s_right_elbow*t774 + t775*c_right_elbow;
+  const double t777 = c_right_elbow*t774 - t775*s_right_elbow;
+  Y[75] = -t727*c_right_shoulder_pan + (c_right_shoulder_lift*t776 + t777*s_right_shoulder_lift)*
+      s_right_shoulder_pan;  // (0, 75)
+  Y[670] = -t777*c_right_shoulder_lift + s_right_shoulder_lift*t776;  // (7, 75)
+  const double t778 = s_right_wrist_2*t707;
+  const double t779 = c_right_wrist_2*t707;
+  const double t780 = c_right_wrist_2*t676;
+  const double t781 = s_right_wrist_2*t676;
+  const double t782 = t734*k12 + t781 - t779;
+  const double t783 = -t781 + t779;
+  Y[1012] = t783;  // (11, 77)
+  const double t784 = t768*k11 + t783;
+  const double t785 = t778 + t780;
+  const double t786 = k12*t613*t709 + t780 - k12*t711 + t778;
+  const double t787 = t685 + k12*(t709*t709 + t701*t701) + t708;
+  const double t788 = t685 + t708;
+  Y[1011] = t785;  // (11, 76)
+  const double t789 = t761*k11 + t785;
+  const double t790 = t788*s_right_wrist_2;
+  const double t791 = c_right_wrist_2*t788;
+  Y[926] = t791;  // (10, 76)
+  const double t792 = t790 + t733*k11;
+  const double t793 = c_right_wrist_1*t789 - k10*(t749 + t762) + t792*s_right_wrist_1;
+  const double t794 = t789*s_right_wrist_1 - c_right_wrist_1*t792;
+  const double t795 = -t790;
+  Y[927] = t795;  // (10, 77)
+  const double t796 = t763*k9 - t794*s_right_elbow + t793*c_right_elbow;
+  const double t797 = t793*s_right_elbow + t794*c_right_elbow;
+  Y[671] = t797*s_right_shoulder_lift - c_right_shoulder_lift*t796;  // (7, 76)
+  const double t798 = s_right_wrist_1*t733 + c_right_wrist_1*t761;
+  const double t799 = c_right_wrist_1*t733;
+  const double t800 = s_right_wrist_1*t761;
+  const double t801 = t799 - t800;
+  const double t802 = -(t800 - t799)*k10 + t791;
+  const double t803 = t752*k11 + t791;
+  Y[841] = t802;  // (9, 76)
+  const double t804 = t798*s_right_elbow - c_right_elbow*t801;
+  const double t805 = c_right_shoulder_lift*(t798*c_right_elbow + s_right_elbow*t801) - t804*s_right_shoulder_lift;
+  const double t806 = -t804*k9;
+  const double t807 = s_right_shoulder_pan*(s_right_shoulder_lift*t796 + t763*k8 + c_right_shoulder_lift*t797)
+      - (k7*(-c_right_shoulder_pan*t805 + t763*s_right_shoulder_pan) + c_right_shoulder_pan*(t806 + t802 + k8*t805));
+  Y[756] = t806 + t802;  // (8, 76)
+  Y[76] = t807;  // (0, 76)
+  const double t808 = c_right_wrist_1*t752;
+  const double t809 = s_right_wrist_1*t752 + c_right_wrist_1*t768;
+  const double t810 = s_right_wrist_1*t768;
+  const double t811 = t808 - t810;
+  const double t812 = -k10*(t810 - t808);
+  Y[842] = t812 + t795;  // (9, 77)
+  const double t813 = -t811*c_right_elbow + t809*s_right_elbow;
+  const double t814 = -t813*s_right_shoulder_lift + c_right_shoulder_lift*(t811*s_right_elbow + t809*c_right_elbow);
+  const double t815 = t795 - t813*k9;
+  Y[757] = t812 + t815;  // (8, 77)
+  const double t816 = -t764 + t769;
+  const double t817 = c_right_wrist_1*t784 - (t764 - t769)*k10 + s_right_wrist_1*t803;
+  const double t818 = s_right_wrist_1*t784 - c_right_wrist_1*t803;
+  const double t819 = c_right_elbow*t817 + (t816*k9 - s_right_elbow*t818);
+  const double t820 = s_right_elbow*t817 + c_right_elbow*t818;
+  const double t821 = (t816*k8 + s_right_shoulder_lift*t819 + c_right_shoulder_lift*t820)*s_right_shoulder_pan
+      - (k7*(-t814*c_right_shoulder_pan + t816*s_right_shoulder_pan) + c_right_shoulder_pan*(t812 + t815 + t814*k8));
+  Y[672] = -c_right_shoulder_lift*t819 + s_right_shoulder_lift*t820;  // (7, 77)
+  Y[77] = t821;  // (0, 77)
+  const double t822 = t613*c_right_wrist_3 + t701*s_right_wrist_3;
+  const double t823 = -t613*s_right_wrist_3 + t701*c_right_wrist_3;
+  const double t824 = t822*t823;
+  Y[1098] = t824;  // (12, 78)
+  const double t825 = t626*s_right_wrist_3 + t822*qd[12] - t711*c_right_wrist_3;
+  const double t826 = t711*s_right_wrist_3 + (t626*c_right_wrist_3 + t823*qd[12]);
+  const double t827 = t710*t823;
+  const double t828 = t823*t823;
+  const double t829 = t827*s_right_wrist_3;
+  const double t830 = -t825*c_right_wrist_3 - t829;
+  const double t831 = t824*s_right_wrist_2 - c_right_wrist_2*t830;
+  const double t832 = t824*c_right_wrist_2 + s_right_wrist_2*t830;
+  Y[758] = t832;  // (8, 78)
+  Y[843] = t832;  // (9, 78)
+  Y[928] = t832;  // (10, 78)
+  const double t833 = t827*c_right_wrist_3;
+  const double t834 = t825*s_right_wrist_3 - t833;
+  Y[1013] = t834;  // (11, 78)
+  const double t835 = -c_right_wrist_1*t831 + s_right_wrist_1*t834;
+  const double t836 = c_right_wrist_1*t834 + s_right_wrist_1*t831;
+  const double t837 = c_right_elbow*t835 + s_right_elbow*t836;
+  const double t838 = t836*c_right_elbow - s_right_elbow*t835;
+  Y[78] = (c_right_shoulder_lift*t837 + t838*s_right_shoulder_lift)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t832;  // (0, 78)
+  Y[673] = t837*s_right_shoulder_lift - c_right_shoulder_lift*t838;  // (7, 78)
+  const double t839 = t822*t822;
+  const double t840 = t710*t822;
+  const double t841 = t710*t710;
+  const double t842 = -t840*c_right_wrist_3 + t829;
+  const double t843 = t833 + t840*s_right_wrist_3;
+  Y[1017] = t843;  // (11, 82)
+  const double t844 = -t839;
+  const double t845 = t839 + t841;
+  const double t846 = t828 + t844;
+  const double t847 = t844 + t841;
+  const double t848 = -t841;
+  Y[1099] = t846;  // (12, 79)
+  const double t849 = t826 + t827;
+  const double t850 = t827 - t826;
+  Y[1101] = t850;  // (12, 81)
+  const double t851 = t825 + t840;
+  const double t852 = -t825;
+  const double t853 = -c_right_wrist_3*t849 + t851*s_right_wrist_3;
+  const double t854 = t851*c_right_wrist_3 + t849*s_right_wrist_3;
+  Y[1014] = t854;  // (11, 79)
+  const double t855 = t846*c_right_wrist_2 + t853*s_right_wrist_2;
+  const double t856 = -c_right_wrist_2*t853 + t846*s_right_wrist_2;
+  Y[759] = t855;  // (8, 79)
+  Y[844] = t855;  // (9, 79)
+  Y[929] = t855;  // (10, 79)
+  const double t857 = t854*s_right_wrist_1 - c_right_wrist_1*t856;
+  const double t858 = c_right_wrist_1*t854 + s_right_wrist_1*t856;
+  const double t859 = -s_right_elbow*t857 + t858*c_right_elbow;
+  const double t860 = t858*s_right_elbow + c_right_elbow*t857;
+  Y[79] = -c_right_shoulder_pan*t855 + (t859*s_right_shoulder_lift + c_right_shoulder_lift*t860)*
+      s_right_shoulder_pan;  // (0, 79)
+  Y[674] = s_right_shoulder_lift*t860 - t859*c_right_shoulder_lift;  // (7, 79)
+  const double t861 = -t732;
+  const double t862 = t824 + t861;
+  const double t863 = t828 + t848;
+  const double t864 = -t828 + t848;
+  const double t865 = -t862*c_right_wrist_3 + t863*s_right_wrist_3;
+  const double t866 = t863*c_right_wrist_3 + t862*s_right_wrist_3;
+  Y[1015] = t866;  // (11, 80)
+  const double t867 = t840 + t852;
+  const double t868 = -t840 + t852;
+  Y[1100] = t867;  // (12, 80)
+  const double t869 = s_right_wrist_2*t865 + c_right_wrist_2*t867;
+  const double t870 = s_right_wrist_2*t867 - c_right_wrist_2*t865;
+  Y[760] = t869;  // (8, 80)
+  Y[845] = t869;  // (9, 80)
+  Y[930] = t869;  // (10, 80)
+  const double t871 = -c_right_wrist_1*t870 + t866*s_right_wrist_1;
+  const double t872 = s_right_wrist_1*t870 + c_right_wrist_1*t866;
+  const double t873 = -t871*s_right_elbow + t872*c_right_elbow;
+  const double t874 = t872*s_right_elbow + t871*c_right_elbow;
+  Y[80] = -c_right_shoulder_pan*t869 + (t873*s_right_shoulder_lift + c_right_shoulder_lift*t874)*
+      s_right_shoulder_pan;  // (0, 80)
+  Y[675] = -c_right_shoulder_lift*t873 + t874*s_right_shoulder_lift;  // (7, 80)
+  const double t875 = -t824;
+  const double t876 = t861 + t875;
+  const double t877 = t732 + t875;
+  const double t878 = t732 + t824;
+  const double t879 = t847*s_right_wrist_3 + t876*c_right_wrist_3;
+  const double t880 = -t847*c_right_wrist_3 + t876*s_right_wrist_3;
+  Y[1016] = t879;  // (11, 81)
+  const double t881 = -c_right_wrist_2*t880 + t850*s_right_wrist_2;
+  const double t882 = s_right_wrist_2*t880 + t850*c_right_wrist_2;
+  Y[761] = t882;  // (8, 81)
+  Y[846] = t882;  // (9, 81)
+  Y[931] = t882;  // (10, 81)
+  const double t883 = c_right_wrist_1*t879 + s_right_wrist_1*t881;
+  const double t884 = -c_right_wrist_1*t881 + s_right_wrist_1*t879;
+  const double t885 = t883*s_right_elbow + c_right_elbow*t884;
+  const double t886 = -s_right_elbow*t884 + t883*c_right_elbow;
+  Y[81] = (c_right_shoulder_lift*t885 + t886*s_right_shoulder_lift)*s_right_shoulder_pan
+      - t882*c_right_shoulder_pan;  // (0, 81)
+  Y[676] = t885*s_right_shoulder_lift - t886*c_right_shoulder_lift;  // (7, 81)
+  const double t887 = s_right_wrist_2*t842 + t732*c_right_wrist_2;
+  const double t888 = -c_right_wrist_2*t842 + t732*s_right_wrist_2;
+  Y[762] = t887;  // (8, 82)
+  Y[847] = t887;  // (9, 82)
+  Y[932] = t887;  // (10, 82)
+  const double t889 = s_right_wrist_1*t888 + c_right_wrist_1*t843;
+  const double t890 = -c_right_wrist_1*t888 + s_right_wrist_1*t843;
+  const double t891 = t889*s_right_elbow + c_right_elbow*t890;
+  const double t892 = -s_right_elbow*t890 + t889*c_right_elbow;
+  Y[82] = -t887*c_right_shoulder_pan + (t891*c_right_shoulder_lift + t892*s_right_shoulder_lift)*
+      s_right_shoulder_pan;  // (0, 82)
+  Y[677] = -t892*c_right_shoulder_lift + t891*s_right_shoulder_lift;  // (7, 82)
+  const double t893 = t786*c_right_wrist_3;
+  const double t894 = t786*s_right_wrist_3;
+  Y[1018] = t893;  // (11, 83)
+  const double t895 = t877*s_right_wrist_3 + t845*c_right_wrist_3;
+  const double t896 = -t845*s_right_wrist_3 + t877*c_right_wrist_3;
+  const double t897 = s_right_wrist_2*t849 + t895*c_right_wrist_2;
+  const double t898 = t893 + t897*k11;
+  const double t899 = t893 - k12*t868;
+  const double t900 = t894 - k12*t849;
+  const double t901 = c_right_wrist_2*t849;
+  const double t902 = -t894;
+  Y[1019] = t902;  // (11, 84)
+  const double t903 = -t782*s_right_wrist_3 + t787*c_right_wrist_3;
+  const double t904 = -(c_right_wrist_3*t782 + t787*s_right_wrist_3);
+  Y[1103] = t903;  // (12, 83)
+  const double t905 = t903 - t895*k12;
+  const double t906 = t895*s_right_wrist_2;
+  Y[1104] = t904;  // (12, 84)
+  const double t907 = t896*k11 - c_right_wrist_2*t900 + t905*s_right_wrist_2;
+  const double t908 = t900*s_right_wrist_2 + t905*c_right_wrist_2;
+  Y[933] = t908;  // (10, 83)
+  const double t909 = s_right_wrist_1*t898 - c_right_wrist_1*t907;
+  const double t910 = s_right_wrist_1*t907 + (c_right_wrist_1*t898 - k10*(t906 - t901));
+  const double t911 = -t906 + t901;
+  const double t912 = t909*c_right_elbow + t910*s_right_elbow;
+  const double t913 = t910*c_right_elbow + k9*t911 - t909*s_right_elbow;
+  Y[678] = t912*s_right_shoulder_lift - t913*c_right_shoulder_lift;  // (7, 83)
+  const double t914 = t897*c_right_wrist_1 + s_right_wrist_1*t896;
+  const double t915 = t897*s_right_wrist_1;
+  const double t916 = c_right_wrist_1*t896;
+  const double t917 = -t915 + t916;
+  const double t918 = -(-t916 + t915)*k10;
+  Y[848] = t908 + t918;  // (9, 83)
+  const double t919 = t914*s_right_elbow - t917*c_right_elbow;
+  const double t920 = c_right_shoulder_lift*(t914*c_right_elbow + t917*s_right_elbow) - s_right_shoulder_lift*t919;
+  const double t921 = t908 - k9*t919;
+  const double t922 = s_right_shoulder_pan*(t912*c_right_shoulder_lift + k8*t911 + t913*s_right_shoulder_lift)
+      - (k7*(-t920*c_right_shoulder_pan + s_right_shoulder_pan*t911) + c_right_shoulder_pan*(k8*t920 + (t918 + t921)));
+  Y[763] = t918 + t921;  // (8, 83)
+  Y[83] = t922;  // (0, 83)
+  const double t923 = -s_right_wrist_3*t878 + c_right_wrist_3*t864;
+  const double t924 = c_right_wrist_3*t878 + t864*s_right_wrist_3;
+  const double t925 = -k12*t924 + t904;
+  const double t926 = c_right_wrist_2*t924 + t868*s_right_wrist_2;
+  const double t927 = s_right_wrist_2*t924;
+  const double t928 = c_right_wrist_2*t868;
+  const double t929 = t926*k11 + t902;
+  const double t930 = s_right_wrist_1*t923 + c_right_wrist_1*t926;
+  const double t931 = s_right_wrist_1*t926;
+  const double t932 = c_right_wrist_1*t923;
+  const double t933 = t923*k11 - c_right_wrist_2*t899 + t925*s_right_wrist_2;
+  const double t934 = t925*c_right_wrist_2;
+  const double t935 = s_right_wrist_2*t899;
+  Y[934] = t935 + t934;  // (10, 84)
+  const double t936 = t935 - k10*(-t932 + t931);
+  const double t937 = t932 - t931;
+  Y[849] = t934 + t936;  // (9, 84)
+  const double t938 = t930*s_right_elbow - t937*c_right_elbow;
+  const double t939 = -t938*s_right_shoulder_lift + (t930*c_right_elbow + t937*s_right_elbow)*c_right_shoulder_lift;
+  const double t940 = t936 - t938*k9;
+  Y[764] = t934 + t940;  // (8, 84)
+  const double t941 = -t927 + t928;
+  const double t942 = c_right_wrist_1*t929 - k10*(-t928 + t927) + s_right_wrist_1*t933;
+  const double t943 = s_right_wrist_1*t929 - c_right_wrist_1*t933;
+  const double t944 = k9*t941 - s_right_elbow*t943 + t942*c_right_elbow;
+  const double t945 = t942*s_right_elbow + c_right_elbow*t943;
+  const double t946 = s_right_shoulder_pan*(s_right_shoulder_lift*t944 + (k8*t941 + c_right_shoulder_lift*t945))
+      - (k7*(-t939*c_right_shoulder_pan + s_right_shoulder_pan*t941) + (k8*t939 + (t934 + t940))*c_right_shoulder_pan);
+  Y[679] = -c_right_shoulder_lift*t944 + s_right_shoulder_lift*t945;  // (7, 84)
+  Y[84] = t946;  // (0, 84)
+  Y[0] = qdd[0];  // (0, 0)
+  Y[85] = 0.0;  // (1, 0)
   Y[90] = qdd[1];  // (1, 5)
-  Y[91] = t53 + t55;  // (1, 6)
-  Y[92] = t45 + t46;  // (1, 7)
-  Y[93] = t20*s_left_shoulder_lift - t945;  // (1, 8)
-  Y[94] = c_left_shoulder_lift*t27 + t25*s_left_shoulder_lift;  // (1, 9)
-  Y[95] = t36*s_left_shoulder_lift + t32*c_left_shoulder_lift;  // (1, 10)
-  Y[96] = t41*s_left_shoulder_lift + t61;  // (1, 11)
-  Y[97] = t945 + s_left_shoulder_lift*t26;  // (1, 12)
-  Y[98] = t60;  // (1, 13)
-  Y[99] = t57;  // (1, 14)
-  Y[100] = s_left_shoulder_lift*t77 + c_left_shoulder_lift*t75;  // (1, 15)
-  Y[101] = t82*c_left_shoulder_lift + s_left_shoulder_lift*t83;  // (1, 16)
-  Y[102] = t94*s_left_shoulder_lift + c_left_shoulder_lift*t95;  // (1, 17)
-  Y[103] = t99*s_left_shoulder_lift + c_left_shoulder_lift*t101;  // (1, 18)
-  Y[104] = c_left_shoulder_lift*t103 + t104*s_left_shoulder_lift;  // (1, 19)
-  Y[105] = c_left_shoulder_lift*t120 - t121*s_left_shoulder_lift;  // (1, 20)
-  Y[106] = -s_left_shoulder_lift*t119 + c_left_shoulder_lift*t132;  // (1, 21)
-  Y[107] = t145*s_left_shoulder_lift + t146*c_left_shoulder_lift;  // (1, 22)
-  Y[108] = c_left_shoulder_lift*t158 + s_left_shoulder_lift*t157;  // (1, 23)
-  Y[109] = c_left_shoulder_lift*t174 + t173*s_left_shoulder_lift;  // (1, 24)
-  Y[110] = t182*s_left_shoulder_lift + c_left_shoulder_lift*t183;  // (1, 25)
-  Y[111] = t186*s_left_shoulder_lift + c_left_shoulder_lift*t187;  // (1, 26)
-  Y[112] = t209*s_left_shoulder_lift + c_left_shoulder_lift*t210;  // (1, 27)
-  Y[113] = s_left_shoulder_lift*t226 + c_left_shoulder_lift*t225;  // (1, 28)
-  Y[114] = t243*s_left_shoulder_lift + t242*c_left_shoulder_lift;  // (1, 29)
-  Y[115] = t259*s_left_shoulder_lift + c_left_shoulder_lift*t258;  // (1, 30)
-  Y[116] = c_left_shoulder_lift*t271 + t270*s_left_shoulder_lift;  // (1, 31)
-  Y[117] = c_left_shoulder_lift*t283 + s_left_shoulder_lift*t282;  // (1, 32)
-  Y[118] = t288*c_left_shoulder_lift + s_left_shoulder_lift*t287;  // (1, 33)
-  Y[119] = t307*s_left_shoulder_lift + c_left_shoulder_lift*t308;  // (1, 34)
-  Y[120] = c_left_shoulder_lift*t333 + t334*s_left_shoulder_lift;  // (1, 35)
-  Y[121] = t353*s_left_shoulder_lift + c_left_shoulder_lift*t354;  // (1, 36)
-  Y[122] = c_left_shoulder_lift*t372 + t371*s_left_shoulder_lift;  // (1, 37)
-  Y[123] = s_left_shoulder_lift*t389 + t388*c_left_shoulder_lift;  // (1, 38)
-  Y[124] = s_left_shoulder_lift*t401 + c_left_shoulder_lift*t400;  // (1, 39)
-  Y[125] = t409*s_left_shoulder_lift + c_left_shoulder_lift*t408;  // (1, 40)
-  Y[126] = c_left_shoulder_lift*t439 + s_left_shoulder_lift*t438;  // (1, 41)
-  Y[127] = s_left_shoulder_lift*t461 + c_left_shoulder_lift*t460;  // (1, 42)
   for (int i = 128; i <= 135; ++i) Y[i] = 0.0;  // (1, 43) to (1, 50): zero
   for (int i = 136; i <= 143; ++i) Y[i] = 0.0;  // (1, 51) to (1, 58): zero
   for (int i = 144; i <= 151; ++i) Y[i] = 0.0;  // (1, 59) to (1, 66): zero
@@ -1196,41 +1448,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 168; i <= 175; ++i) Y[i] = 0.0;  // (1, 83) to (2, 5): zero
   Y[176] = 0.0;  // (2, 6)
   Y[177] = 0.0;  // (2, 7)
-  Y[178] = t19;  // (2, 8)
-  Y[179] = t30;  // (2, 9)
-  Y[180] = t38;  // (2, 10)
-  Y[181] = t39;  // (2, 11)
-  Y[182] = t35;  // (2, 12)
-  Y[183] = t52;  // (2, 13)
-  Y[184] = t65;  // (2, 14)
-  Y[185] = t69;  // (2, 15)
-  Y[186] = t86;  // (2, 16)
-  Y[187] = t88;  // (2, 17)
-  Y[188] = t102;  // (2, 18)
-  Y[189] = t90;  // (2, 19)
-  Y[190] = t108 + t114;  // (2, 20)
-  Y[191] = t125 + t128;  // (2, 21)
-  Y[192] = t163;  // (2, 22)
-  Y[193] = t162;  // (2, 23)
-  Y[194] = t175;  // (2, 24)
-  Y[195] = t177;  // (2, 25)
-  Y[196] = t164;  // (2, 26)
-  Y[197] = t193 + t199;  // (2, 27)
-  Y[198] = t220 + t223;  // (2, 28)
-  Y[199] = t236;  // (2, 29)
-  Y[200] = t260;  // (2, 30)
-  Y[201] = t272;  // (2, 31)
-  Y[202] = t276;  // (2, 32)
-  Y[203] = t289;  // (2, 33)
-  Y[204] = t315 + t316;  // (2, 34)
-  Y[205] = t336 + t337;  // (2, 35)
-  Y[206] = t347;  // (2, 36)
-  Y[207] = t366;  // (2, 37)
-  Y[208] = t382;  // (2, 38)
-  Y[209] = t402;  // (2, 39)
-  Y[210] = t410;  // (2, 40)
-  Y[211] = t425 + t431;  // (2, 41)
-  Y[212] = t463 + t465;  // (2, 42)
   for (int i = 213; i <= 220; ++i) Y[i] = 0.0;  // (2, 43) to (2, 50): zero
   for (int i = 221; i <= 228; ++i) Y[i] = 0.0;  // (2, 51) to (2, 58): zero
   for (int i = 229; i <= 236; ++i) Y[i] = 0.0;  // (2, 59) to (2, 66): zero
@@ -1239,34 +1456,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 253; i <= 260; ++i) Y[i] = 0.0;  // (2, 83) to (3, 5): zero
   for (int i = 261; i <= 268; ++i) Y[i] = 0.0;  // (3, 6) to (3, 13): zero
   Y[269] = 0.0;  // (3, 14)
-  Y[270] = t69;  // (3, 15)
-  Y[271] = t86;  // (3, 16)
-  Y[272] = t88;  // (3, 17)
-  Y[273] = t102;  // (3, 18)
-  Y[274] = t90;  // (3, 19)
-  Y[275] = t114;  // (3, 20)
-  Y[276] = t125;  // (3, 21)
-  Y[277] = t163;  // (3, 22)
-  Y[278] = t162;  // (3, 23)
-  Y[279] = t175;  // (3, 24)
-  Y[280] = t177;  // (3, 25)
-  Y[281] = t164;  // (3, 26)
-  Y[282] = t193 + t198;  // (3, 27)
-  Y[283] = t219 + t223;  // (3, 28)
-  Y[284] = t236;  // (3, 29)
-  Y[285] = t260;  // (3, 30)
-  Y[286] = t272;  // (3, 31)
-  Y[287] = t276;  // (3, 32)
-  Y[288] = t289;  // (3, 33)
-  Y[289] = t314 + t316;  // (3, 34)
-  Y[290] = t337 + t335;  // (3, 35)
-  Y[291] = t347;  // (3, 36)
-  Y[292] = t366;  // (3, 37)
-  Y[293] = t382;  // (3, 38)
-  Y[294] = t402;  // (3, 39)
-  Y[295] = t410;  // (3, 40)
-  Y[296] = t425 + t430;  // (3, 41)
-  Y[297] = t465 + t462;  // (3, 42)
   for (int i = 298; i <= 305; ++i) Y[i] = 0.0;  // (3, 43) to (3, 50): zero
   for (int i = 306; i <= 313; ++i) Y[i] = 0.0;  // (3, 51) to (3, 58): zero
   for (int i = 314; i <= 321; ++i) Y[i] = 0.0;  // (3, 59) to (3, 66): zero
@@ -1275,27 +1464,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 338; i <= 345; ++i) Y[i] = 0.0;  // (3, 83) to (4, 5): zero
   for (int i = 346; i <= 353; ++i) Y[i] = 0.0;  // (4, 6) to (4, 13): zero
   for (int i = 354; i <= 361; ++i) Y[i] = 0.0;  // (4, 14) to (4, 21): zero
-  Y[362] = t163;  // (4, 22)
-  Y[363] = t162;  // (4, 23)
-  Y[364] = t175;  // (4, 24)
-  Y[365] = t177;  // (4, 25)
-  Y[366] = t164;  // (4, 26)
-  Y[367] = t193;  // (4, 27)
-  Y[368] = t219;  // (4, 28)
-  Y[369] = t236;  // (4, 29)
-  Y[370] = t260;  // (4, 30)
-  Y[371] = t272;  // (4, 31)
-  Y[372] = t276;  // (4, 32)
-  Y[373] = t289;  // (4, 33)
-  Y[374] = t314;  // (4, 34)
-  Y[375] = t337;  // (4, 35)
-  Y[376] = t347;  // (4, 36)
-  Y[377] = t366;  // (4, 37)
-  Y[378] = t382;  // (4, 38)
-  Y[379] = t402;  // (4, 39)
-  Y[380] = t410;  // (4, 40)
-  Y[381] = t424 + t430;  // (4, 41)
-  Y[382] = t462 + t464;  // (4, 42)
   for (int i = 383; i <= 390; ++i) Y[i] = 0.0;  // (4, 43) to (4, 50): zero
   for (int i = 391; i <= 398; ++i) Y[i] = 0.0;  // (4, 51) to (4, 58): zero
   for (int i = 399; i <= 406; ++i) Y[i] = 0.0;  // (4, 59) to (4, 66): zero
@@ -1305,20 +1473,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 431; i <= 438; ++i) Y[i] = 0.0;  // (5, 6) to (5, 13): zero
   for (int i = 439; i <= 446; ++i) Y[i] = 0.0;  // (5, 14) to (5, 21): zero
   for (int i = 447; i <= 453; ++i) Y[i] = 0.0;  // (5, 22) to (5, 28): zero
-  Y[454] = t239;  // (5, 29)
-  Y[455] = t255;  // (5, 30)
-  Y[456] = t261;  // (5, 31)
-  Y[457] = t277;  // (5, 32)
-  Y[458] = t262;  // (5, 33)
-  Y[459] = t299;  // (5, 34)
-  Y[460] = t328;  // (5, 35)
-  Y[461] = t349;  // (5, 36)
-  Y[462] = t367;  // (5, 37)
-  Y[463] = t384;  // (5, 38)
-  Y[464] = t393;  // (5, 39)
-  Y[465] = t405;  // (5, 40)
-  Y[466] = t434;  // (5, 41)
-  Y[467] = t422;  // (5, 42)
   for (int i = 468; i <= 475; ++i) Y[i] = 0.0;  // (5, 43) to (5, 50): zero
   for (int i = 476; i <= 483; ++i) Y[i] = 0.0;  // (5, 51) to (5, 58): zero
   for (int i = 484; i <= 491; ++i) Y[i] = 0.0;  // (5, 59) to (5, 66): zero
@@ -1329,13 +1483,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 524; i <= 531; ++i) Y[i] = 0.0;  // (6, 14) to (6, 21): zero
   for (int i = 532; i <= 539; ++i) Y[i] = 0.0;  // (6, 22) to (6, 29): zero
   for (int i = 540; i <= 545; ++i) Y[i] = 0.0;  // (6, 30) to (6, 35): zero
-  Y[546] = t376;  // (6, 36)
-  Y[547] = -(t356 - t355);  // (6, 37)
-  Y[548] = -(t359 + t361);  // (6, 38)
-  Y[549] = -(-t343 + t363);  // (6, 39)
-  Y[550] = -t377;  // (6, 40)
-  Y[551] = t428;  // (6, 41)
-  Y[552] = t454;  // (6, 42)
   for (int i = 553; i <= 560; ++i) Y[i] = 0.0;  // (6, 43) to (6, 50): zero
   for (int i = 561; i <= 568; ++i) Y[i] = 0.0;  // (6, 51) to (6, 58): zero
   for (int i = 569; i <= 576; ++i) Y[i] = 0.0;  // (6, 59) to (6, 66): zero
@@ -1351,48 +1498,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[635] = 0.0;  // (7, 40)
   Y[636] = 0.0;  // (7, 41)
   Y[637] = 0.0;  // (7, 42)
-  Y[638] = t483;  // (7, 43)
-  Y[639] = -t482 + t477;  // (7, 44)
-  Y[640] = t476 + t472;  // (7, 45)
-  Y[641] = t475 + t468;  // (7, 46)
   Y[642] = qdd[7];  // (7, 47)
-  Y[643] = -(t515 + t516);  // (7, 48)
-  Y[644] = t520 + t521;  // (7, 49)
-  Y[645] = s_right_shoulder_lift*t490 - t946;  // (7, 50)
-  Y[646] = -c_right_shoulder_lift*t496 + s_right_shoulder_lift*t499;  // (7, 51)
-  Y[647] = -c_right_shoulder_lift*t505 + t502*s_right_shoulder_lift;  // (7, 52)
-  Y[648] = s_right_shoulder_lift*t509 - c_right_shoulder_lift*t511;  // (7, 53)
-  Y[649] = t946 - t495*s_right_shoulder_lift;  // (7, 54)
-  Y[650] = -t529;  // (7, 55)
-  Y[651] = t519;  // (7, 56)
-  Y[652] = s_right_shoulder_lift*t540 - t542*c_right_shoulder_lift;  // (7, 57)
-  Y[653] = s_right_shoulder_lift*t551 - t550*c_right_shoulder_lift;  // (7, 58)
-  Y[654] = -c_right_shoulder_lift*t565 + t563*s_right_shoulder_lift;  // (7, 59)
-  Y[655] = t570*s_right_shoulder_lift - c_right_shoulder_lift*t569;  // (7, 60)
-  Y[656] = -t571*c_right_shoulder_lift + t572*s_right_shoulder_lift;  // (7, 61)
-  Y[657] = t580*s_right_shoulder_lift - c_right_shoulder_lift*t582;  // (7, 62)
-  Y[658] = -c_right_shoulder_lift*t596 + s_right_shoulder_lift*t581;  // (7, 63)
-  Y[659] = s_right_shoulder_lift*t615 - c_right_shoulder_lift*t614;  // (7, 64)
-  Y[660] = -c_right_shoulder_lift*t625 + s_right_shoulder_lift*t624;  // (7, 65)
-  Y[661] = -c_right_shoulder_lift*t640 + s_right_shoulder_lift*t641;  // (7, 66)
-  Y[662] = -c_right_shoulder_lift*t647 + t648*s_right_shoulder_lift;  // (7, 67)
-  Y[663] = -t654*c_right_shoulder_lift + t653*s_right_shoulder_lift;  // (7, 68)
-  Y[664] = t668*s_right_shoulder_lift - c_right_shoulder_lift*t669;  // (7, 69)
-  Y[665] = t679*s_right_shoulder_lift - t681*c_right_shoulder_lift;  // (7, 70)
-  Y[666] = s_right_shoulder_lift*t708 - c_right_shoulder_lift*t709;  // (7, 71)
-  Y[667] = -t724*c_right_shoulder_lift + s_right_shoulder_lift*t725;  // (7, 72)
-  Y[668] = -t742*c_right_shoulder_lift + s_right_shoulder_lift*t741;  // (7, 73)
-  Y[669] = -c_right_shoulder_lift*t752 + t753*s_right_shoulder_lift;  // (7, 74)
-  Y[670] = -t761*c_right_shoulder_lift + s_right_shoulder_lift*t760;  // (7, 75)
-  Y[671] = t780*s_right_shoulder_lift - c_right_shoulder_lift*t779;  // (7, 76)
-  Y[672] = -c_right_shoulder_lift*t812 + s_right_shoulder_lift*t813;  // (7, 77)
-  Y[673] = t828*s_right_shoulder_lift - c_right_shoulder_lift*t829;  // (7, 78)
-  Y[674] = s_right_shoulder_lift*t846 - t845*c_right_shoulder_lift;  // (7, 79)
-  Y[675] = -c_right_shoulder_lift*t861 + t862*s_right_shoulder_lift;  // (7, 80)
-  Y[676] = t872*s_right_shoulder_lift - t873*c_right_shoulder_lift;  // (7, 81)
-  Y[677] = -t882*c_right_shoulder_lift + t881*s_right_shoulder_lift;  // (7, 82)
-  Y[678] = t902*s_right_shoulder_lift - t904*c_right_shoulder_lift;  // (7, 83)
-  Y[679] = -c_right_shoulder_lift*t942 + s_right_shoulder_lift*t943;  // (7, 84)
   for (int i = 680; i <= 687; ++i) Y[i] = 0.0;  // (8, 0) to (8, 7): zero
   for (int i = 688; i <= 695; ++i) Y[i] = 0.0;  // (8, 8) to (8, 15): zero
   for (int i = 696; i <= 703; ++i) Y[i] = 0.0;  // (8, 16) to (8, 23): zero
@@ -1401,41 +1507,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 720; i <= 727; ++i) Y[i] = 0.0;  // (8, 40) to (8, 47): zero
   Y[728] = 0.0;  // (8, 48)
   Y[729] = 0.0;  // (8, 49)
-  Y[730] = t512;  // (8, 50)
-  Y[731] = t494;  // (8, 51)
-  Y[732] = t506;  // (8, 52)
-  Y[733] = t508;  // (8, 53)
-  Y[734] = t501;  // (8, 54)
-  Y[735] = t526;  // (8, 55)
-  Y[736] = t532;  // (8, 56)
-  Y[737] = t591;  // (8, 57)
-  Y[738] = t554;  // (8, 58)
-  Y[739] = t555;  // (8, 59)
-  Y[740] = t566;  // (8, 60)
-  Y[741] = t557;  // (8, 61)
-  Y[742] = t583 + t588;  // (8, 62)
-  Y[743] = t599 + t600;  // (8, 63)
-  Y[744] = t606;  // (8, 64)
-  Y[745] = t629;  // (8, 65)
-  Y[746] = t631;  // (8, 66)
-  Y[747] = t650;  // (8, 67)
-  Y[748] = t635;  // (8, 68)
-  Y[749] = t671 + t676;  // (8, 69)
-  Y[750] = t690 + t694;  // (8, 70)
-  Y[751] = t711;  // (8, 71)
-  Y[752] = t726;  // (8, 72)
-  Y[753] = t733;  // (8, 73)
-  Y[754] = t755;  // (8, 74)
-  Y[755] = t756;  // (8, 75)
-  Y[756] = t787 + t789;  // (8, 76)
-  Y[757] = t802 + t804;  // (8, 77)
-  Y[758] = t830;  // (8, 78)
-  Y[759] = t840;  // (8, 79)
-  Y[760] = t856;  // (8, 80)
-  Y[761] = t874;  // (8, 81)
-  Y[762] = t876;  // (8, 82)
-  Y[763] = t911 + t913;  // (8, 83)
-  Y[764] = t932 + t936;  // (8, 84)
   for (int i = 765; i <= 772; ++i) Y[i] = 0.0;  // (9, 0) to (9, 7): zero
   for (int i = 773; i <= 780; ++i) Y[i] = 0.0;  // (9, 8) to (9, 15): zero
   for (int i = 781; i <= 788; ++i) Y[i] = 0.0;  // (9, 16) to (9, 23): zero
@@ -1444,34 +1515,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 805; i <= 812; ++i) Y[i] = 0.0;  // (9, 40) to (9, 47): zero
   for (int i = 813; i <= 820; ++i) Y[i] = 0.0;  // (9, 48) to (9, 55): zero
   Y[821] = 0.0;  // (9, 56)
-  Y[822] = t591;  // (9, 57)
-  Y[823] = t554;  // (9, 58)
-  Y[824] = t555;  // (9, 59)
-  Y[825] = t566;  // (9, 60)
-  Y[826] = t557;  // (9, 61)
-  Y[827] = t588;  // (9, 62)
-  Y[828] = t599;  // (9, 63)
-  Y[829] = t606;  // (9, 64)
-  Y[830] = t629;  // (9, 65)
-  Y[831] = t631;  // (9, 66)
-  Y[832] = t650;  // (9, 67)
-  Y[833] = t635;  // (9, 68)
-  Y[834] = t670 + t676;  // (9, 69)
-  Y[835] = t694;  // (9, 70)
-  Y[836] = t711;  // (9, 71)
-  Y[837] = t726;  // (9, 72)
-  Y[838] = t733;  // (9, 73)
-  Y[839] = t755;  // (9, 74)
-  Y[840] = t756;  // (9, 75)
-  Y[841] = t789;  // (9, 76)
-  Y[842] = t802 + t803;  // (9, 77)
-  Y[843] = t830;  // (9, 78)
-  Y[844] = t840;  // (9, 79)
-  Y[845] = t856;  // (9, 80)
-  Y[846] = t874;  // (9, 81)
-  Y[847] = t876;  // (9, 82)
-  Y[848] = t912 + t911;  // (9, 83)
-  Y[849] = t932 + t935;  // (9, 84)
   for (int i = 850; i <= 857; ++i) Y[i] = 0.0;  // (10, 0) to (10, 7): zero
   for (int i = 858; i <= 865; ++i) Y[i] = 0.0;  // (10, 8) to (10, 15): zero
   for (int i = 866; i <= 873; ++i) Y[i] = 0.0;  // (10, 16) to (10, 23): zero
@@ -1480,27 +1523,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 890; i <= 897; ++i) Y[i] = 0.0;  // (10, 40) to (10, 47): zero
   for (int i = 898; i <= 905; ++i) Y[i] = 0.0;  // (10, 48) to (10, 55): zero
   for (int i = 906; i <= 913; ++i) Y[i] = 0.0;  // (10, 56) to (10, 63): zero
-  Y[914] = t606;  // (10, 64)
-  Y[915] = t629;  // (10, 65)
-  Y[916] = t631;  // (10, 66)
-  Y[917] = t650;  // (10, 67)
-  Y[918] = t635;  // (10, 68)
-  Y[919] = t676;  // (10, 69)
-  Y[920] = t693;  // (10, 70)
-  Y[921] = t711;  // (10, 71)
-  Y[922] = t726;  // (10, 72)
-  Y[923] = t733;  // (10, 73)
-  Y[924] = t755;  // (10, 74)
-  Y[925] = t756;  // (10, 75)
-  Y[926] = t788;  // (10, 76)
-  Y[927] = t803;  // (10, 77)
-  Y[928] = t830;  // (10, 78)
-  Y[929] = t840;  // (10, 79)
-  Y[930] = t856;  // (10, 80)
-  Y[931] = t874;  // (10, 81)
-  Y[932] = t876;  // (10, 82)
-  Y[933] = t912;  // (10, 83)
-  Y[934] = t934 + t932;  // (10, 84)
   for (int i = 935; i <= 942; ++i) Y[i] = 0.0;  // (11, 0) to (11, 7): zero
   for (int i = 943; i <= 950; ++i) Y[i] = 0.0;  // (11, 8) to (11, 15): zero
   for (int i = 951; i <= 958; ++i) Y[i] = 0.0;  // (11, 16) to (11, 23): zero
@@ -1510,20 +1532,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 983; i <= 990; ++i) Y[i] = 0.0;  // (11, 48) to (11, 55): zero
   for (int i = 991; i <= 998; ++i) Y[i] = 0.0;  // (11, 56) to (11, 63): zero
   for (int i = 999; i <= 1005; ++i) Y[i] = 0.0;  // (11, 64) to (11, 70): zero
-  Y[1006] = t745;  // (11, 71)
-  Y[1007] = t714;  // (11, 72)
-  Y[1008] = t738;  // (11, 73)
-  Y[1009] = t749;  // (11, 74)
-  Y[1010] = t730;  // (11, 75)
-  Y[1011] = t769;  // (11, 76)
-  Y[1012] = t807;  // (11, 77)
-  Y[1013] = t825;  // (11, 78)
-  Y[1014] = t841;  // (11, 79)
-  Y[1015] = t858;  // (11, 80)
-  Y[1016] = t866;  // (11, 81)
-  Y[1017] = t878;  // (11, 82)
-  Y[1018] = t884;  // (11, 83)
-  Y[1019] = t937;  // (11, 84)
   for (int i = 1020; i <= 1027; ++i) Y[i] = 0.0;  // (12, 0) to (12, 7): zero
   for (int i = 1028; i <= 1035; ++i) Y[i] = 0.0;  // (12, 8) to (12, 15): zero
   for (int i = 1036; i <= 1043; ++i) Y[i] = 0.0;  // (12, 16) to (12, 23): zero
@@ -1534,13 +1542,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   for (int i = 1076; i <= 1083; ++i) Y[i] = 0.0;  // (12, 56) to (12, 63): zero
   for (int i = 1084; i <= 1091; ++i) Y[i] = 0.0;  // (12, 64) to (12, 71): zero
   for (int i = 1092; i <= 1097; ++i) Y[i] = 0.0;  // (12, 72) to (12, 77): zero
-  Y[1098] = t817;  // (12, 78)
-  Y[1099] = t834;  // (12, 79)
-  Y[1100] = t855;  // (12, 80)
-  Y[1101] = t868;  // (12, 81)
-  Y[1102] = t847;  // (12, 82)
-  Y[1103] = t895;  // (12, 83)
-  Y[1104] = t930;  // (12, 84)
 }
 
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
@@ -1593,2997 +1594,3252 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t14 = t13*t0;
   const double t15 = s_left_shoulder_pan*t14;
   const double t16 = s_left_shoulder_pan*qdd_r[0];
-  const double t17 = c_left_shoulder_pan*qdd_r[0];
-  const double t18 = 0.25*(c_left_shoulder_pan*(t14 + t14) - s_left_shoulder_pan*(t3 + t3)
+  Y[1] = 0.25*(t4 + t15 - (t9 + t12)) + t16*s_left_shoulder_pan;  // (0, 1)
+  const double t17 = -t12;
+  const double t18 = -t4;
+  Y[5] = 0.25*(t18 + t15 - (t9 + t17));  // (0, 5)
+  Y[88] = -t16;  // (1, 3)
+  const double t19 = c_left_shoulder_pan*qdd_r[0];
+  Y[89] = -t19;  // (1, 4)
+  const double t20 = 0.25*(c_left_shoulder_pan*(t14 + t14) - s_left_shoulder_pan*(t3 + t3)
                            - (-s_left_shoulder_pan*(t11 + t11) + c_left_shoulder_pan*(t8 + t8)))
-      + s_left_shoulder_pan*2.0*t17;
-  const double t19 = t0*t0;
-  const double t20 = -t19;
-  const double t21 = t7*t7;
-  const double t22 = t13*t13;
-  const double t23 = t6*t6;
-  const double t24 = -t21;
-  const double t25 = -t12;
-  const double t26 = -t4;
+      + s_left_shoulder_pan*2.0*t19;
+  Y[2] = t20;  // (0, 2)
+  const double t21 = t0*t0;
+  const double t22 = -t21;
+  const double t23 = t7*t7;
+  Y[3] = -s_left_shoulder_pan*qdd_r[1] + c_left_shoulder_pan*(0.25*(t22 + t23));  // (0, 3)
+  const double t24 = t13*t13;
+  const double t25 = t6*t6;
+  const double t26 = -t23;
+  Y[4] = -c_left_shoulder_pan*qdd_r[1] + 0.25*s_left_shoulder_pan*(t24 - (t22 + t24) - (-(t25 + t26) + t25));  // (0, 4)
   const double t27 = t5*t5;
   const double t28 = t27*k0;
   const double t29 = t1*t1;
   const double t30 = t29*k0;
-  const double t31 = (s_left_shoulder_pan*t13*t2 + c_left_shoulder_pan*(t19 + t22))*k0 - c_left_shoulder_pan*t30
-      - (k0*(s_left_shoulder_pan*t6*t10 + (t21 + t23)*c_left_shoulder_pan) - t28*c_left_shoulder_pan);
+  const double t31 = (s_left_shoulder_pan*t13*t2 + c_left_shoulder_pan*(t21 + t24))*k0 - c_left_shoulder_pan*t30
+      - (k0*(s_left_shoulder_pan*t6*t10 + (t23 + t25)*c_left_shoulder_pan) - t28*c_left_shoulder_pan);
   const double t32 = qdd_r[1]*k0;
+  Y[6] = 0.25*t31 + s_left_shoulder_pan*t32;  // (0, 6)
   const double t33 = t6*t10;
   const double t34 = t10*t10;
   const double t35 = t13*t2;
+  Y[86] = (t33 - t35)*0.25;  // (1, 1)
   const double t36 = t2*t2;
-  const double t37 = (-c_left_shoulder_pan*t35 + s_left_shoulder_pan*(t20 - t36))*k0 + s_left_shoulder_pan*t30
-      - (t28*s_left_shoulder_pan + (-c_left_shoulder_pan*t33 + s_left_shoulder_pan*(-t34 + t24))*k0);
+  const double t37 = (-c_left_shoulder_pan*t35 + s_left_shoulder_pan*(t22 - t36))*k0 + s_left_shoulder_pan*t30
+      - (t28*s_left_shoulder_pan + (-c_left_shoulder_pan*t33 + s_left_shoulder_pan*(-t34 + t26))*k0);
+  Y[87] = 0.25*(t36 - t24 - (-t25 + t34));  // (1, 2)
+  Y[7] = 0.25*t37 + c_left_shoulder_pan*t32;  // (0, 7)
   const double t38 = qd_r[2] + qd[2];
-  const double t39 = s_left_shoulder_lift*t2 + c_left_shoulder_lift*t0;
-  const double t40 = -c_left_shoulder_lift*t14 + t38*t39;
+  const double t39 = t38 + t13;
+  const double t40 = s_left_shoulder_lift*t2 + c_left_shoulder_lift*t0;
   const double t41 = c_left_shoulder_lift*t2 - t0*s_left_shoulder_lift;
-  const double t42 = t38 + t13;
-  const double t43 = t41*t42;
-  const double t44 = t43*s_left_shoulder_lift;
-  const double t45 = t41*t39;
-  const double t46 = -s_left_shoulder_lift*t7 + c_left_shoulder_lift*t10;
-  const double t47 = c_left_shoulder_lift*t7 + s_left_shoulder_lift*t10;
-  const double t48 = t46*t47;
-  const double t49 = qd[2] - qd_r[2];
-  const double t50 = t47*t49 - c_left_shoulder_lift*t8;
-  const double t51 = t6 + t49;
-  const double t52 = t51*t46;
-  const double t53 = s_left_shoulder_lift*t52;
-  const double t54 = c_left_shoulder_pan*t45 - s_left_shoulder_pan*(c_left_shoulder_lift*t40 + t44)
-      - (c_left_shoulder_pan*t48 - s_left_shoulder_pan*(c_left_shoulder_lift*t50 + t53));
-  const double t55 = -t16*c_left_shoulder_lift + qdd_r[1]*s_left_shoulder_lift;
-  const double t56 = t16*s_left_shoulder_lift + qdd_r[1]*c_left_shoulder_lift;
-  const double t57 = t55*s_left_shoulder_lift;
-  const double t58 = t42*t39;
-  const double t59 = t58 + t40;
-  const double t60 = t38*t41 + s_left_shoulder_lift*t14;
-  const double t61 = t43 + t60;
-  const double t62 = t41*t41;
-  const double t63 = t39*t39;
-  const double t64 = t62 - t63;
-  const double t65 = t46*t49 + t8*s_left_shoulder_lift;
-  const double t66 = t65 + t52;
-  const double t67 = t51*t47;
-  const double t68 = t67 + t50;
-  const double t69 = t46*t46;
-  const double t70 = t47*t47;
+  const double t42 = -c_left_shoulder_lift*t14 + t38*t40;
+  const double t43 = t38*t41 + s_left_shoulder_lift*t14;
+  const double t44 = t41*t39;
+  const double t45 = t44*s_left_shoulder_lift;
+  const double t46 = t41*t40;
+  const double t47 = -s_left_shoulder_lift*t7 + c_left_shoulder_lift*t10;
+  const double t48 = c_left_shoulder_lift*t7 + s_left_shoulder_lift*t10;
+  const double t49 = t47*t48;
+  const double t50 = qd[2] - qd_r[2];
+  const double t51 = t6 + t50;
+  const double t52 = t48*t50 - c_left_shoulder_lift*t8;
+  const double t53 = t47*t50 + t8*s_left_shoulder_lift;
+  const double t54 = t51*t47;
+  const double t55 = s_left_shoulder_lift*t54;
+  const double t56 = c_left_shoulder_pan*t46 - s_left_shoulder_pan*(c_left_shoulder_lift*t42 + t45)
+      - (c_left_shoulder_pan*t49 - s_left_shoulder_pan*(c_left_shoulder_lift*t52 + t55));
+  const double t57 = -t16*c_left_shoulder_lift + qdd_r[1]*s_left_shoulder_lift;
+  Y[8] = 0.25*t56 - s_left_shoulder_pan*c_left_shoulder_lift*t57;  // (0, 8)
+  const double t58 = t16*s_left_shoulder_lift + qdd_r[1]*c_left_shoulder_lift;
+  const double t59 = t57*s_left_shoulder_lift;
+  const double t60 = t39*t40;
+  const double t61 = t60 + t42;
+  const double t62 = t44 + t43;
+  const double t63 = t41*t41;
+  const double t64 = t40*t40;
+  const double t65 = t63 - t64;
+  const double t66 = t53 + t54;
+  const double t67 = t51*t48;
+  const double t68 = t67 + t52;
+  const double t69 = t47*t47;
+  const double t70 = t48*t48;
   const double t71 = t69 - t70;
-  const double t72 = c_left_shoulder_pan*t64 - (-t59*s_left_shoulder_lift + c_left_shoulder_lift*t61)*
+  Y[179] = 0.25*(t65 - t71);  // (2, 9)
+  const double t72 = c_left_shoulder_pan*t65 - (-t61*s_left_shoulder_lift + c_left_shoulder_lift*t62)*
       s_left_shoulder_pan - (-(c_left_shoulder_lift*t66 - t68*s_left_shoulder_lift)*s_left_shoulder_pan
                              + c_left_shoulder_pan*t71);
-  const double t73 = qdd_r[2] + t17;
-  const double t74 = t73*c_left_shoulder_lift;
-  const double t75 = -t67;
-  const double t76 = t75 + t50;
-  const double t77 = t51*t51;
-  const double t78 = -t69 + t77;
-  const double t79 = -t11;
-  const double t80 = -t48;
-  const double t81 = t79 + t80;
-  const double t82 = -t3;
-  const double t83 = t82 - t45;
-  const double t84 = t42*t42;
-  const double t85 = -t62 + t84;
-  const double t86 = -t58;
-  const double t87 = t86 + t40;
-  const double t88 = c_left_shoulder_pan*t87 - s_left_shoulder_pan*(c_left_shoulder_lift*t83 - t85*s_left_shoulder_lift)
-      - (c_left_shoulder_pan*t76 - s_left_shoulder_pan*(-s_left_shoulder_lift*t78 + c_left_shoulder_lift*t81));
-  const double t89 = t73*s_left_shoulder_lift;
-  const double t90 = t70 - t77;
-  const double t91 = t79 + t48;
-  const double t92 = t65 - t52;
-  const double t93 = t82 + t45;
-  const double t94 = -t84 + t63;
-  const double t95 = -t43 + t60;
-  const double t96 = c_left_shoulder_pan*t95 - (-t93*s_left_shoulder_lift + c_left_shoulder_lift*t94)*
-      s_left_shoulder_pan - (-s_left_shoulder_pan*(c_left_shoulder_lift*t90 - s_left_shoulder_lift*t91)
-                             + c_left_shoulder_pan*t92);
-  const double t97 = t73*c_left_shoulder_pan + 0.25*(t26 - s_left_shoulder_pan*(-t44 + t58*c_left_shoulder_lift)
-                                                     - (t25 - s_left_shoulder_pan*(-t53 + c_left_shoulder_lift*t67)));
-  const double t98 = -s_left_shoulder_pan*k2;
-  const double t99 = k1*t17 + t98;
-  const double t100 = s_left_shoulder_lift*t99;
-  const double t101 = c_left_shoulder_lift*(t70 + t77);
-  const double t102 = t48 + t11;
-  const double t103 = t102*s_left_shoulder_lift;
-  const double t104 = t5*t5;
-  const double t105 = t28 + k3*t104;
-  const double t106 = c_left_shoulder_lift*t105;
-  const double t107 = s_left_shoulder_lift*t98;
-  const double t108 = -t106 + t107;
-  const double t109 = c_left_shoulder_pan*k2;
-  const double t110 = -t109*s_left_shoulder_lift;
-  const double t111 = c_left_shoulder_pan*(-(-t101 + t103)*k3 + t108) - s_left_shoulder_pan*(t110 - t66*k3)
-      + (c_left_shoulder_pan*(t101 - t103) + s_left_shoulder_pan*t66)*k0;
-  const double t112 = t1*t1;
-  const double t113 = t30 + t112*k3;
-  const double t114 = c_left_shoulder_lift*t113;
-  const double t115 = t107 - t114;
-  const double t116 = (t63 + t84)*c_left_shoulder_lift;
-  const double t117 = t45 + t3;
-  const double t118 = s_left_shoulder_lift*t117;
-  const double t119 = c_left_shoulder_pan*(t115 - k3*(-t116 + t118)) - s_left_shoulder_pan*(t110 - k3*t61)
-      + k0*(c_left_shoulder_pan*(-t118 + t116) + s_left_shoulder_pan*t61) - t111;
-  const double t120 = t16*k1;
-  const double t121 = t109 + t120;
-  const double t122 = -t121*s_left_shoulder_lift;
-  const double t123 = (t89*c_left_shoulder_pan + s_left_shoulder_pan*t56)*k0 + c_left_shoulder_pan*(t100 + t89*k3)
-      - s_left_shoulder_pan*(-k3*t56 + t122) + 0.25*t119;
-  const double t124 = c_left_shoulder_lift*t99;
-  const double t125 = c_left_shoulder_lift*t121;
-  const double t126 = t105*s_left_shoulder_lift;
-  const double t127 = c_left_shoulder_lift*t98;
-  const double t128 = t126 + t127;
-  const double t129 = (t69 + t77)*s_left_shoulder_lift;
-  const double t130 = c_left_shoulder_lift*t91;
-  const double t131 = -c_left_shoulder_lift*t109;
-  const double t132 = -t50 + t75;
-  const double t133 = c_left_shoulder_pan*(t128 - k3*(t129 - t130)) - s_left_shoulder_pan*(t131 - t132*k3)
-      + k0*(c_left_shoulder_pan*(t130 - t129) + t132*s_left_shoulder_pan);
-  const double t134 = -t40 + t86;
-  const double t135 = t93*c_left_shoulder_lift;
-  const double t136 = (t62 + t84)*s_left_shoulder_lift;
-  const double t137 = s_left_shoulder_lift*t113;
-  const double t138 = t127 + t137;
-  const double t139 = (s_left_shoulder_pan*t134 + c_left_shoulder_pan*(t135 - t136))*k0
-      - s_left_shoulder_pan*(t131 - k3*t134) + c_left_shoulder_pan*(-(-t135 + t136)*k3 + t138) - t133;
-  const double t140 = (-s_left_shoulder_pan*t55 + c_left_shoulder_pan*t74)*k0 + c_left_shoulder_pan*(t74*k3 + t124)
-      - s_left_shoulder_pan*(-t125 + k3*t55) + 0.25*t139;
-  const double t141 = -s_left_elbow*t39 + t41*c_left_elbow;
-  const double t142 = qd_r[3] + qd[3];
-  const double t143 = t42 + t142;
-  const double t144 = t141*t143;
-  const double t145 = s_left_elbow*t144;
-  const double t146 = c_left_elbow*t39 + s_left_elbow*t41;
-  const double t147 = t142*t146 + s_left_elbow*t60 + c_left_elbow*t40;
-  const double t148 = t145 + c_left_elbow*t147;
-  const double t149 = c_left_elbow*t144;
-  const double t150 = s_left_elbow*t147 - t149;
-  const double t151 = -qd_r[3] + qd[3];
-  const double t152 = c_left_elbow*t47 + s_left_elbow*t46;
-  const double t153 = c_left_elbow*t50 + s_left_elbow*t65 + t151*t152;
-  const double t154 = c_left_elbow*t46 - s_left_elbow*t47;
-  const double t155 = t51 + t151;
-  const double t156 = t154*t155;
-  const double t157 = c_left_elbow*t156;
-  const double t158 = s_left_elbow*t153 - t157;
-  const double t159 = s_left_elbow*t156;
-  const double t160 = c_left_elbow*t153 + t159;
-  const double t161 = t154*t152;
-  const double t162 = t141*t146;
-  const double t163 = c_left_shoulder_pan*t162 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t148 - t150*s_left_shoulder_lift) - (-s_left_shoulder_pan*
-      (-s_left_shoulder_lift*t158 + c_left_shoulder_lift*t160) + c_left_shoulder_pan*t161);
-  const double t164 = s_left_elbow*t56 + c_left_elbow*t55;
-  const double t165 = c_left_elbow*t164;
-  const double t166 = s_left_elbow*t164;
-  const double t167 = c_left_elbow*t56 - s_left_elbow*t55;
-  const double t168 = c_left_elbow*t167 - t166;
-  const double t169 = s_left_elbow*t167 + t165;
-  const double t170 = t154*t151 - s_left_elbow*t50 + c_left_elbow*t65;
-  const double t171 = t156 + t170;
-  const double t172 = t155*t152;
-  const double t173 = t172 + t153;
-  const double t174 = c_left_elbow*t171 - t173*s_left_elbow;
-  const double t175 = t173*c_left_elbow + s_left_elbow*t171;
-  const double t176 = t154*t154;
-  const double t177 = t152*t152;
-  const double t178 = t176 - t177;
-  const double t179 = t146*t143;
-  const double t180 = t179 + t147;
-  const double t181 = t141*t142 - s_left_elbow*t40 + c_left_elbow*t60;
-  const double t182 = t181 + t144;
-  const double t183 = -t180*s_left_elbow + c_left_elbow*t182;
-  const double t184 = s_left_elbow*t182 + t180*c_left_elbow;
-  const double t185 = t141*t141;
-  const double t186 = t146*t146;
-  const double t187 = t185 - t186;
-  const double t188 = c_left_shoulder_pan*t187 - (c_left_shoulder_lift*t183 - s_left_shoulder_lift*t184)*
-      s_left_shoulder_pan - (-s_left_shoulder_pan*(t174*c_left_shoulder_lift - t175*s_left_shoulder_lift)
-                             + c_left_shoulder_pan*t178);
-  const double t189 = t73 + qdd_r[3];
-  const double t190 = s_left_elbow*t189;
-  const double t191 = t190*s_left_shoulder_lift;
-  const double t192 = -t191;
-  const double t193 = c_left_elbow*t189;
-  const double t194 = t193*c_left_shoulder_lift;
-  const double t195 = t192 + t194;
-  const double t196 = -t172;
-  const double t197 = t196 + t153;
-  const double t198 = t155*t155;
-  const double t199 = -t176 + t198;
-  const double t200 = -t161;
-  const double t201 = t79 + t200;
-  const double t202 = t199*c_left_elbow + s_left_elbow*t201;
-  const double t203 = c_left_elbow*t201 - t199*s_left_elbow;
-  const double t204 = t82 - t162;
-  const double t205 = t143*t143;
-  const double t206 = -t185 + t205;
-  const double t207 = c_left_elbow*t204 - t206*s_left_elbow;
-  const double t208 = t206*c_left_elbow + s_left_elbow*t204;
-  const double t209 = -t179;
-  const double t210 = t209 + t147;
-  const double t211 = c_left_shoulder_pan*t210 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t207 - s_left_shoulder_lift*t208) - (c_left_shoulder_pan*t197
-      - s_left_shoulder_pan*(-t202*s_left_shoulder_lift + t203*c_left_shoulder_lift));
-  const double t212 = t193*s_left_shoulder_lift;
-  const double t213 = c_left_shoulder_lift*t190;
-  const double t214 = -t212 - t213;
-  const double t215 = t181 - t144;
-  const double t216 = t82 + t162;
-  const double t217 = s_left_elbow*t216;
-  const double t218 = t186 - t205;
-  const double t219 = -t217 + t218*c_left_elbow;
-  const double t220 = c_left_elbow*t216;
-  const double t221 = t218*s_left_elbow + t220;
-  const double t222 = t177 - t198;
-  const double t223 = t79 + t161;
-  const double t224 = s_left_elbow*t223;
-  const double t225 = t222*c_left_elbow - t224;
-  const double t226 = c_left_elbow*t223;
-  const double t227 = t226 + t222*s_left_elbow;
-  const double t228 = -t156 + t170;
-  const double t229 = c_left_shoulder_pan*t215 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t219 - t221*s_left_shoulder_lift) - (-s_left_shoulder_pan*
-      (c_left_shoulder_lift*t225 - s_left_shoulder_lift*t227) + c_left_shoulder_pan*t228);
-  const double t230 = c_left_elbow*t172 - t159;
-  const double t231 = t157 + s_left_elbow*t172;
-  const double t232 = -t145 + t179*c_left_elbow;
-  const double t233 = t179*s_left_elbow + t149;
-  const double t234 = t26 - s_left_shoulder_pan*(t232*c_left_shoulder_lift - t233*s_left_shoulder_lift)
-      - (-s_left_shoulder_pan*(t230*c_left_shoulder_lift - s_left_shoulder_lift*t231) + t25);
-  const double t235 = t205 + t186;
-  const double t236 = t162 + t3;
-  const double t237 = s_left_elbow*t235 + t236*c_left_elbow;
-  const double t238 = k4*(t42*t42 + t39*t39) + (t127 + t137);
-  const double t239 = -s_left_elbow*t238;
-  const double t240 = -t107;
-  const double t241 = t117*k4 + (t240 + t114);
-  const double t242 = c_left_elbow*t241;
-  const double t243 = -(t239 + t242);
-  const double t244 = -t237*k4 + t243;
-  const double t245 = (-t236*s_left_elbow + c_left_elbow*t235)*c_left_shoulder_lift;
-  const double t246 = t237*s_left_shoulder_lift;
-  const double t247 = t161 + t11;
-  const double t248 = t198 + t177;
-  const double t249 = c_left_elbow*t247 + s_left_elbow*t248;
-  const double t250 = t249*s_left_shoulder_lift;
-  const double t251 = (-s_left_elbow*t247 + c_left_elbow*t248)*c_left_shoulder_lift;
-  const double t252 = t240 + t106 + t102*k4;
-  const double t253 = t126 + t127 + (t51*t51 + t47*t47)*k4;
-  const double t254 = t252*c_left_elbow - s_left_elbow*t253;
-  const double t255 = -t254;
-  const double t256 = -t249*k4;
-  const double t257 = t65*k4;
-  const double t258 = t51*k4*t46 + t109;
-  const double t259 = t257 + t258;
-  const double t260 = s_left_elbow*t259;
-  const double t261 = c_left_elbow*t259;
-  const double t262 = t261 + t171*k4;
-  const double t263 = k0*(c_left_shoulder_pan*(-t250 + t251) + s_left_shoulder_pan*t171)
-      + c_left_shoulder_pan*(t255 + t256 - (-t251 + t250)*k3) + (c_left_shoulder_lift*t260 + t171*k3
-      + t262*s_left_shoulder_lift)*s_left_shoulder_pan;
-  const double t264 = t60*k4 + (t109 + t41*(t42*k4));
-  const double t265 = s_left_elbow*t264;
-  const double t266 = c_left_elbow*t264;
-  const double t267 = k4*t182 + t266;
-  const double t268 = c_left_shoulder_pan*(t244 - (-t245 + t246)*k3)
-      + (s_left_shoulder_pan*t182 + c_left_shoulder_pan*(-t246 + t245))*k0
-      + s_left_shoulder_pan*(t265*c_left_shoulder_lift + k3*t182 + s_left_shoulder_lift*t267) - t263;
-  const double t269 = -s_left_elbow*t124;
-  const double t270 = -t73*k4 - t100;
-  const double t271 = c_left_elbow*t270;
-  const double t272 = -(t269 + t271);
-  const double t273 = c_left_elbow*k4*t189 + t272;
-  const double t274 = k4*t56 + t109;
-  const double t275 = t120 + t274;
-  const double t276 = s_left_elbow*t275;
-  const double t277 = c_left_elbow*t275;
-  const double t278 = t277 + k4*t167;
-  const double t279 = 0.25*t268 + (c_left_shoulder_pan*(t273 - k3*t214)
-                                   + (s_left_shoulder_pan*t167 + c_left_shoulder_pan*(t213 + t212))*k0
-                                   + s_left_shoulder_pan*(c_left_shoulder_lift*t276 + k3*t167
-                                                          + t278*s_left_shoulder_lift));
-  const double t280 = s_left_elbow*t270 + c_left_elbow*t124;
-  const double t281 = t280 - s_left_elbow*k4*t189;
-  const double t282 = t196 - t153;
-  const double t283 = -t260 + k4*t282;
-  const double t284 = t176 + t198;
-  const double t285 = c_left_shoulder_lift*(t226 - s_left_elbow*t284);
-  const double t286 = c_left_elbow*t284 + t224;
-  const double t287 = s_left_shoulder_lift*t286;
-  const double t288 = -k4*t286;
-  const double t289 = t252*s_left_elbow;
-  const double t290 = c_left_elbow*t253;
-  const double t291 = t289 + t290;
-  const double t292 = s_left_shoulder_pan*(t283*s_left_shoulder_lift + (c_left_shoulder_lift*t261 + k3*t282))
-      + (c_left_shoulder_pan*(t285 - t287) + s_left_shoulder_pan*t282)*k0
-      + c_left_shoulder_pan*(t288 + t291 - (-t285 + t287)*k3);
-  const double t293 = -t147 + t209;
-  const double t294 = -t265 + t293*k4;
-  const double t295 = t185 + t205;
-  const double t296 = c_left_elbow*t295 + t217;
-  const double t297 = c_left_elbow*t238;
-  const double t298 = s_left_elbow*t241;
-  const double t299 = t297 + t298;
-  const double t300 = -k4*t296 + t299;
-  const double t301 = s_left_shoulder_lift*t296;
-  const double t302 = c_left_shoulder_lift*(t220 - s_left_elbow*t295);
-  const double t303 = s_left_shoulder_pan*(c_left_shoulder_lift*t266 + t293*k3 + s_left_shoulder_lift*t294)
-      + c_left_shoulder_pan*(t300 - (t301 - t302)*k3) + (c_left_shoulder_pan*(t302 - t301) + s_left_shoulder_pan*t293)*
-      k0 - t292;
-  const double t304 = -t276 - k4*t164;
-  const double t305 = c_left_shoulder_pan*(-(t191 - t194)*k3 + t281)
-      + (c_left_shoulder_pan*t195 - s_left_shoulder_pan*t164)*k0
-      - s_left_shoulder_pan*(k3*t164 - c_left_shoulder_lift*t277 - t304*s_left_shoulder_lift) + t303*0.25;
-  const double t306 = c_left_wrist_1*t152;
-  const double t307 = t154*s_left_wrist_1;
-  const double t308 = t306 + t307;
-  const double t309 = s_left_wrist_1*t152 - t154*c_left_wrist_1;
-  const double t310 = t308*t309;
-  const double t311 = qd[4] - qd_r[4];
-  const double t312 = t311 + t151 + t51;
-  const double t313 = t309*t312;
-  const double t314 = t313*s_left_wrist_1;
-  const double t315 = t170*s_left_wrist_1 + t308*t311 + c_left_wrist_1*t153;
-  const double t316 = -t314 + c_left_wrist_1*t315;
-  const double t317 = t313*c_left_wrist_1;
-  const double t318 = t317 + s_left_wrist_1*t315;
-  const double t319 = t316*s_left_elbow + t318*c_left_elbow;
-  const double t320 = t316*c_left_elbow - t318*s_left_elbow;
-  const double t321 = c_left_wrist_1*t146;
-  const double t322 = t141*s_left_wrist_1;
-  const double t323 = t321 + t322;
-  const double t324 = -t141*c_left_wrist_1 + t146*s_left_wrist_1;
-  const double t325 = t323*t324;
-  const double t326 = qd[4] + qd_r[4];
-  const double t327 = t181*s_left_wrist_1 + t323*t326 + c_left_wrist_1*t147;
-  const double t328 = t42 + (t142 + t326);
-  const double t329 = t328*t324;
-  const double t330 = c_left_wrist_1*t329;
-  const double t331 = s_left_wrist_1*t327 + t330;
-  const double t332 = s_left_wrist_1*t329;
-  const double t333 = c_left_wrist_1*t327 - t332;
-  const double t334 = -s_left_elbow*t331 + c_left_elbow*t333;
-  const double t335 = s_left_elbow*t333 + c_left_elbow*t331;
-  const double t336 = -((-c_left_shoulder_pan*t310 - s_left_shoulder_pan*
-                         (-s_left_shoulder_lift*t319 + t320*c_left_shoulder_lift))
-                        + (c_left_shoulder_pan*t325 + s_left_shoulder_pan*
-                           (c_left_shoulder_lift*t334 - t335*s_left_shoulder_lift)));
-  const double t337 = c_left_wrist_1*t164 + s_left_wrist_1*t167;
-  const double t338 = c_left_wrist_1*t337;
-  const double t339 = s_left_wrist_1*t337;
-  const double t340 = c_left_elbow*t338 - s_left_elbow*t339;
-  const double t341 = c_left_elbow*t339 + s_left_elbow*t338;
-  const double t342 = -c_left_wrist_1*t167;
-  const double t343 = s_left_wrist_1*t164;
-  const double t344 = t342 + t343;
-  const double t345 = -s_left_wrist_1*t344 + t338;
-  const double t346 = -t339 - c_left_wrist_1*t344;
-  const double t347 = t345*c_left_elbow + s_left_elbow*t346;
-  const double t348 = c_left_elbow*t346 - s_left_elbow*t345;
-  const double t349 = t308*t308;
-  const double t350 = -t349;
-  const double t351 = t309*t309;
-  const double t352 = t350 + t351;
-  const double t353 = s_left_wrist_1*t153 + t311*t309 - c_left_wrist_1*t170;
-  const double t354 = t313 + t353;
-  const double t355 = t308*t312;
-  const double t356 = -t355;
-  const double t357 = -t315 + t356;
-  const double t358 = -t354*s_left_wrist_1 - t357*c_left_wrist_1;
-  const double t359 = t357*s_left_wrist_1 - t354*c_left_wrist_1;
-  const double t360 = c_left_elbow*t358 + s_left_elbow*t359;
-  const double t361 = c_left_elbow*t359 - s_left_elbow*t358;
-  const double t362 = t323*t328;
-  const double t363 = -t362;
-  const double t364 = t363 - t327;
-  const double t365 = s_left_wrist_1*t147 + t324*t326 - t181*c_left_wrist_1;
-  const double t366 = t365 + t329;
-  const double t367 = s_left_wrist_1*t364 - t366*c_left_wrist_1;
-  const double t368 = -c_left_wrist_1*t364 - t366*s_left_wrist_1;
-  const double t369 = s_left_elbow*t367 + c_left_elbow*t368;
-  const double t370 = -s_left_elbow*t368 + c_left_elbow*t367;
-  const double t371 = t324*t324;
-  const double t372 = t323*t323;
-  const double t373 = -t372;
-  const double t374 = t371 + t373;
-  const double t375 = c_left_shoulder_pan*t374 - (-s_left_shoulder_lift*t369 + c_left_shoulder_lift*t370)*
-      s_left_shoulder_pan - (c_left_shoulder_pan*t352 - (-t360*s_left_shoulder_lift + c_left_shoulder_lift*t361)*
-                             s_left_shoulder_pan);
-  const double t376 = t363 + t327;
-  const double t377 = t328*t328;
-  const double t378 = -t377 + t371;
-  const double t379 = -t325;
-  const double t380 = t3 + t379;
-  const double t381 = -t380*s_left_wrist_1;
-  const double t382 = -t378*c_left_wrist_1 + t381;
-  const double t383 = t380*c_left_wrist_1;
-  const double t384 = t378*s_left_wrist_1 - t383;
-  const double t385 = c_left_elbow*t382 + s_left_elbow*t384;
-  const double t386 = -s_left_elbow*t382 + t384*c_left_elbow;
-  const double t387 = t312*t312;
-  const double t388 = -t387 + t351;
-  const double t389 = -t310;
-  const double t390 = t389 + t11;
-  const double t391 = -s_left_wrist_1*t390;
-  const double t392 = -t388*c_left_wrist_1 + t391;
-  const double t393 = c_left_wrist_1*t390;
-  const double t394 = t388*s_left_wrist_1 - t393;
-  const double t395 = -s_left_elbow*t392 + c_left_elbow*t394;
-  const double t396 = c_left_elbow*t392 + s_left_elbow*t394;
-  const double t397 = t356 + t315;
-  const double t398 = c_left_shoulder_pan*t376 - (-t385*s_left_shoulder_lift + c_left_shoulder_lift*t386)*
-      s_left_shoulder_pan - (-s_left_shoulder_pan*(c_left_shoulder_lift*t395 - s_left_shoulder_lift*t396)
-                             + c_left_shoulder_pan*t397);
-  const double t399 = t73 + (qdd_r[3] + qdd_r[4]);
-  const double t400 = t399*s_left_wrist_1;
-  const double t401 = c_left_elbow*t400;
-  const double t402 = t399*c_left_wrist_1;
-  const double t403 = s_left_elbow*t402;
-  const double t404 = t401 + t403;
-  const double t405 = s_left_shoulder_lift*t404;
-  const double t406 = c_left_elbow*t402;
-  const double t407 = s_left_elbow*t400;
-  const double t408 = t406 - t407;
-  const double t409 = c_left_shoulder_lift*t408;
-  const double t410 = -t405 + t409;
-  const double t411 = -t365;
-  const double t412 = t411 + t329;
-  const double t413 = -t353;
-  const double t414 = t413 + t313;
-  const double t415 = t350 + t387;
-  const double t416 = t310 + t11;
-  const double t417 = -c_left_wrist_1*t415 + t416*s_left_wrist_1;
-  const double t418 = -s_left_wrist_1*t415 - t416*c_left_wrist_1;
-  const double t419 = s_left_elbow*t417 + c_left_elbow*t418;
-  const double t420 = -s_left_elbow*t418 + c_left_elbow*t417;
-  const double t421 = t325 + t3;
-  const double t422 = t377 + t373;
-  const double t423 = t421*s_left_wrist_1 - t422*c_left_wrist_1;
-  const double t424 = -t422*s_left_wrist_1 - c_left_wrist_1*t421;
-  const double t425 = c_left_elbow*t423 - t424*s_left_elbow;
-  const double t426 = t424*c_left_elbow + s_left_elbow*t423;
-  const double t427 = c_left_shoulder_pan*t412 - s_left_shoulder_pan*
-      (t425*c_left_shoulder_lift - t426*s_left_shoulder_lift) - (c_left_shoulder_pan*t414
-      - s_left_shoulder_pan*(-t419*s_left_shoulder_lift + c_left_shoulder_lift*t420));
-  const double t428 = -t403 - t401;
-  const double t429 = s_left_shoulder_lift*t408;
-  const double t430 = -t330 + t362*s_left_wrist_1;
-  const double t431 = t332 + t362*c_left_wrist_1;
-  const double t432 = c_left_elbow*t430 + s_left_elbow*t431;
-  const double t433 = c_left_elbow*t431 - s_left_elbow*t430;
-  const double t434 = -t317 + s_left_wrist_1*t355;
-  const double t435 = c_left_wrist_1*t355 + t314;
-  const double t436 = c_left_elbow*t434 + s_left_elbow*t435;
-  const double t437 = -s_left_elbow*t434 + t435*c_left_elbow;
-  const double t438 = t26 - s_left_shoulder_pan*(-t432*s_left_shoulder_lift + c_left_shoulder_lift*t433)
-      - (t25 - s_left_shoulder_pan*(-t436*s_left_shoulder_lift + c_left_shoulder_lift*t437));
-  const double t439 = k5*t167 + (t120 + t274);
-  const double t440 = t439*s_left_wrist_1;
-  const double t441 = t439*c_left_wrist_1;
-  const double t442 = -k5*t344 + t441;
-  const double t443 = c_left_elbow*t442 - (s_left_elbow*t440 + k4*t344);
-  const double t444 = -c_left_elbow*t440 - s_left_elbow*t442;
-  const double t445 = t407 - t406;
-  const double t446 = t445*s_left_shoulder_lift;
-  const double t447 = c_left_shoulder_lift*t404;
-  const double t448 = t269 - k5*t189 + t271;
-  const double t449 = c_left_wrist_1*t448;
-  const double t450 = t280*s_left_wrist_1;
-  const double t451 = -(t449 - t450);
-  const double t452 = t451 + k5*c_left_wrist_1*t399;
-  const double t453 = t452 - t445*k4;
-  const double t454 = -t329 + t411;
-  const double t455 = t377 + t372;
-  const double t456 = t383 + t455*s_left_wrist_1;
-  const double t457 = t455*c_left_wrist_1 + t381;
-  const double t458 = c_left_elbow*t456 + s_left_elbow*t457;
-  const double t459 = t458*s_left_shoulder_lift;
-  const double t460 = c_left_shoulder_lift*(-s_left_elbow*t456 + c_left_elbow*t457);
-  const double t461 = t297 + k5*(t146*t146 + t143*t143) + t298;
-  const double t462 = s_left_wrist_1*t461;
-  const double t463 = k5*t236 + t239 + t242;
-  const double t464 = c_left_wrist_1*t463;
-  const double t465 = -(-t462 + t464);
-  const double t466 = -k5*t456 + t465;
-  const double t467 = t466 - t458*k4;
-  const double t468 = t141*(k5*t143) + k5*t181;
-  const double t469 = t468 + t264;
-  const double t470 = s_left_wrist_1*t469;
-  const double t471 = c_left_wrist_1*t469;
-  const double t472 = k5*t454 + t471;
-  const double t473 = -c_left_elbow*t470 - t472*s_left_elbow;
-  const double t474 = t454*k4 - s_left_elbow*t470 + t472*c_left_elbow;
-  const double t475 = (k5*t170 + k5*t155*t154) + t258;
-  const double t476 = t257 + t475;
-  const double t477 = t476*c_left_wrist_1;
-  const double t478 = t413 - t313;
-  const double t479 = t477 + k5*t478;
-  const double t480 = t476*s_left_wrist_1;
-  const double t481 = -t479*s_left_elbow - c_left_elbow*t480;
-  const double t482 = t479*c_left_elbow + (t478*k4 - s_left_elbow*t480);
-  const double t483 = t349 + t387;
-  const double t484 = c_left_wrist_1*t483 + t391;
-  const double t485 = t393 + s_left_wrist_1*t483;
-  const double t486 = c_left_shoulder_lift*(c_left_elbow*t484 - s_left_elbow*t485);
-  const double t487 = s_left_elbow*t484 + c_left_elbow*t485;
-  const double t488 = t487*s_left_shoulder_lift;
-  const double t489 = t254 + k5*t247;
-  const double t490 = t489*c_left_wrist_1;
-  const double t491 = t289 + k5*(t152*t152 + t155*t155) + t290;
-  const double t492 = s_left_wrist_1*t491;
-  const double t493 = -t492;
-  const double t494 = -(t490 + t493) - k5*t485;
-  const double t495 = -t487*k4;
-  const double t496 = (c_left_shoulder_pan*(t486 - t488) + s_left_shoulder_pan*t478)*k0
-      + c_left_shoulder_pan*(t494 + t495 - (t488 - t486)*k3) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t481 - t478*k3 - t482*s_left_shoulder_lift);
-  const double t497 = (s_left_shoulder_pan*t454 + c_left_shoulder_pan*(-t459 + t460))*k0
-      + c_left_shoulder_pan*(-(-t460 + t459)*k3 + t467) - (c_left_shoulder_lift*t473 - t454*k3
-                                                           - t474*s_left_shoulder_lift)*s_left_shoulder_pan - t496;
-  const double t498 = (-s_left_shoulder_pan*t344 + c_left_shoulder_pan*(-t446 + t447))*k0
-      + (-k3*(t446 - t447) + t453)*c_left_shoulder_pan - s_left_shoulder_pan*
-      (k3*t344 - s_left_shoulder_lift*t443 + c_left_shoulder_lift*t444) + 0.25*t497;
-  const double t499 = -t440 - k5*t337;
-  const double t500 = -s_left_elbow*t499 - c_left_elbow*t441;
-  const double t501 = c_left_elbow*t499 - (k4*t337 + s_left_elbow*t441);
-  const double t502 = t448*s_left_wrist_1;
-  const double t503 = t280*c_left_wrist_1;
-  const double t504 = t502 + t503;
-  const double t505 = -k5*s_left_wrist_1*t399 + t504;
-  const double t506 = t505 - k4*t404;
-  const double t507 = -t470 + k5*t364;
-  const double t508 = k4*t364 - s_left_elbow*t471 + c_left_elbow*t507;
-  const double t509 = -s_left_elbow*t507 - c_left_elbow*t471;
-  const double t510 = t371 + t377;
-  const double t511 = t82 + t379;
-  const double t512 = c_left_wrist_1*t510 + t511*s_left_wrist_1;
-  const double t513 = -s_left_wrist_1*t510 + t511*c_left_wrist_1;
-  const double t514 = c_left_elbow*t512 + s_left_elbow*t513;
-  const double t515 = s_left_wrist_1*t463;
-  const double t516 = c_left_wrist_1*t461;
-  const double t517 = t515 + t516;
-  const double t518 = t517 - k5*t512;
-  const double t519 = -k4*t514 + t518;
-  const double t520 = s_left_shoulder_lift*t514;
-  const double t521 = c_left_shoulder_lift*(-s_left_elbow*t512 + c_left_elbow*t513);
-  const double t522 = c_left_wrist_1*t491;
-  const double t523 = t489*s_left_wrist_1;
-  const double t524 = t522 + t523;
-  const double t525 = t387 + t351;
-  const double t526 = t79 + t389;
-  const double t527 = t525*c_left_wrist_1 + t526*s_left_wrist_1;
-  const double t528 = t524 - t527*k5;
-  const double t529 = t526*c_left_wrist_1 - t525*s_left_wrist_1;
-  const double t530 = s_left_elbow*t529 + t527*c_left_elbow;
-  const double t531 = -t530*k4;
-  const double t532 = c_left_shoulder_lift*(c_left_elbow*t529 - t527*s_left_elbow);
-  const double t533 = t530*s_left_shoulder_lift;
-  const double t534 = k5*t357 - t480;
-  const double t535 = c_left_elbow*t534 + (t357*k4 - t477*s_left_elbow);
-  const double t536 = -t477*c_left_elbow - s_left_elbow*t534;
-  const double t537 = c_left_shoulder_pan*(t528 + t531 - k3*(-t532 + t533))
-      + k0*(c_left_shoulder_pan*(-t533 + t532) + s_left_shoulder_pan*t357)
-      - (c_left_shoulder_lift*t536 - (t535*s_left_shoulder_lift + t357*k3))*s_left_shoulder_pan;
-  const double t538 = c_left_shoulder_pan*(t519 - k3*(t520 - t521))
-      + (s_left_shoulder_pan*t364 + (t521 - t520)*c_left_shoulder_pan)*k0
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t509 - (t508*s_left_shoulder_lift + k3*t364)) - t537;
-  const double t539 = c_left_shoulder_pan*(t506 - (t405 - t409)*k3)
-      + (c_left_shoulder_pan*t410 - s_left_shoulder_pan*t337)*k0
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t500 + k3*t337 - s_left_shoulder_lift*t501) + 0.25*t538;
-  const double t540 = t399*s_left_wrist_2 + c_left_wrist_2*t337;
-  const double t541 = t540*s_left_wrist_2;
-  const double t542 = qd[5] + qd_r[5];
-  const double t543 = t324*s_left_wrist_2;
-  const double t544 = t328*c_left_wrist_2;
-  const double t545 = t543 - t544;
-  const double t546 = c_left_wrist_2*t327 - (t542*t545 + t3*s_left_wrist_2);
-  const double t547 = t321 - t542 + t322;
-  const double t548 = t328*s_left_wrist_2 + c_left_wrist_2*t324;
-  const double t549 = t547*t548;
-  const double t550 = t549*s_left_wrist_2;
-  const double t551 = -t546*c_left_wrist_2 - t550;
-  const double t552 = t548*t545;
-  const double t553 = -t551*c_left_wrist_1 + s_left_wrist_1*t552;
-  const double t554 = -t551*s_left_wrist_1 - c_left_wrist_1*t552;
-  const double t555 = t553*c_left_elbow - s_left_elbow*t554;
-  const double t556 = c_left_elbow*t554 + t553*s_left_elbow;
-  const double t557 = t309*c_left_wrist_2 + t312*s_left_wrist_2;
-  const double t558 = qd[5] - qd_r[5];
-  const double t559 = t306 - t558 + t307;
-  const double t560 = t557*t559;
-  const double t561 = s_left_wrist_2*t560;
-  const double t562 = t309*s_left_wrist_2;
-  const double t563 = t312*c_left_wrist_2;
-  const double t564 = t562 - t563;
-  const double t565 = t315*c_left_wrist_2 - (t564*t558 + t11*s_left_wrist_2);
-  const double t566 = -t561 - c_left_wrist_2*t565;
-  const double t567 = t564*t557;
-  const double t568 = -c_left_wrist_1*t566 + t567*s_left_wrist_1;
-  const double t569 = -t567*c_left_wrist_1 - s_left_wrist_1*t566;
-  const double t570 = c_left_elbow*t568 - s_left_elbow*t569;
-  const double t571 = s_left_elbow*t568 + c_left_elbow*t569;
-  const double t572 = c_left_wrist_2*t560;
-  const double t573 = s_left_wrist_2*t565 - t572;
-  const double t574 = c_left_wrist_2*t549;
-  const double t575 = -t574 + t546*s_left_wrist_2;
-  const double t576 = c_left_shoulder_pan*t575 - (c_left_shoulder_lift*t555 - t556*s_left_shoulder_lift)*
-      s_left_shoulder_pan - (-(c_left_shoulder_lift*t570 - s_left_shoulder_lift*t571)*s_left_shoulder_pan
-                             + c_left_shoulder_pan*t573);
-  const double t577 = t540*c_left_wrist_2;
-  const double t578 = t577*s_left_wrist_1;
-  const double t579 = t577*c_left_wrist_1;
-  const double t580 = -s_left_elbow*t578 + c_left_elbow*t579;
-  const double t581 = c_left_elbow*t578 + s_left_elbow*t579;
-  const double t582 = -t399*c_left_wrist_2;
-  const double t583 = t337*s_left_wrist_2;
-  const double t584 = t582 + t583;
-  const double t585 = t577 - t584*s_left_wrist_2;
-  const double t586 = t547*t545;
-  const double t587 = t586 + t546;
-  const double t588 = -t549;
-  const double t589 = t327*s_left_wrist_2 + (t542*t548 + c_left_wrist_2*t3);
-  const double t590 = t588 + t589;
-  const double t591 = t587*c_left_wrist_2 - t590*s_left_wrist_2;
-  const double t592 = t11*c_left_wrist_2 + t558*t557;
-  const double t593 = t315*s_left_wrist_2;
-  const double t594 = t592 + t593;
-  const double t595 = -t560;
-  const double t596 = t594 + t595;
-  const double t597 = t564*t559;
-  const double t598 = t597 + t565;
-  const double t599 = -t596*s_left_wrist_2 + t598*c_left_wrist_2;
-  const double t600 = t557*t557;
-  const double t601 = t564*t564;
-  const double t602 = -t601;
-  const double t603 = t600 + t602;
-  const double t604 = t598*s_left_wrist_2 + t596*c_left_wrist_2;
-  const double t605 = -c_left_wrist_1*t603 - s_left_wrist_1*t604;
-  const double t606 = s_left_wrist_1*t603 - c_left_wrist_1*t604;
-  const double t607 = -s_left_elbow*t605 + t606*c_left_elbow;
-  const double t608 = s_left_elbow*t606 + c_left_elbow*t605;
-  const double t609 = t587*s_left_wrist_2 + t590*c_left_wrist_2;
-  const double t610 = t548*t548;
-  const double t611 = t545*t545;
-  const double t612 = -t611;
-  const double t613 = t610 + t612;
-  const double t614 = -t609*c_left_wrist_1 + t613*s_left_wrist_1;
-  const double t615 = -t613*c_left_wrist_1 - t609*s_left_wrist_1;
-  const double t616 = c_left_elbow*t614 - t615*s_left_elbow;
-  const double t617 = s_left_elbow*t614 + t615*c_left_elbow;
-  const double t618 = c_left_shoulder_pan*t591 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t616 - s_left_shoulder_lift*t617) - (c_left_shoulder_pan*t599
-      - (c_left_shoulder_lift*t607 - s_left_shoulder_lift*t608)*s_left_shoulder_pan);
-  const double t619 = t584*c_left_wrist_2 + t541;
-  const double t620 = c_left_wrist_1*t619;
-  const double t621 = s_left_wrist_1*t619;
-  const double t622 = -c_left_elbow*t620 + s_left_elbow*t621;
-  const double t623 = -c_left_elbow*t621 - s_left_elbow*t620;
-  const double t624 = qdd_r[5] + t342 + t343;
-  const double t625 = t624*s_left_wrist_2;
-  const double t626 = -t600;
-  const double t627 = t559*t559;
-  const double t628 = t626 + t627;
-  const double t629 = t413 + t567;
-  const double t630 = t628*s_left_wrist_2 + t629*c_left_wrist_2;
-  const double t631 = -t597 + t565;
-  const double t632 = -t630*s_left_wrist_1 - c_left_wrist_1*t631;
-  const double t633 = -t630*c_left_wrist_1 + s_left_wrist_1*t631;
-  const double t634 = t632*c_left_elbow + t633*s_left_elbow;
-  const double t635 = -t632*s_left_elbow + t633*c_left_elbow;
-  const double t636 = t628*c_left_wrist_2 - t629*s_left_wrist_2;
-  const double t637 = t411 + t552;
-  const double t638 = -t610;
-  const double t639 = t547*t547;
-  const double t640 = t638 + t639;
-  const double t641 = -t637*s_left_wrist_2 + t640*c_left_wrist_2;
-  const double t642 = -t586 + t546;
-  const double t643 = t640*s_left_wrist_2 + t637*c_left_wrist_2;
-  const double t644 = -c_left_wrist_1*t642 - t643*s_left_wrist_1;
-  const double t645 = s_left_wrist_1*t642 - t643*c_left_wrist_1;
-  const double t646 = -s_left_elbow*t644 + t645*c_left_elbow;
-  const double t647 = s_left_elbow*t645 + c_left_elbow*t644;
-  const double t648 = c_left_shoulder_pan*t641 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t646 - s_left_shoulder_lift*t647) - (-s_left_shoulder_pan*
-      (-s_left_shoulder_lift*t634 + c_left_shoulder_lift*t635) + c_left_shoulder_pan*t636);
-  const double t649 = t624*c_left_wrist_2;
-  const double t650 = t649*c_left_wrist_1;
-  const double t651 = t540*s_left_wrist_1;
-  const double t652 = t650 + t651;
-  const double t653 = t649*s_left_wrist_1;
-  const double t654 = t540*c_left_wrist_1;
-  const double t655 = t653 - t654;
-  const double t656 = t652*c_left_elbow - t655*s_left_elbow;
-  const double t657 = t652*s_left_elbow + t655*c_left_elbow;
-  const double t658 = t625*c_left_wrist_1;
-  const double t659 = -t584*s_left_wrist_1;
-  const double t660 = -t658 + t659;
-  const double t661 = t584*c_left_wrist_1;
-  const double t662 = t625*s_left_wrist_1;
-  const double t663 = t661 - t662;
-  const double t664 = c_left_elbow*t660 - s_left_elbow*t663;
-  const double t665 = c_left_elbow*t663 + s_left_elbow*t660;
-  const double t666 = t365 + t552;
-  const double t667 = c_left_wrist_2*t666;
-  const double t668 = t612 + t639;
-  const double t669 = t667 - t668*s_left_wrist_2;
-  const double t670 = s_left_wrist_2*t666;
-  const double t671 = c_left_wrist_2*t668 + t670;
-  const double t672 = -t589;
-  const double t673 = t588 + t672;
-  const double t674 = -t671*c_left_wrist_1 + s_left_wrist_1*t673;
-  const double t675 = -t671*s_left_wrist_1 - c_left_wrist_1*t673;
-  const double t676 = t674*c_left_elbow - s_left_elbow*t675;
-  const double t677 = t674*s_left_elbow + c_left_elbow*t675;
-  const double t678 = -t594 + t595;
-  const double t679 = t602 + t627;
-  const double t680 = t567 + t353;
-  const double t681 = t680*s_left_wrist_2;
-  const double t682 = t679*c_left_wrist_2 + t681;
-  const double t683 = t678*s_left_wrist_1 - c_left_wrist_1*t682;
-  const double t684 = -s_left_wrist_1*t682 - t678*c_left_wrist_1;
-  const double t685 = c_left_elbow*t683 - s_left_elbow*t684;
-  const double t686 = s_left_elbow*t683 + c_left_elbow*t684;
-  const double t687 = c_left_wrist_2*t680;
-  const double t688 = t687 - t679*s_left_wrist_2;
-  const double t689 = c_left_shoulder_pan*t669 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t676 - t677*s_left_shoulder_lift) - (-s_left_shoulder_pan*
-      (t685*c_left_shoulder_lift - s_left_shoulder_lift*t686) + c_left_shoulder_pan*t688);
-  const double t690 = t624*c_left_wrist_1;
-  const double t691 = t624*s_left_wrist_1;
-  const double t692 = -c_left_elbow*t690 + t691*s_left_elbow;
-  const double t693 = s_left_elbow*t690 + t691*c_left_elbow;
-  const double t694 = t550 - t586*c_left_wrist_2;
-  const double t695 = -t365*c_left_wrist_1 - t694*s_left_wrist_1;
-  const double t696 = t365*s_left_wrist_1 - t694*c_left_wrist_1;
-  const double t697 = c_left_elbow*t695 + s_left_elbow*t696;
-  const double t698 = c_left_elbow*t696 - s_left_elbow*t695;
-  const double t699 = t572 + t597*s_left_wrist_2;
-  const double t700 = -t597*c_left_wrist_2 + t561;
-  const double t701 = -s_left_wrist_1*t700 - c_left_wrist_1*t353;
-  const double t702 = s_left_wrist_1*t353 - c_left_wrist_1*t700;
-  const double t703 = c_left_elbow*t701 + s_left_elbow*t702;
-  const double t704 = -s_left_elbow*t701 + c_left_elbow*t702;
-  const double t705 = t586*s_left_wrist_2 + t574;
-  const double t706 = c_left_shoulder_pan*t705 - s_left_shoulder_pan*
-      (-t697*s_left_shoulder_lift + c_left_shoulder_lift*t698) - (c_left_shoulder_pan*t699
-      - s_left_shoulder_pan*(-s_left_shoulder_lift*t703 + t704*c_left_shoulder_lift));
-  const double t707 = -t439*c_left_wrist_2;
-  const double t708 = t502 + t503 + k6*t344;
-  const double t709 = t708*s_left_wrist_2;
-  const double t710 = t707 + t709;
-  const double t711 = t625*k6 + t710;
-  const double t712 = t450 - k6*t337 - t449;
-  const double t713 = t712*s_left_wrist_2;
-  const double t714 = -t584*k6 + t713;
-  const double t715 = t711*s_left_wrist_1 - c_left_wrist_1*t714;
-  const double t716 = -(t649*k5 + s_left_wrist_1*t714 + t711*c_left_wrist_1);
-  const double t717 = c_left_elbow*t715 - s_left_elbow*t716;
-  const double t718 = c_left_elbow*t716 - t649*k4 + s_left_elbow*t715;
-  const double t719 = t661 + t662;
-  const double t720 = t658 + t659;
-  const double t721 = c_left_shoulder_lift*(-t719*s_left_elbow + c_left_elbow*t720);
-  const double t722 = t719*c_left_elbow + s_left_elbow*t720;
-  const double t723 = t722*s_left_shoulder_lift;
-  const double t724 = t365 - t552;
-  const double t725 = t611 + t639;
-  const double t726 = -t724*c_left_wrist_2 + t725*s_left_wrist_2;
-  const double t727 = t724*s_left_wrist_2 + t725*c_left_wrist_2;
-  const double t728 = s_left_wrist_1*t727 + t590*c_left_wrist_1;
-  const double t729 = c_left_wrist_1*t727 - t590*s_left_wrist_1;
-  const double t730 = c_left_shoulder_lift*(-s_left_elbow*t728 + t729*c_left_elbow);
-  const double t731 = t729*s_left_elbow + c_left_elbow*t728;
-  const double t732 = t731*s_left_shoulder_lift;
-  const double t733 = t515 - t328*k6*t324 + t516 + t365*k6;
-  const double t734 = t733*s_left_wrist_2;
-  const double t735 = (t324*t324 + t323*t323)*k6 + t264 + t468;
-  const double t736 = -c_left_wrist_2*t735;
-  const double t737 = t734 + t736;
-  const double t738 = t737 + k6*t727;
-  const double t739 = (-k6*t327 - t464) + t462;
-  const double t740 = t323*(t328*k6);
-  const double t741 = t739 + t740;
-  const double t742 = t741*s_left_wrist_2;
-  const double t743 = -t590*k6 + t742;
-  const double t744 = k5*t726 - c_left_wrist_1*t738 - t743*s_left_wrist_1;
-  const double t745 = s_left_wrist_1*t738 - t743*c_left_wrist_1;
-  const double t746 = t726*k4 + s_left_elbow*t745 + c_left_elbow*t744;
-  const double t747 = -s_left_elbow*t744 + t745*c_left_elbow;
-  const double t748 = -k6*t315;
-  const double t749 = t308*(k6*t312) + (-t490 + t492);
-  const double t750 = t748 + t749;
-  const double t751 = t750*s_left_wrist_2;
-  const double t752 = -t596*k6 + t751;
-  const double t753 = -t567;
-  const double t754 = t753 + t353;
-  const double t755 = t601 + t627;
-  const double t756 = t754*s_left_wrist_2 + c_left_wrist_2*t755;
-  const double t757 = t257 + k6*(t308*t308 + t309*t309) + t475;
-  const double t758 = -t757*c_left_wrist_2;
-  const double t759 = t522 - t309*(t312*k6) + t523 + k6*t353;
-  const double t760 = s_left_wrist_2*t759;
-  const double t761 = t758 + t760;
-  const double t762 = t756*k6 + t761;
-  const double t763 = -c_left_wrist_1*t752 + s_left_wrist_1*t762;
-  const double t764 = -t754*c_left_wrist_2 + t755*s_left_wrist_2;
-  const double t765 = k5*t764 - s_left_wrist_1*t752 - c_left_wrist_1*t762;
-  const double t766 = s_left_elbow*t763 + t764*k4 + c_left_elbow*t765;
-  const double t767 = -s_left_elbow*t765 + c_left_elbow*t763;
-  const double t768 = t756*c_left_wrist_1 - t596*s_left_wrist_1;
-  const double t769 = t596*c_left_wrist_1 + t756*s_left_wrist_1;
-  const double t770 = c_left_shoulder_lift*(c_left_elbow*t768 - t769*s_left_elbow);
-  const double t771 = s_left_elbow*t768 + t769*c_left_elbow;
-  const double t772 = s_left_shoulder_lift*t771;
-  const double t773 = t750*c_left_wrist_2;
-  const double t774 = -k4*t771 + t773;
-  const double t775 = -t769*k5;
-  const double t776 = (s_left_shoulder_pan*t764 + c_left_shoulder_pan*(t770 - t772))*k0
-      + c_left_shoulder_pan*(t774 + t775 - k3*(t772 - t770)) - (c_left_shoulder_lift*t767 - t764*k3
-      - t766*s_left_shoulder_lift)*s_left_shoulder_pan;
-  const double t777 = t741*c_left_wrist_2;
-  const double t778 = t777 - k5*t728;
-  const double t779 = -t731*k4 + t778;
-  const double t780 = k0*(s_left_shoulder_pan*t726 + c_left_shoulder_pan*(t730 - t732))
-      + c_left_shoulder_pan*(t779 - (t732 - t730)*k3) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t747 - (t746*s_left_shoulder_lift + t726*k3)) - t776;
-  const double t781 = t712*c_left_wrist_2;
-  const double t782 = -t719*k5 + t781;
-  const double t783 = -t722*k4 + t782;
-  const double t784 = (c_left_shoulder_pan*(t721 - t723) - t649*s_left_shoulder_pan)*k0
-      + c_left_shoulder_pan*(t783 - (t723 - t721)*k3) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t717 + t649*k3 - t718*s_left_shoulder_lift) + 0.25*t780;
-  const double t785 = t439*s_left_wrist_2;
-  const double t786 = t708*c_left_wrist_2;
-  const double t787 = t785 + t786;
-  const double t788 = t649*k6 + t787;
-  const double t789 = -t540*k6 + t781;
-  const double t790 = k5*t625 - t789*s_left_wrist_1 - t788*c_left_wrist_1;
-  const double t791 = t788*s_left_wrist_1 - t789*c_left_wrist_1;
-  const double t792 = c_left_elbow*t790 + t625*k4 + s_left_elbow*t791;
-  const double t793 = c_left_elbow*t791 - s_left_elbow*t790;
-  const double t794 = -t639 + t638;
-  const double t795 = -t794*c_left_wrist_2 + t670;
-  const double t796 = t777 - t587*k6;
-  const double t797 = t733*c_left_wrist_2;
-  const double t798 = s_left_wrist_2*t735;
-  const double t799 = t797 + t798;
-  const double t800 = t667 + t794*s_left_wrist_2;
-  const double t801 = t799 + k6*t800;
-  const double t802 = k5*t795 - s_left_wrist_1*t796 - t801*c_left_wrist_1;
-  const double t803 = t801*s_left_wrist_1 - c_left_wrist_1*t796;
-  const double t804 = -t802*s_left_elbow + t803*c_left_elbow;
-  const double t805 = t802*c_left_elbow + (t803*s_left_elbow + t795*k4);
-  const double t806 = t587*c_left_wrist_1 + s_left_wrist_1*t800;
-  const double t807 = -t587*s_left_wrist_1 + c_left_wrist_1*t800;
-  const double t808 = c_left_elbow*t806 + s_left_elbow*t807;
-  const double t809 = s_left_shoulder_lift*t808;
-  const double t810 = (-s_left_elbow*t806 + c_left_elbow*t807)*c_left_shoulder_lift;
-  const double t811 = -t742;
-  const double t812 = -k5*t806 + t811;
-  const double t813 = t812 - k4*t808;
-  const double t814 = t626 - t627;
-  const double t815 = t687 + t814*s_left_wrist_2;
-  const double t816 = t815*s_left_wrist_1 + t598*c_left_wrist_1;
-  const double t817 = t815*c_left_wrist_1 - t598*s_left_wrist_1;
-  const double t818 = c_left_elbow*t816 + s_left_elbow*t817;
-  const double t819 = t818*s_left_shoulder_lift;
-  const double t820 = c_left_shoulder_lift*(-s_left_elbow*t816 + c_left_elbow*t817);
-  const double t821 = -t814*c_left_wrist_2 + t681;
-  const double t822 = -t751;
-  const double t823 = -t818*k4 + t822;
-  const double t824 = -k5*t816;
-  const double t825 = -t598*k6 + t773;
-  const double t826 = c_left_wrist_2*t759;
-  const double t827 = t757*s_left_wrist_2;
-  const double t828 = t826 + t827;
-  const double t829 = t815*k6 + t828;
-  const double t830 = -t825*c_left_wrist_1 + s_left_wrist_1*t829;
-  const double t831 = k5*t821 - t825*s_left_wrist_1 - c_left_wrist_1*t829;
-  const double t832 = t830*s_left_elbow + t821*k4 + t831*c_left_elbow;
-  const double t833 = -s_left_elbow*t831 + t830*c_left_elbow;
-  const double t834 = (c_left_shoulder_pan*(-t819 + t820) + s_left_shoulder_pan*t821)*k0
-      + c_left_shoulder_pan*(t823 + t824 - k3*(-t820 + t819)) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t833 - t821*k3 - t832*s_left_shoulder_lift);
-  const double t835 = k0*(c_left_shoulder_pan*(-t809 + t810) + s_left_shoulder_pan*t795)
-      + c_left_shoulder_pan*(-(-t810 + t809)*k3 + t813) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t804 - t795*k3 - t805*s_left_shoulder_lift) - t834;
-  const double t836 = t650 - t651;
-  const double t837 = t654 + t653;
-  const double t838 = c_left_shoulder_lift*(c_left_elbow*t836 - s_left_elbow*t837);
-  const double t839 = c_left_elbow*t837 + s_left_elbow*t836;
-  const double t840 = s_left_shoulder_lift*t839;
-  const double t841 = -t713;
-  const double t842 = -k5*t837 + t841;
-  const double t843 = t842 - k4*t839;
-  const double t844 = c_left_shoulder_pan*(-(-t838 + t840)*k3 + t843)
-      + (c_left_shoulder_pan*(-t840 + t838) + t625*s_left_shoulder_pan)*k0
-      - (c_left_shoulder_lift*t793 - t625*k3 - s_left_shoulder_lift*t792)*s_left_shoulder_pan + 0.25*t835;
-  const double t845 = c_left_wrist_3*t548 + t547*s_left_wrist_3;
-  const double t846 = c_left_wrist_3*t547 - t548*s_left_wrist_3;
-  const double t847 = t845*t846;
-  const double t848 = qd_r[6] + qd[6];
-  const double t849 = t544 + t848 - t543;
-  const double t850 = t845*t849;
-  const double t851 = t850*s_left_wrist_3;
-  const double t852 = t848*t846 - t365*s_left_wrist_3 + t546*c_left_wrist_3;
-  const double t853 = t851 - t852*c_left_wrist_3;
-  const double t854 = -t847*c_left_wrist_2 - t853*s_left_wrist_2;
-  const double t855 = -t847*s_left_wrist_2 + t853*c_left_wrist_2;
-  const double t856 = t850*c_left_wrist_3;
-  const double t857 = -t856 - t852*s_left_wrist_3;
-  const double t858 = -s_left_wrist_1*t855 - c_left_wrist_1*t857;
-  const double t859 = -c_left_wrist_1*t855 + t857*s_left_wrist_1;
-  const double t860 = c_left_elbow*t858 + s_left_elbow*t859;
-  const double t861 = c_left_elbow*t859 - s_left_elbow*t858;
-  const double t862 = c_left_wrist_3*t559 - t557*s_left_wrist_3;
-  const double t863 = t559*s_left_wrist_3 + c_left_wrist_3*t557;
-  const double t864 = t862*t863;
-  const double t865 = qd[6] - qd_r[6];
-  const double t866 = t865*t862 - t353*s_left_wrist_3 + c_left_wrist_3*t565;
-  const double t867 = t563 + t865 - t562;
-  const double t868 = t867*t863;
-  const double t869 = t868*s_left_wrist_3;
-  const double t870 = -t866*c_left_wrist_3 + t869;
-  const double t871 = -t864*c_left_wrist_2 - t870*s_left_wrist_2;
-  const double t872 = c_left_wrist_3*t868;
-  const double t873 = -t866*s_left_wrist_3 - t872;
-  const double t874 = -t864*s_left_wrist_2 + t870*c_left_wrist_2;
-  const double t875 = t873*s_left_wrist_1 - t874*c_left_wrist_1;
-  const double t876 = -t874*s_left_wrist_1 - t873*c_left_wrist_1;
-  const double t877 = t875*c_left_elbow - t876*s_left_elbow;
-  const double t878 = t875*s_left_elbow + t876*c_left_elbow;
-  const double t879 = c_left_shoulder_pan*t854 - (-s_left_shoulder_lift*t860 + c_left_shoulder_lift*t861)*
-      s_left_shoulder_pan - (c_left_shoulder_pan*t871 - s_left_shoulder_pan*
-                             (t877*c_left_shoulder_lift - t878*s_left_shoulder_lift));
-  const double t880 = t540*c_left_wrist_3;
-  const double t881 = -t624*s_left_wrist_3;
-  const double t882 = t880 + t881;
-  const double t883 = c_left_wrist_3*t882;
-  const double t884 = t883*s_left_wrist_2;
-  const double t885 = t883*c_left_wrist_2;
-  const double t886 = t882*s_left_wrist_3;
-  const double t887 = t885*s_left_wrist_1 + c_left_wrist_1*t886;
-  const double t888 = c_left_wrist_1*t885 - s_left_wrist_1*t886;
-  const double t889 = t887*c_left_elbow + s_left_elbow*t888;
-  const double t890 = c_left_elbow*t888 - t887*s_left_elbow;
-  const double t891 = -t866;
-  const double t892 = t867*t862;
-  const double t893 = -t892;
-  const double t894 = t891 + t893;
-  const double t895 = c_left_wrist_3*t353 + t865*t863 + t565*s_left_wrist_3;
-  const double t896 = t868 + t895;
-  const double t897 = t894*c_left_wrist_3 + t896*s_left_wrist_3;
-  const double t898 = t896*c_left_wrist_3 - t894*s_left_wrist_3;
-  const double t899 = t863*t863;
-  const double t900 = t862*t862;
-  const double t901 = -t900;
-  const double t902 = t899 + t901;
-  const double t903 = t898*c_left_wrist_2 + t902*s_left_wrist_2;
-  const double t904 = -t897*c_left_wrist_1 - t903*s_left_wrist_1;
-  const double t905 = -c_left_wrist_1*t903 + t897*s_left_wrist_1;
-  const double t906 = c_left_elbow*t904 + s_left_elbow*t905;
-  const double t907 = -s_left_elbow*t904 + t905*c_left_elbow;
-  const double t908 = t902*c_left_wrist_2 - t898*s_left_wrist_2;
-  const double t909 = t845*t845;
-  const double t910 = t846*t846;
-  const double t911 = -t910;
-  const double t912 = t909 + t911;
-  const double t913 = t849*t846;
-  const double t914 = -t913;
-  const double t915 = -t852;
-  const double t916 = t914 + t915;
-  const double t917 = t845*t848 + t365*c_left_wrist_3 + t546*s_left_wrist_3;
-  const double t918 = t850 + t917;
-  const double t919 = -t916*s_left_wrist_3 + t918*c_left_wrist_3;
-  const double t920 = c_left_wrist_2*t912 - t919*s_left_wrist_2;
-  const double t921 = t912*s_left_wrist_2 + t919*c_left_wrist_2;
-  const double t922 = c_left_wrist_3*t916 + t918*s_left_wrist_3;
-  const double t923 = -t921*s_left_wrist_1 - t922*c_left_wrist_1;
-  const double t924 = t922*s_left_wrist_1 - t921*c_left_wrist_1;
-  const double t925 = -s_left_elbow*t923 + c_left_elbow*t924;
-  const double t926 = c_left_elbow*t923 + s_left_elbow*t924;
-  const double t927 = c_left_shoulder_pan*t920 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t925 - t926*s_left_shoulder_lift) - (-s_left_shoulder_pan*
-      (-t906*s_left_shoulder_lift + c_left_shoulder_lift*t907) + t908*c_left_shoulder_pan);
-  const double t928 = t624*c_left_wrist_3 + t540*s_left_wrist_3;
-  const double t929 = t928*c_left_wrist_3 + t886;
-  const double t930 = t929*s_left_wrist_2;
-  const double t931 = -t883 + t928*s_left_wrist_3;
-  const double t932 = t929*c_left_wrist_2;
-  const double t933 = -t931*c_left_wrist_1 - t932*s_left_wrist_1;
-  const double t934 = t931*s_left_wrist_1 - t932*c_left_wrist_1;
-  const double t935 = -s_left_elbow*t933 + c_left_elbow*t934;
-  const double t936 = c_left_elbow*t933 + s_left_elbow*t934;
-  const double t937 = -t847;
-  const double t938 = t937 + t589;
-  const double t939 = t938*c_left_wrist_3;
-  const double t940 = t849*t849;
-  const double t941 = -t940;
-  const double t942 = t909 + t941;
-  const double t943 = t939 - t942*s_left_wrist_3;
-  const double t944 = t914 + t852;
-  const double t945 = -t943*s_left_wrist_2 + t944*c_left_wrist_2;
-  const double t946 = t866 + t893;
-  const double t947 = t867*t867;
-  const double t948 = -t947;
-  const double t949 = t948 + t899;
-  const double t950 = -t864 + t594;
-  const double t951 = t950*c_left_wrist_3;
-  const double t952 = -t949*s_left_wrist_3 + t951;
-  const double t953 = s_left_wrist_2*t946 + t952*c_left_wrist_2;
-  const double t954 = t950*s_left_wrist_3;
-  const double t955 = t949*c_left_wrist_3 + t954;
-  const double t956 = -t953*s_left_wrist_1 - t955*c_left_wrist_1;
-  const double t957 = -t953*c_left_wrist_1 + t955*s_left_wrist_1;
-  const double t958 = c_left_elbow*t956 + s_left_elbow*t957;
-  const double t959 = -s_left_elbow*t956 + c_left_elbow*t957;
-  const double t960 = -t952*s_left_wrist_2 + c_left_wrist_2*t946;
-  const double t961 = t944*s_left_wrist_2 + t943*c_left_wrist_2;
-  const double t962 = t938*s_left_wrist_3;
-  const double t963 = t942*c_left_wrist_3 + t962;
-  const double t964 = -c_left_wrist_1*t961 + t963*s_left_wrist_1;
-  const double t965 = -s_left_wrist_1*t961 - t963*c_left_wrist_1;
-  const double t966 = c_left_elbow*t964 - s_left_elbow*t965;
-  const double t967 = s_left_elbow*t964 + c_left_elbow*t965;
-  const double t968 = t945*c_left_shoulder_pan - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t966 - s_left_shoulder_lift*t967) - (-s_left_shoulder_pan*
-      (-s_left_shoulder_lift*t958 + c_left_shoulder_lift*t959) + c_left_shoulder_pan*t960);
-  const double t969 = t882*s_left_wrist_2;
-  const double t970 = t582 - qdd_r[6] + t583;
-  const double t971 = t970*c_left_wrist_3;
-  const double t972 = c_left_wrist_2*t971;
-  const double t973 = t969 + t972;
-  const double t974 = t970*s_left_wrist_3;
-  const double t975 = -c_left_wrist_1*t974;
-  const double t976 = -t973*s_left_wrist_1 + t975;
-  const double t977 = s_left_wrist_1*t974;
-  const double t978 = t977 - c_left_wrist_1*t973;
-  const double t979 = c_left_elbow*t976 + s_left_elbow*t978;
-  const double t980 = -s_left_elbow*t976 + c_left_elbow*t978;
-  const double t981 = t882*c_left_wrist_2;
-  const double t982 = -t971*s_left_wrist_2;
-  const double t983 = t981 + t982;
-  const double t984 = t928*s_left_wrist_2;
-  const double t985 = -t974*c_left_wrist_2;
-  const double t986 = -t984 + t985;
-  const double t987 = c_left_wrist_1*t971;
-  const double t988 = -t986*s_left_wrist_1 - t987;
-  const double t989 = s_left_wrist_1*t971;
-  const double t990 = -t986*c_left_wrist_1 + t989;
-  const double t991 = t988*c_left_elbow + t990*s_left_elbow;
-  const double t992 = -t988*s_left_elbow + t990*c_left_elbow;
-  const double t993 = t974*s_left_wrist_2;
-  const double t994 = -t928*c_left_wrist_2;
-  const double t995 = t993 + t994;
-  const double t996 = t850 - t917;
-  const double t997 = t911 + t940;
-  const double t998 = t847 + t589;
-  const double t999 = -t998*s_left_wrist_3;
-  const double t1000 = c_left_wrist_3*t997 + t999;
-  const double t1001 = t996*s_left_wrist_2 + t1000*c_left_wrist_2;
-  const double t1002 = c_left_wrist_3*t998;
-  const double t1003 = t997*s_left_wrist_3 + t1002;
-  const double t1004 = -c_left_wrist_1*t1001 + t1003*s_left_wrist_1;
-  const double t1005 = -t1001*s_left_wrist_1 - t1003*c_left_wrist_1;
-  const double t1006 = c_left_elbow*t1004 - s_left_elbow*t1005;
-  const double t1007 = c_left_elbow*t1005 + s_left_elbow*t1004;
-  const double t1008 = -t1000*s_left_wrist_2 + t996*c_left_wrist_2;
-  const double t1009 = t901 + t947;
-  const double t1010 = t864 + t594;
-  const double t1011 = -t1010*s_left_wrist_3;
-  const double t1012 = t1009*c_left_wrist_3 + t1011;
-  const double t1013 = -t895 + t868;
-  const double t1014 = t1012*c_left_wrist_2 + t1013*s_left_wrist_2;
-  const double t1015 = c_left_wrist_3*t1010;
-  const double t1016 = t1009*s_left_wrist_3 + t1015;
-  const double t1017 = -t1014*c_left_wrist_1 + t1016*s_left_wrist_1;
-  const double t1018 = -c_left_wrist_1*t1016 - t1014*s_left_wrist_1;
-  const double t1019 = c_left_elbow*t1017 - s_left_elbow*t1018;
-  const double t1020 = s_left_elbow*t1017 + c_left_elbow*t1018;
-  const double t1021 = -t1012*s_left_wrist_2 + t1013*c_left_wrist_2;
-  const double t1022 = t1008*c_left_shoulder_pan - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t1006 - t1007*s_left_shoulder_lift)
-      - (-(c_left_shoulder_lift*t1019 - t1020*s_left_shoulder_lift)*s_left_shoulder_pan + c_left_shoulder_pan*t1021);
-  const double t1023 = t970*s_left_wrist_2;
-  const double t1024 = s_left_wrist_1*t1023;
-  const double t1025 = c_left_wrist_1*t1023;
-  const double t1026 = -s_left_elbow*t1024 + c_left_elbow*t1025;
-  const double t1027 = c_left_elbow*t1024 + s_left_elbow*t1025;
-  const double t1028 = t856 - t913*s_left_wrist_3;
-  const double t1029 = -t851 - c_left_wrist_3*t913;
-  const double t1030 = t1029*c_left_wrist_2 - t589*s_left_wrist_2;
-  const double t1031 = -t1028*c_left_wrist_1 - t1030*s_left_wrist_1;
-  const double t1032 = -c_left_wrist_1*t1030 + t1028*s_left_wrist_1;
-  const double t1033 = c_left_elbow*t1031 + s_left_elbow*t1032;
-  const double t1034 = -s_left_elbow*t1031 + c_left_elbow*t1032;
-  const double t1035 = -c_left_wrist_2*t589 - t1029*s_left_wrist_2;
-  const double t1036 = -t892*s_left_wrist_3 + t872;
-  const double t1037 = -t892*c_left_wrist_3 - t869;
-  const double t1038 = -t594*s_left_wrist_2 + t1037*c_left_wrist_2;
-  const double t1039 = t1036*s_left_wrist_1 - c_left_wrist_1*t1038;
-  const double t1040 = -t1036*c_left_wrist_1 - s_left_wrist_1*t1038;
-  const double t1041 = c_left_elbow*t1039 - s_left_elbow*t1040;
-  const double t1042 = s_left_elbow*t1039 + c_left_elbow*t1040;
-  const double t1043 = -c_left_wrist_2*t594 - t1037*s_left_wrist_2;
-  const double t1044 = c_left_shoulder_pan*t1035 - s_left_shoulder_pan*
-      (-t1033*s_left_shoulder_lift + c_left_shoulder_lift*t1034)
-      - (-s_left_shoulder_pan*(c_left_shoulder_lift*t1041 - t1042*s_left_shoulder_lift) + c_left_shoulder_pan*t1043);
-  const double t1045 = t970*c_left_wrist_2;
-  const double t1046 = -t993 + t994;
-  const double t1047 = t584*k7 + t785 + t786;
-  const double t1048 = c_left_wrist_3*t712 + t1047*s_left_wrist_3;
-  const double t1049 = t1048 + t974*k7;
-  const double t1050 = t707 - t540*k7 + t709;
-  const double t1051 = -t1050*s_left_wrist_3;
-  const double t1052 = t928*k7 + t1051;
-  const double t1053 = t1049*s_left_wrist_2 + (t1052*c_left_wrist_2 - k6*t971);
-  const double t1054 = t1050*c_left_wrist_3;
-  const double t1055 = t984 + t985;
-  const double t1056 = t1054 + t1055*k6;
-  const double t1057 = k5*t1046 - t1056*c_left_wrist_1 - t1053*s_left_wrist_1;
-  const double t1058 = -t1053*c_left_wrist_1 + t1056*s_left_wrist_1;
-  const double t1059 = -s_left_elbow*t1057 + c_left_elbow*t1058;
-  const double t1060 = k4*t1046 + s_left_elbow*t1058 + c_left_elbow*t1057;
-  const double t1061 = t758 + t564*(t559*k7) - k7*t565 + t760;
-  const double t1062 = t1061*s_left_wrist_3;
-  const double t1063 = -t1062;
-  const double t1064 = t1063 + t896*k7;
-  const double t1065 = -t1064*s_left_wrist_2;
-  const double t1066 = t948 + t901;
-  const double t1067 = c_left_wrist_3*t1066;
-  const double t1068 = (t564*t564 + t557*t557)*k7 + t748 + t749;
-  const double t1069 = (t594 + t560)*k7 + t827 + t826;
-  const double t1070 = c_left_wrist_3*t1068 + t1069*s_left_wrist_3;
-  const double t1071 = (t1067 + t954)*k7 + t1070;
-  const double t1072 = c_left_wrist_2*t1071;
-  const double t1073 = -t1067 - t954;
-  const double t1074 = c_left_wrist_2*t1073 + t896*s_left_wrist_2;
-  const double t1075 = -t1066*s_left_wrist_3 + t951;
-  const double t1076 = s_left_wrist_1*t1074 + t1075*c_left_wrist_1;
-  const double t1077 = t1065 + (t1072 - k5*t1076);
-  const double t1078 = c_left_wrist_1*t1074 - t1075*s_left_wrist_1;
-  const double t1079 = c_left_shoulder_lift*(-s_left_elbow*t1076 + c_left_elbow*t1078);
-  const double t1080 = s_left_elbow*t1078 + c_left_elbow*t1076;
-  const double t1081 = s_left_shoulder_lift*t1080;
-  const double t1082 = -k4*t1080;
-  const double t1083 = t1061*c_left_wrist_3;
-  const double t1084 = t1083 + k6*t1074;
-  const double t1085 = -t896*c_left_wrist_2 + t1073*s_left_wrist_2;
-  const double t1086 = t1071*s_left_wrist_2 + (t1064*c_left_wrist_2 - t1075*k6);
-  const double t1087 = k5*t1085 - t1084*c_left_wrist_1 - t1086*s_left_wrist_1;
-  const double t1088 = t1084*s_left_wrist_1 - c_left_wrist_1*t1086;
-  const double t1089 = c_left_elbow*t1087 + t1085*k4 + t1088*s_left_elbow;
-  const double t1090 = -s_left_elbow*t1087 + t1088*c_left_elbow;
-  const double t1091 = c_left_shoulder_pan*(t1077 + t1082 - k3*(-t1079 + t1081))
-      + (s_left_shoulder_pan*t1085 + c_left_shoulder_pan*(t1079 - t1081))*k0
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t1090 - k3*t1085 - t1089*s_left_shoulder_lift);
-  const double t1092 = (t545*t545 + t548*t548)*k7 + t740 + t739;
-  const double t1093 = t797 + t798 + (t589 + t549)*k7;
-  const double t1094 = c_left_wrist_3*t1092 + t1093*s_left_wrist_3;
-  const double t1095 = t911 + t941;
-  const double t1096 = c_left_wrist_3*t1095;
-  const double t1097 = t1094 + (t1096 + t962)*k7;
-  const double t1098 = t734 + (t547*k7*t545 + t736 - t546*k7);
-  const double t1099 = -t1098*s_left_wrist_3;
-  const double t1100 = t1099 + t918*k7;
-  const double t1101 = t939 - t1095*s_left_wrist_3;
-  const double t1102 = t1097*s_left_wrist_2 + (t1100*c_left_wrist_2 - t1101*k6);
-  const double t1103 = -t1096 - t962;
-  const double t1104 = c_left_wrist_2*t1103 + t918*s_left_wrist_2;
-  const double t1105 = c_left_wrist_3*t1098;
-  const double t1106 = k6*t1104 + t1105;
-  const double t1107 = -t1102*c_left_wrist_1 + t1106*s_left_wrist_1;
-  const double t1108 = -t918*c_left_wrist_2 + s_left_wrist_2*t1103;
-  const double t1109 = k5*t1108 - t1106*c_left_wrist_1 - t1102*s_left_wrist_1;
-  const double t1110 = s_left_elbow*t1107 + t1108*k4 + c_left_elbow*t1109;
-  const double t1111 = -s_left_elbow*t1109 + c_left_elbow*t1107;
-  const double t1112 = c_left_wrist_1*t1101 + s_left_wrist_1*t1104;
-  const double t1113 = -t1101*s_left_wrist_1 + c_left_wrist_1*t1104;
-  const double t1114 = t1112*c_left_elbow + s_left_elbow*t1113;
-  const double t1115 = t1114*s_left_shoulder_lift;
-  const double t1116 = c_left_shoulder_lift*(c_left_elbow*t1113 - t1112*s_left_elbow);
-  const double t1117 = -t1100*s_left_wrist_2 + t1097*c_left_wrist_2;
-  const double t1118 = t1117 - t1112*k5;
-  const double t1119 = t1118 - t1114*k4;
-  const double t1120 = (c_left_shoulder_pan*(-t1115 + t1116) + s_left_shoulder_pan*t1108)*k0
-      + c_left_shoulder_pan*(-(-t1116 + t1115)*k3 + t1119) - (c_left_shoulder_lift*t1111 - k3*t1108
-      - s_left_shoulder_lift*t1110)*s_left_shoulder_pan - t1091;
-  const double t1121 = t1055*s_left_wrist_1 + t987;
-  const double t1122 = t1055*c_left_wrist_1 - t989;
-  const double t1123 = c_left_elbow*t1121 + s_left_elbow*t1122;
-  const double t1124 = -t1052*s_left_wrist_2 + t1049*c_left_wrist_2;
-  const double t1125 = -k5*t1121 + t1124;
-  const double t1126 = -k4*t1123 + t1125;
-  const double t1127 = c_left_shoulder_lift*(c_left_elbow*t1122 - s_left_elbow*t1121);
-  const double t1128 = s_left_shoulder_lift*t1123;
-  const double t1129 = c_left_shoulder_pan*(t1126 - (-t1127 + t1128)*k3)
-      + (s_left_shoulder_pan*t1046 + c_left_shoulder_pan*(t1127 - t1128))*k0
-      - s_left_shoulder_pan*(t1059*c_left_shoulder_lift - k3*t1046 - t1060*s_left_shoulder_lift) + 0.25*t1120;
-  const double t1130 = -t972 + t969;
-  const double t1131 = t977 + c_left_wrist_1*t1130;
-  const double t1132 = t1130*s_left_wrist_1 + t975;
-  const double t1133 = c_left_shoulder_lift*(t1131*c_left_elbow - s_left_elbow*t1132);
-  const double t1134 = c_left_elbow*t1132 + t1131*s_left_elbow;
-  const double t1135 = t1134*s_left_shoulder_lift;
-  const double t1136 = -(t712*s_left_wrist_3 - t1047*c_left_wrist_3);
-  const double t1137 = t971*k7 + t1136;
-  const double t1138 = t882*k7 - t1054;
-  const double t1139 = t1137*c_left_wrist_2 - t1138*s_left_wrist_2;
-  const double t1140 = t1139 - k5*t1132;
-  const double t1141 = -t1134*k4 + t1140;
-  const double t1142 = t1137*s_left_wrist_2 + (t1138*c_left_wrist_2 + k6*t974);
-  const double t1143 = k6*t1130 + t1051;
-  const double t1144 = -t1142*c_left_wrist_1 + s_left_wrist_1*t1143;
-  const double t1145 = -t981 + t982;
-  const double t1146 = k5*t1145 - c_left_wrist_1*t1143 - t1142*s_left_wrist_1;
-  const double t1147 = t1144*c_left_elbow - s_left_elbow*t1146;
-  const double t1148 = t1144*s_left_elbow + t1145*k4 + c_left_elbow*t1146;
-  const double t1149 = t852 + t913;
-  const double t1150 = t909 + t940;
-  const double t1151 = t1150*s_left_wrist_3;
-  const double t1152 = -t1002 - t1151;
-  const double t1153 = s_left_wrist_2*t1149 + t1152*c_left_wrist_2;
-  const double t1154 = t1153*k6 + t1099;
-  const double t1155 = -t1105 + t1149*k7;
-  const double t1156 = t999 + t1150*c_left_wrist_3;
-  const double t1157 = -(-t1093*c_left_wrist_3 + t1092*s_left_wrist_3);
-  const double t1158 = (t1002 + t1151)*k7 + t1157;
-  const double t1159 = t1155*c_left_wrist_2 - t1156*k6 + t1158*s_left_wrist_2;
-  const double t1160 = t1154*s_left_wrist_1 - t1159*c_left_wrist_1;
-  const double t1161 = -c_left_wrist_2*t1149 + t1152*s_left_wrist_2;
-  const double t1162 = k5*t1161 - t1154*c_left_wrist_1 - t1159*s_left_wrist_1;
-  const double t1163 = s_left_elbow*t1160 + k4*t1161 + c_left_elbow*t1162;
-  const double t1164 = -s_left_elbow*t1162 + c_left_elbow*t1160;
-  const double t1165 = t1158*c_left_wrist_2 - t1155*s_left_wrist_2;
-  const double t1166 = t1156*c_left_wrist_1 + t1153*s_left_wrist_1;
-  const double t1167 = t1165 - t1166*k5;
-  const double t1168 = t1153*c_left_wrist_1 - t1156*s_left_wrist_1;
-  const double t1169 = t1166*c_left_elbow + s_left_elbow*t1168;
-  const double t1170 = t1167 - t1169*k4;
-  const double t1171 = c_left_shoulder_lift*(c_left_elbow*t1168 - t1166*s_left_elbow);
-  const double t1172 = t1169*s_left_shoulder_lift;
-  const double t1173 = t892 + t866;
-  const double t1174 = t899 + t947;
-  const double t1175 = t1174*s_left_wrist_3;
-  const double t1176 = -t1175 - t1015;
-  const double t1177 = -t1173*c_left_wrist_2 + t1176*s_left_wrist_2;
-  const double t1178 = t1176*c_left_wrist_2 + t1173*s_left_wrist_2;
-  const double t1179 = t1063 + k6*t1178;
-  const double t1180 = -t1083;
-  const double t1181 = t1173*k7 + t1180;
-  const double t1182 = -c_left_wrist_3*t1069;
-  const double t1183 = t1068*s_left_wrist_3;
-  const double t1184 = -(t1182 + t1183) + (t1015 + t1175)*k7;
-  const double t1185 = t1174*c_left_wrist_3 + t1011;
-  const double t1186 = t1181*c_left_wrist_2 - t1185*k6 + t1184*s_left_wrist_2;
-  const double t1187 = k5*t1177 - c_left_wrist_1*t1179 - t1186*s_left_wrist_1;
-  const double t1188 = s_left_wrist_1*t1179 - t1186*c_left_wrist_1;
-  const double t1189 = -s_left_elbow*t1187 + c_left_elbow*t1188;
-  const double t1190 = s_left_elbow*t1188 + t1177*k4 + t1187*c_left_elbow;
-  const double t1191 = s_left_wrist_1*t1178 + t1185*c_left_wrist_1;
-  const double t1192 = c_left_wrist_1*t1178 - t1185*s_left_wrist_1;
-  const double t1193 = c_left_elbow*t1191 + s_left_elbow*t1192;
-  const double t1194 = s_left_shoulder_lift*t1193;
-  const double t1195 = c_left_shoulder_lift*(-s_left_elbow*t1191 + c_left_elbow*t1192);
-  const double t1196 = -t1181*s_left_wrist_2;
-  const double t1197 = t1196 - k5*t1191;
-  const double t1198 = -k4*t1193 + t1197;
-  const double t1199 = t1184*c_left_wrist_2;
-  const double t1200 = k0*(c_left_shoulder_pan*(-t1194 + t1195) + s_left_shoulder_pan*t1177)
-      + c_left_shoulder_pan*(t1198 + t1199 - k3*(-t1195 + t1194))
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t1189 - t1177*k3 - t1190*s_left_shoulder_lift);
-  const double t1201 = c_left_shoulder_pan*(t1170 - (-t1171 + t1172)*k3)
-      + k0*(s_left_shoulder_pan*t1161 + c_left_shoulder_pan*(-t1172 + t1171))
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t1164 - k3*t1161 - t1163*s_left_shoulder_lift) - t1200;
-  const double t1202 = c_left_shoulder_pan*(-(-t1133 + t1135)*k3 + t1141)
-      + (s_left_shoulder_pan*t1145 + c_left_shoulder_pan*(t1133 - t1135))*k0
-      - s_left_shoulder_pan*(t1147*c_left_shoulder_lift - t1145*k3 - s_left_shoulder_lift*t1148) + 0.25*t1201;
-  const double t1203 = qd[7] - qd_r[7];
-  const double t1204 = t5*c_right_shoulder_pan;
-  const double t1205 = t1203*t1204;
-  const double t1206 = t1205*s_right_shoulder_pan;
-  const double t1207 = t5*s_right_shoulder_pan;
-  const double t1208 = t1203*t1207;
-  const double t1209 = c_right_shoulder_pan*t1208;
-  const double t1210 = t1*s_right_shoulder_pan;
-  const double t1211 = qd_r[7] + qd[7];
-  const double t1212 = t1210*t1211;
-  const double t1213 = c_right_shoulder_pan*t1212;
-  const double t1214 = c_right_shoulder_pan*t1;
-  const double t1215 = t1214*t1211;
-  const double t1216 = t1215*s_right_shoulder_pan;
-  const double t1217 = s_right_shoulder_pan*qdd_r[0];
-  const double t1218 = -t1205;
-  const double t1219 = -t1208;
-  const double t1220 = -t1215;
-  const double t1221 = -t1212;
-  const double t1222 = (t1221 + t1221)*s_right_shoulder_pan - c_right_shoulder_pan*(t1220 + t1220)
-      - (-c_right_shoulder_pan*(t1218 + t1218) + (t1219 + t1219)*s_right_shoulder_pan);
-  const double t1223 = c_right_shoulder_pan*qdd_r[0];
-  const double t1224 = t1210*t1210;
-  const double t1225 = t1211*t1211;
-  const double t1226 = -t1225;
-  const double t1227 = t1207*t1207;
-  const double t1228 = t1203*t1203;
-  const double t1229 = -t1213;
-  const double t1230 = -t1209;
-  const double t1231 = t1214*t1214;
-  const double t1232 = t1204*t1204;
-  const double t1233 = t27*k8;
-  const double t1234 = t29*k8;
-  const double t1235 = -(k8*(-t1214*s_right_shoulder_pan*t1210 - c_right_shoulder_pan*(t1231 + t1225))
-                         + t1234*c_right_shoulder_pan + (-k8*(-t1204*s_right_shoulder_pan*t1207
-      - c_right_shoulder_pan*(t1228 + t1232)) - c_right_shoulder_pan*t1233));
-  const double t1236 = qdd_r[7]*k8;
-  const double t1237 = t1204*t1207;
-  const double t1238 = t1214*t1210;
-  const double t1239 = t1234*s_right_shoulder_pan - k8*((t1224 + t1225)*s_right_shoulder_pan
-                                                        + c_right_shoulder_pan*t1238) - (t1233*s_right_shoulder_pan
-      - k8*(t1237*c_right_shoulder_pan + (t1228 + t1227)*s_right_shoulder_pan));
-  const double t1240 = c_right_shoulder_lift*t1217 + qdd_r[7]*s_right_shoulder_lift;
-  const double t1241 = t1203*s_right_shoulder_lift + c_right_shoulder_lift*t1207;
-  const double t1242 = -t1207*s_right_shoulder_lift + t1203*c_right_shoulder_lift;
-  const double t1243 = t1241*t1242;
-  const double t1244 = qd[8] - qd_r[8];
-  const double t1245 = t1204 - t1244;
-  const double t1246 = t1241*t1245;
-  const double t1247 = t1246*s_right_shoulder_lift;
-  const double t1248 = c_right_shoulder_lift*t1205 + t1244*t1242;
-  const double t1249 = qd[8] + qd_r[8];
-  const double t1250 = c_right_shoulder_lift*t1211 - t1210*s_right_shoulder_lift;
-  const double t1251 = t1249*t1250 + t1215*c_right_shoulder_lift;
-  const double t1252 = t1214 - t1249;
-  const double t1253 = c_right_shoulder_lift*t1210 + t1211*s_right_shoulder_lift;
-  const double t1254 = t1252*t1253;
-  const double t1255 = s_right_shoulder_lift*t1254;
-  const double t1256 = t1253*t1250;
-  const double t1257 = s_right_shoulder_pan*(c_right_shoulder_lift*t1251 + t1255) + t1256*c_right_shoulder_pan
-      - (t1243*c_right_shoulder_pan + (t1247 + c_right_shoulder_lift*t1248)*s_right_shoulder_pan);
-  const double t1258 = s_right_shoulder_lift*t1240;
-  const double t1259 = -qdd_r[7]*c_right_shoulder_lift + s_right_shoulder_lift*t1217;
-  const double t1260 = t1249*t1253 + t1215*s_right_shoulder_lift;
-  const double t1261 = -t1260;
-  const double t1262 = t1261 + t1254;
-  const double t1263 = t1252*t1250;
-  const double t1264 = -t1251 + t1263;
-  const double t1265 = t1253*t1253;
-  const double t1266 = t1250*t1250;
-  const double t1267 = t1265 - t1266;
-  const double t1268 = t1241*t1241;
-  const double t1269 = t1242*t1242;
-  const double t1270 = t1268 - t1269;
-  const double t1271 = t1241*t1244 + s_right_shoulder_lift*t1205;
-  const double t1272 = -t1271;
-  const double t1273 = t1272 + t1246;
-  const double t1274 = t1245*t1242;
-  const double t1275 = t1274 - t1248;
-  const double t1276 = s_right_shoulder_pan*(c_right_shoulder_lift*t1262 + s_right_shoulder_lift*t1264)
-      - c_right_shoulder_pan*t1267 - (-c_right_shoulder_pan*t1270
-                                      + (c_right_shoulder_lift*t1273 + s_right_shoulder_lift*t1275)*
-                                      s_right_shoulder_pan);
-  const double t1277 = -t1223 + qdd_r[8];
-  const double t1278 = t1277*c_right_shoulder_lift;
-  const double t1279 = t1251 + t1263;
-  const double t1280 = t1252*t1252;
-  const double t1281 = -t1280;
-  const double t1282 = t1265 + t1281;
-  const double t1283 = t1256 + t1212;
-  const double t1284 = t1274 + t1248;
-  const double t1285 = t1243 + t1208;
-  const double t1286 = t1245*t1245;
-  const double t1287 = -t1286;
-  const double t1288 = t1287 + t1268;
-  const double t1289 = (s_right_shoulder_lift*t1282 + c_right_shoulder_lift*t1283)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t1279 - (-t1284*c_right_shoulder_pan
-                                      + (t1285*c_right_shoulder_lift + t1288*s_right_shoulder_lift)*
-                                      s_right_shoulder_pan);
-  const double t1290 = t1281 + t1266;
-  const double t1291 = t1256 + t1221;
-  const double t1292 = -t1254;
-  const double t1293 = t1261 + t1292;
-  const double t1294 = -t1246;
-  const double t1295 = t1294 + t1272;
-  const double t1296 = t1287 + t1269;
-  const double t1297 = t1243 + t1219;
-  const double t1298 = s_right_shoulder_pan*(t1290*c_right_shoulder_lift + t1291*s_right_shoulder_lift)
-      - t1293*c_right_shoulder_pan - (-t1295*c_right_shoulder_pan
-                                      + (c_right_shoulder_lift*t1296 + s_right_shoulder_lift*t1297)*
-                                      s_right_shoulder_pan);
-  const double t1299 = t1277*s_right_shoulder_lift;
-  const double t1300 = 0.25*(t1229 + (-t1255 - c_right_shoulder_lift*t1263)*s_right_shoulder_pan
-                             - (t1230 + (-t1247 - t1274*c_right_shoulder_lift)*s_right_shoulder_pan));
-  const double t1301 = c_right_shoulder_pan*k2;
-  const double t1302 = t1301 + t1217*k9;
-  const double t1303 = s_right_shoulder_lift*t1302;
-  const double t1304 = -t1256;
-  const double t1305 = -s_right_shoulder_lift*(t1304 + t1221) + (t1266 + t1280)*c_right_shoulder_lift;
-  const double t1306 = t1260 + t1292;
-  const double t1307 = t1301*s_right_shoulder_lift;
-  const double t1308 = t1294 + t1271;
-  const double t1309 = -t1243;
-  const double t1310 = -(t1219 + t1309)*s_right_shoulder_lift + (t1286 + t1269)*c_right_shoulder_lift;
-  const double t1311 = k2*s_right_shoulder_pan;
-  const double t1312 = s_right_shoulder_lift*t1311;
-  const double t1313 = -t1312;
-  const double t1314 = -k8*t27 + k10*t104;
-  const double t1315 = c_right_shoulder_lift*t1314;
-  const double t1316 = s_right_shoulder_pan*(k10*t1308 + t1307) - c_right_shoulder_pan*(k10*t1310 - (t1313 + t1315))
-      - k8*(t1308*s_right_shoulder_pan - c_right_shoulder_pan*t1310);
-  const double t1317 = k10*t112 - k8*t29;
-  const double t1318 = c_right_shoulder_lift*t1317;
-  const double t1319 = -(t1313 + t1318);
-  const double t1320 = (k10*t1306 + t1307)*s_right_shoulder_pan
-      - k8*(-c_right_shoulder_pan*t1305 + s_right_shoulder_pan*t1306) - (t1319 + k10*t1305)*c_right_shoulder_pan
-      - t1316;
-  const double t1321 = k11*t1223 + t1311;
-  const double t1322 = t1321*s_right_shoulder_lift;
-  const double t1323 = (t1303 + k10*t1259)*s_right_shoulder_pan
-      - k8*(t1259*s_right_shoulder_pan - c_right_shoulder_pan*t1299)
-      - (t1322 + t1277*(k10*s_right_shoulder_lift))*c_right_shoulder_pan + 0.25*t1320;
-  const double t1324 = c_right_shoulder_lift*t1302;
-  const double t1325 = c_right_shoulder_lift*(t1304 + t1212) - (t1265 + t1280)*s_right_shoulder_lift;
-  const double t1326 = -t1263 + t1251;
-  const double t1327 = c_right_shoulder_lift*t1311;
-  const double t1328 = s_right_shoulder_lift*t1317;
-  const double t1329 = t1327 + t1328;
-  const double t1330 = -(t1268 + t1286)*s_right_shoulder_lift + (t1208 + t1309)*c_right_shoulder_lift;
-  const double t1331 = t1314*s_right_shoulder_lift;
-  const double t1332 = t1327 + t1331;
-  const double t1333 = t1301*c_right_shoulder_lift;
-  const double t1334 = t1248 - t1274;
-  const double t1335 = (t1333 + t1334*k10)*s_right_shoulder_pan - (k10*t1330 + t1332)*c_right_shoulder_pan
-      - k8*(t1334*s_right_shoulder_pan - t1330*c_right_shoulder_pan);
-  const double t1336 = (k10*t1326 + t1333)*s_right_shoulder_pan
-      - (-c_right_shoulder_pan*t1325 + s_right_shoulder_pan*t1326)*k8 - c_right_shoulder_pan*(t1329 + k10*t1325)
-      - t1335;
-  const double t1337 = c_right_shoulder_lift*t1321;
-  const double t1338 = (t1324 + k10*t1240)*s_right_shoulder_pan
-      - k8*(s_right_shoulder_pan*t1240 - c_right_shoulder_pan*t1278) - (t1337 + k10*t1278)*c_right_shoulder_pan
-      + t1336*0.25;
-  const double t1339 = -s_right_elbow*t1259 + c_right_elbow*t1240;
-  const double t1340 = c_right_elbow*t1339;
-  const double t1341 = s_right_elbow*t1339;
-  const double t1342 = -t1241*s_right_elbow + c_right_elbow*t1242;
-  const double t1343 = s_right_elbow*t1242 + t1241*c_right_elbow;
-  const double t1344 = t1342*t1343;
-  const double t1345 = -qd_r[9] + qd[9];
-  const double t1346 = c_right_elbow*t1248 - s_right_elbow*t1271 + t1342*t1345;
-  const double t1347 = -t1204;
-  const double t1348 = t1244 + t1345;
-  const double t1349 = t1347 + t1348;
-  const double t1350 = t1343*t1349;
-  const double t1351 = s_right_elbow*t1350;
-  const double t1352 = t1346*c_right_elbow - t1351;
-  const double t1353 = c_right_elbow*t1350;
-  const double t1354 = -t1353 - t1346*s_right_elbow;
-  const double t1355 = s_right_elbow*t1250 + t1253*c_right_elbow;
-  const double t1356 = -t1214;
-  const double t1357 = qd[9] + qd_r[9];
-  const double t1358 = t1357 + t1249;
-  const double t1359 = t1356 + t1358;
-  const double t1360 = t1355*t1359;
-  const double t1361 = s_right_elbow*t1360;
-  const double t1362 = c_right_elbow*t1250 - t1253*s_right_elbow;
-  const double t1363 = t1357*t1362 - t1260*s_right_elbow + t1251*c_right_elbow;
-  const double t1364 = -t1361 + t1363*c_right_elbow;
-  const double t1365 = c_right_elbow*t1360;
-  const double t1366 = -t1363*s_right_elbow - t1365;
-  const double t1367 = t1355*t1362;
-  const double t1368 = (c_right_shoulder_lift*t1364 + s_right_shoulder_lift*t1366)*s_right_shoulder_pan
-      + t1367*c_right_shoulder_pan - (c_right_shoulder_pan*t1344
-                                      + (c_right_shoulder_lift*t1352 + s_right_shoulder_lift*t1354)*
-                                      s_right_shoulder_pan);
-  const double t1369 = t1343*t1343;
-  const double t1370 = t1342*t1342;
-  const double t1371 = t1369 - t1370;
-  const double t1372 = t1342*t1349;
-  const double t1373 = -t1372;
-  const double t1374 = t1373 - t1346;
-  const double t1375 = t1345*t1343 + s_right_elbow*t1248 + c_right_elbow*t1271;
-  const double t1376 = -t1375;
-  const double t1377 = -t1350 + t1376;
-  const double t1378 = c_right_elbow*t1374 - s_right_elbow*t1377;
-  const double t1379 = c_right_elbow*t1377 + s_right_elbow*t1374;
-  const double t1380 = t1362*t1362;
-  const double t1381 = t1355*t1355;
-  const double t1382 = -t1380 + t1381;
-  const double t1383 = t1260*c_right_elbow + t1251*s_right_elbow + t1357*t1355;
-  const double t1384 = -t1383;
-  const double t1385 = -t1360 + t1384;
-  const double t1386 = t1362*t1359;
-  const double t1387 = -t1386;
-  const double t1388 = -t1363 + t1387;
-  const double t1389 = t1385*c_right_elbow + t1388*s_right_elbow;
-  const double t1390 = -s_right_elbow*t1385 + t1388*c_right_elbow;
-  const double t1391 = (c_right_shoulder_lift*t1389 + t1390*s_right_shoulder_lift)*s_right_shoulder_pan
-      - t1382*c_right_shoulder_pan - (-t1371*c_right_shoulder_pan
-                                      + s_right_shoulder_pan*(s_right_shoulder_lift*t1378
-      + t1379*c_right_shoulder_lift));
-  const double t1392 = c_right_elbow*t1259 + s_right_elbow*t1240;
-  const double t1393 = -t1392*c_right_elbow - t1341;
-  const double t1394 = -t1340 + t1392*s_right_elbow;
-  const double t1395 = t1363 + t1387;
-  const double t1396 = t1367 + t1212;
-  const double t1397 = t1396*s_right_elbow;
-  const double t1398 = t1359*t1359;
-  const double t1399 = -t1398;
-  const double t1400 = t1399 + t1381;
-  const double t1401 = -t1397 + t1400*c_right_elbow;
-  const double t1402 = t1396*c_right_elbow;
-  const double t1403 = t1402 + t1400*s_right_elbow;
-  const double t1404 = t1373 + t1346;
-  const double t1405 = t1208 + t1344;
-  const double t1406 = t1405*s_right_elbow;
-  const double t1407 = t1349*t1349;
-  const double t1408 = -t1407;
-  const double t1409 = t1369 + t1408;
-  const double t1410 = -t1406 + t1409*c_right_elbow;
-  const double t1411 = t1405*c_right_elbow;
-  const double t1412 = t1409*s_right_elbow + t1411;
-  const double t1413 = s_right_shoulder_pan*(s_right_shoulder_lift*t1401 + c_right_shoulder_lift*t1403)
-      - t1395*c_right_shoulder_pan - (-c_right_shoulder_pan*t1404
-                                      + (t1410*s_right_shoulder_lift + t1412*c_right_shoulder_lift)*
-                                      s_right_shoulder_pan);
-  const double t1414 = t1277 + qdd_r[9];
-  const double t1415 = s_right_elbow*t1414;
-  const double t1416 = -s_right_shoulder_lift*t1415;
-  const double t1417 = c_right_elbow*t1414;
-  const double t1418 = c_right_shoulder_lift*t1417;
-  const double t1419 = t1416 + t1418;
-  const double t1420 = t1360 + t1384;
-  const double t1421 = t1380 + t1399;
-  const double t1422 = t1367 + t1221;
-  const double t1423 = t1421*c_right_elbow + s_right_elbow*t1422;
-  const double t1424 = t1422*c_right_elbow - t1421*s_right_elbow;
-  const double t1425 = t1219 + t1344;
-  const double t1426 = t1370 + t1408;
-  const double t1427 = t1425*c_right_elbow - s_right_elbow*t1426;
-  const double t1428 = c_right_elbow*t1426 + t1425*s_right_elbow;
-  const double t1429 = t1350 + t1376;
-  const double t1430 = s_right_shoulder_pan*(t1423*c_right_shoulder_lift + t1424*s_right_shoulder_lift)
-      - t1420*c_right_shoulder_pan - ((s_right_shoulder_lift*t1427 + t1428*c_right_shoulder_lift)*s_right_shoulder_pan
-                                      - t1429*c_right_shoulder_pan);
-  const double t1431 = c_right_shoulder_lift*t1415;
-  const double t1432 = t1417*s_right_shoulder_lift;
-  const double t1433 = c_right_elbow*t1386 + t1361;
-  const double t1434 = t1365 - s_right_elbow*t1386;
-  const double t1435 = -s_right_elbow*t1372 + t1353;
-  const double t1436 = t1351 + t1372*c_right_elbow;
-  const double t1437 = t1229 + (c_right_shoulder_lift*t1433 + t1434*s_right_shoulder_lift)*s_right_shoulder_pan
-      - (s_right_shoulder_pan*(s_right_shoulder_lift*t1435 + t1436*c_right_shoulder_lift) + t1230);
-  const double t1438 = t1431 + t1432;
-  const double t1439 = t1380 + t1398;
-  const double t1440 = -t1402 + t1439*s_right_elbow;
-  const double t1441 = c_right_shoulder_lift*(t1439*c_right_elbow + t1397) - t1440*s_right_shoulder_lift;
-  const double t1442 = t1360 + t1383;
-  const double t1443 = t1370 + t1407;
-  const double t1444 = -t1411 + s_right_elbow*t1443;
-  const double t1445 = c_right_shoulder_lift*(t1406 + c_right_elbow*t1443) - t1444*s_right_shoulder_lift;
-  const double t1446 = -t1444*k12;
-  const double t1447 = t1327 + t1331 + (t1245*t1245 + t1242*t1242)*k12;
-  const double t1448 = t1447*s_right_elbow;
-  const double t1449 = t1312 - t1315 + t1285*k12;
-  const double t1450 = t1449*c_right_elbow;
-  const double t1451 = t1448 + t1450;
-  const double t1452 = t1350 + t1375;
-  const double t1453 = -t1241*(k12*t1245);
-  const double t1454 = t1301 + k12*t1271;
-  const double t1455 = t1453 + t1454;
-  const double t1456 = c_right_elbow*t1455;
-  const double t1457 = k12*t1452 + t1456;
-  const double t1458 = s_right_elbow*t1455;
-  const double t1459 = (t1457*s_right_shoulder_lift + (k10*t1452 + t1458*c_right_shoulder_lift))*s_right_shoulder_pan
-      - c_right_shoulder_pan*(k10*t1445 + (t1446 + t1451)) - k8*
-      (-t1445*c_right_shoulder_pan + t1452*s_right_shoulder_pan);
-  const double t1460 = t1312 - t1318 + t1283*k12;
-  const double t1461 = c_right_elbow*t1460;
-  const double t1462 = k12*(t1250*t1250 + t1252*t1252) + (t1327 + t1328);
-  const double t1463 = s_right_elbow*t1462;
-  const double t1464 = t1461 + t1463;
-  const double t1465 = t1464 - t1440*k12;
-  const double t1466 = t1260*k12 - t1252*k12*t1253;
-  const double t1467 = t1301 + t1466;
-  const double t1468 = c_right_elbow*t1467;
-  const double t1469 = k12*t1442 + t1468;
-  const double t1470 = s_right_elbow*t1467;
-  const double t1471 = (t1469*s_right_shoulder_lift + (c_right_shoulder_lift*t1470 + k10*t1442))*s_right_shoulder_pan
-      - (k8*(-c_right_shoulder_pan*t1441 + t1442*s_right_shoulder_pan) + (t1465 + k10*t1441)*c_right_shoulder_pan)
-      - t1459;
-  const double t1472 = s_right_elbow*t1337;
-  const double t1473 = t1322 + t1277*k12;
-  const double t1474 = t1473*c_right_elbow;
-  const double t1475 = t1472 + t1474;
-  const double t1476 = k12*t1417 + t1475;
-  const double t1477 = k12*t1259;
-  const double t1478 = t1477 + t1302;
-  const double t1479 = c_right_elbow*t1478;
-  const double t1480 = t1392*k12 + t1479;
-  const double t1481 = s_right_elbow*t1478;
-  const double t1482 = (k10*t1392 + t1481*c_right_shoulder_lift + t1480*s_right_shoulder_lift)*s_right_shoulder_pan
-      - ((-c_right_shoulder_pan*t1438 + t1392*s_right_shoulder_pan)*k8 + (t1476 + k10*t1438)*c_right_shoulder_pan)
-      + t1471*0.25;
-  const double t1483 = -t1367;
-  const double t1484 = t1212 + t1483;
-  const double t1485 = -t1381 + t1399;
-  const double t1486 = t1484*s_right_elbow - c_right_elbow*t1485;
-  const double t1487 = c_right_shoulder_lift*(t1484*c_right_elbow + s_right_elbow*t1485) - s_right_shoulder_lift*t1486;
-  const double t1488 = c_right_elbow*t1462;
-  const double t1489 = -s_right_elbow*t1460;
-  const double t1490 = t1488 + t1489;
-  const double t1491 = -k12*t1486 + t1490;
-  const double t1492 = t1363 + t1386;
-  const double t1493 = -t1470 + k12*t1492;
-  const double t1494 = t1447*c_right_elbow;
-  const double t1495 = -t1449*s_right_elbow;
-  const double t1496 = t1494 + t1495;
-  const double t1497 = -t1369 + t1408;
-  const double t1498 = -t1344 + t1208;
-  const double t1499 = -c_right_elbow*t1497 + t1498*s_right_elbow;
-  const double t1500 = -t1499*k12;
-  const double t1501 = -t1499*s_right_shoulder_lift + c_right_shoulder_lift*(t1498*c_right_elbow + s_right_elbow*t1497);
-  const double t1502 = t1346 + t1372;
-  const double t1503 = k12*t1502 - t1458;
-  const double t1504 = (c_right_shoulder_lift*t1456 + k10*t1502 + s_right_shoulder_lift*t1503)*s_right_shoulder_pan
-      - (c_right_shoulder_pan*(t1496 + t1500 + k10*t1501) + k8*
-         (-c_right_shoulder_pan*t1501 + s_right_shoulder_pan*t1502));
-  const double t1505 = (t1493*s_right_shoulder_lift + (k10*t1492 + c_right_shoulder_lift*t1468))*s_right_shoulder_pan
-      - c_right_shoulder_pan*(k10*t1487 + t1491) - k8*(-c_right_shoulder_pan*t1487 + t1492*s_right_shoulder_pan)
-      - t1504;
-  const double t1506 = -t1481 + k12*t1339;
-  const double t1507 = c_right_elbow*t1337 - s_right_elbow*t1473;
-  const double t1508 = t1507 - k12*t1415;
-  const double t1509 = 0.25*t1505 + (s_right_shoulder_pan*(c_right_shoulder_lift*t1479 + k10*t1339
-                                                           + s_right_shoulder_lift*t1506) - k8*
-                                     (-t1419*c_right_shoulder_pan + t1339*s_right_shoulder_pan)
-                                     - c_right_shoulder_pan*(k10*t1419 + t1508));
-  const double t1510 = t1355*c_right_wrist_1 + s_right_wrist_1*t1362;
-  const double t1511 = t1355*s_right_wrist_1;
-  const double t1512 = -c_right_wrist_1*t1362;
-  const double t1513 = t1511 + t1512;
-  const double t1514 = t1510*t1513;
-  const double t1515 = c_right_wrist_1*t1343 + s_right_wrist_1*t1342;
-  const double t1516 = -c_right_wrist_1*t1342;
-  const double t1517 = s_right_wrist_1*t1343;
-  const double t1518 = t1516 + t1517;
-  const double t1519 = t1515*t1518;
-  const double t1520 = -qd_r[10] + qd[10];
-  const double t1521 = t1347 + (t1520 + t1348);
-  const double t1522 = t1521*t1515;
-  const double t1523 = s_right_wrist_1*t1522;
-  const double t1524 = t1520*t1518 + s_right_wrist_1*t1375 - c_right_wrist_1*t1346;
-  const double t1525 = -t1523 - c_right_wrist_1*t1524;
-  const double t1526 = c_right_wrist_1*t1522;
-  const double t1527 = -t1526 + s_right_wrist_1*t1524;
-  const double t1528 = t1525*c_right_elbow + s_right_elbow*t1527;
-  const double t1529 = c_right_elbow*t1527 - t1525*s_right_elbow;
-  const double t1530 = qd_r[10] + qd[10];
-  const double t1531 = t1530 + t1358 + t1356;
-  const double t1532 = t1510*t1531;
-  const double t1533 = s_right_wrist_1*t1532;
-  const double t1534 = t1530*t1513 - c_right_wrist_1*t1363 + s_right_wrist_1*t1383;
-  const double t1535 = -t1533 - c_right_wrist_1*t1534;
-  const double t1536 = c_right_wrist_1*t1532;
-  const double t1537 = s_right_wrist_1*t1534 - t1536;
-  const double t1538 = t1535*c_right_elbow + t1537*s_right_elbow;
-  const double t1539 = -t1535*s_right_elbow + t1537*c_right_elbow;
-  const double t1540 = (c_right_shoulder_lift*t1538 + s_right_shoulder_lift*t1539)*s_right_shoulder_pan
-      - t1514*c_right_shoulder_pan - (-c_right_shoulder_pan*t1519
-                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1528
-      + s_right_shoulder_lift*t1529));
-  const double t1541 = s_right_wrist_1*t1392 - c_right_wrist_1*t1339;
-  const double t1542 = t1541*s_right_wrist_1;
-  const double t1543 = t1541*c_right_wrist_1;
-  const double t1544 = c_right_elbow*t1542 + t1543*s_right_elbow;
-  const double t1545 = -t1543*c_right_elbow + s_right_elbow*t1542;
-  const double t1546 = t1531*t1513;
-  const double t1547 = t1546 + t1534;
-  const double t1548 = c_right_wrist_1*t1383 + t1530*t1510 + t1363*s_right_wrist_1;
-  const double t1549 = t1532 + t1548;
-  const double t1550 = s_right_wrist_1*t1547 - c_right_wrist_1*t1549;
-  const double t1551 = c_right_wrist_1*t1547 + s_right_wrist_1*t1549;
-  const double t1552 = -t1550*s_right_elbow + c_right_elbow*t1551;
-  const double t1553 = s_right_elbow*t1551 + t1550*c_right_elbow;
-  const double t1554 = t1510*t1510;
-  const double t1555 = t1513*t1513;
-  const double t1556 = -t1555;
-  const double t1557 = t1554 + t1556;
-  const double t1558 = t1521*t1518;
-  const double t1559 = t1558 + t1524;
-  const double t1560 = t1520*t1515 + c_right_wrist_1*t1375 + t1346*s_right_wrist_1;
-  const double t1561 = t1522 + t1560;
-  const double t1562 = c_right_wrist_1*t1559 + s_right_wrist_1*t1561;
-  const double t1563 = -c_right_wrist_1*t1561 + s_right_wrist_1*t1559;
-  const double t1564 = t1562*c_right_elbow - s_right_elbow*t1563;
-  const double t1565 = t1562*s_right_elbow + c_right_elbow*t1563;
-  const double t1566 = t1518*t1518;
-  const double t1567 = -t1566;
-  const double t1568 = t1515*t1515;
-  const double t1569 = t1567 + t1568;
-  const double t1570 = (t1552*s_right_shoulder_lift + c_right_shoulder_lift*t1553)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t1557 - ((t1564*s_right_shoulder_lift + t1565*c_right_shoulder_lift)*s_right_shoulder_pan
-                                      - t1569*c_right_shoulder_pan);
-  const double t1571 = s_right_wrist_1*t1339;
-  const double t1572 = c_right_wrist_1*t1392;
-  const double t1573 = t1571 + t1572;
-  const double t1574 = -c_right_wrist_1*t1573 + t1542;
-  const double t1575 = t1543 + t1573*s_right_wrist_1;
-  const double t1576 = c_right_elbow*t1574 + s_right_elbow*t1575;
-  const double t1577 = -s_right_elbow*t1574 + c_right_elbow*t1575;
-  const double t1578 = t1277 + (qdd_r[9] + qdd_r[10]);
-  const double t1579 = s_right_wrist_1*t1578;
-  const double t1580 = t1579*s_right_elbow;
-  const double t1581 = c_right_wrist_1*t1578;
-  const double t1582 = t1581*c_right_elbow;
-  const double t1583 = -t1580 + t1582;
-  const double t1584 = t1583*c_right_shoulder_lift;
-  const double t1585 = t1579*c_right_elbow;
-  const double t1586 = t1581*s_right_elbow;
-  const double t1587 = -t1585 - t1586;
-  const double t1588 = s_right_shoulder_lift*t1587;
-  const double t1589 = t1531*t1531;
-  const double t1590 = -t1589;
-  const double t1591 = t1554 + t1590;
-  const double t1592 = t1514 + t1221;
-  const double t1593 = s_right_wrist_1*t1591 - c_right_wrist_1*t1592;
-  const double t1594 = s_right_wrist_1*t1592 + c_right_wrist_1*t1591;
-  const double t1595 = t1593*c_right_elbow + t1594*s_right_elbow;
-  const double t1596 = t1594*c_right_elbow - t1593*s_right_elbow;
-  const double t1597 = -t1524;
-  const double t1598 = t1558 + t1597;
-  const double t1599 = t1521*t1521;
-  const double t1600 = -t1599;
-  const double t1601 = t1600 + t1568;
-  const double t1602 = t1219 + t1519;
-  const double t1603 = c_right_wrist_1*t1601 + s_right_wrist_1*t1602;
-  const double t1604 = s_right_wrist_1*t1601 - c_right_wrist_1*t1602;
-  const double t1605 = s_right_elbow*t1603 + t1604*c_right_elbow;
-  const double t1606 = -t1604*s_right_elbow + c_right_elbow*t1603;
-  const double t1607 = -t1534;
-  const double t1608 = t1546 + t1607;
-  const double t1609 = (c_right_shoulder_lift*t1595 + s_right_shoulder_lift*t1596)*s_right_shoulder_pan
-      - t1608*c_right_shoulder_pan - (-c_right_shoulder_pan*t1598
-                                      + (t1605*c_right_shoulder_lift + t1606*s_right_shoulder_lift)*
-                                      s_right_shoulder_pan);
-  const double t1610 = t1580 - t1582;
-  const double t1611 = t1610*s_right_shoulder_lift;
-  const double t1612 = c_right_shoulder_lift*t1587;
-  const double t1613 = t1599 + t1567;
-  const double t1614 = -t1519;
-  const double t1615 = t1219 + t1614;
-  const double t1616 = -c_right_wrist_1*t1613 + s_right_wrist_1*t1615;
-  const double t1617 = t1613*s_right_wrist_1 + c_right_wrist_1*t1615;
-  const double t1618 = c_right_elbow*t1616 + t1617*s_right_elbow;
-  const double t1619 = -s_right_elbow*t1616 + t1617*c_right_elbow;
-  const double t1620 = -t1560;
-  const double t1621 = t1522 + t1620;
-  const double t1622 = -t1548;
-  const double t1623 = t1622 + t1532;
-  const double t1624 = -t1514;
-  const double t1625 = t1221 + t1624;
-  const double t1626 = t1556 + t1589;
-  const double t1627 = t1625*s_right_wrist_1 - c_right_wrist_1*t1626;
-  const double t1628 = t1626*s_right_wrist_1 + t1625*c_right_wrist_1;
-  const double t1629 = c_right_elbow*t1627 + t1628*s_right_elbow;
-  const double t1630 = t1628*c_right_elbow - s_right_elbow*t1627;
-  const double t1631 = (c_right_shoulder_lift*t1629 + s_right_shoulder_lift*t1630)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t1623 - ((c_right_shoulder_lift*t1618 + t1619*s_right_shoulder_lift)*s_right_shoulder_pan
-                                      - t1621*c_right_shoulder_pan);
-  const double t1632 = -t1558*c_right_wrist_1 + t1523;
-  const double t1633 = t1526 + t1558*s_right_wrist_1;
-  const double t1634 = -s_right_elbow*t1632 + t1633*c_right_elbow;
-  const double t1635 = t1633*s_right_elbow + c_right_elbow*t1632;
-  const double t1636 = -c_right_wrist_1*t1546 + t1533;
-  const double t1637 = s_right_wrist_1*t1546 + t1536;
-  const double t1638 = c_right_elbow*t1636 + s_right_elbow*t1637;
-  const double t1639 = -s_right_elbow*t1636 + c_right_elbow*t1637;
-  const double t1640 = t1229 + s_right_shoulder_pan*(c_right_shoulder_lift*t1638 + t1639*s_right_shoulder_lift)
-      - (t1230 + (t1634*s_right_shoulder_lift + t1635*c_right_shoulder_lift)*s_right_shoulder_pan);
-  const double t1641 = t1461 + t1396*k13 + t1463;
-  const double t1642 = c_right_wrist_1*t1641;
-  const double t1643 = (t1362*t1362 + t1359*t1359)*k13 + t1488 + t1489;
-  const double t1644 = s_right_wrist_1*t1643;
-  const double t1645 = t1642 + t1644;
-  const double t1646 = t1624 + t1212;
-  const double t1647 = c_right_wrist_1*t1646;
-  const double t1648 = t1589 + t1555;
-  const double t1649 = s_right_wrist_1*t1648;
-  const double t1650 = t1645 - k13*(-t1647 + t1649);
-  const double t1651 = t1647 - t1649;
-  const double t1652 = c_right_wrist_1*t1648 + s_right_wrist_1*t1646;
-  const double t1653 = -c_right_elbow*t1651 + s_right_elbow*t1652;
-  const double t1654 = t1650 - t1653*k12;
-  const double t1655 = c_right_shoulder_lift*(s_right_elbow*t1651 + t1652*c_right_elbow) - t1653*s_right_shoulder_lift;
-  const double t1656 = k13*t1383 + (t1466 + t1355*(k13*t1359));
-  const double t1657 = t1301 + t1656;
-  const double t1658 = c_right_wrist_1*t1657;
-  const double t1659 = -k13*(t1622 - t1532) + t1658;
-  const double t1660 = s_right_wrist_1*t1657;
-  const double t1661 = s_right_elbow*t1659 + t1660*c_right_elbow;
-  const double t1662 = k12*t1549 - s_right_elbow*t1660 + c_right_elbow*t1659;
-  const double t1663 = t1453 + (t1343*(k13*t1349) + t1375*k13);
-  const double t1664 = t1663 + t1454;
-  const double t1665 = c_right_wrist_1*t1664;
-  const double t1666 = t1665 - k13*(-t1522 + t1620);
-  const double t1667 = s_right_wrist_1*t1664;
-  const double t1668 = k12*t1561 - t1667*s_right_elbow + t1666*c_right_elbow;
-  const double t1669 = t1667*c_right_elbow + t1666*s_right_elbow;
-  const double t1670 = t1494 + k13*(t1349*t1349 + t1342*t1342) + t1495;
-  const double t1671 = t1670*s_right_wrist_1;
-  const double t1672 = t1448 + t1450 + t1405*k13;
-  const double t1673 = c_right_wrist_1*t1672;
-  const double t1674 = t1671 + t1673;
-  const double t1675 = t1566 + t1599;
-  const double t1676 = t1614 + t1208;
-  const double t1677 = c_right_wrist_1*t1675 + t1676*s_right_wrist_1;
-  const double t1678 = t1675*s_right_wrist_1;
-  const double t1679 = t1676*c_right_wrist_1;
-  const double t1680 = -t1678 + t1679;
-  const double t1681 = s_right_elbow*t1677 - c_right_elbow*t1680;
-  const double t1682 = (t1677*c_right_elbow + s_right_elbow*t1680)*c_right_shoulder_lift - t1681*s_right_shoulder_lift;
-  const double t1683 = -(t1678 - t1679)*k13;
-  const double t1684 = t1683 - t1681*k12;
-  const double t1685 = (t1668*s_right_shoulder_lift + k10*t1561 + c_right_shoulder_lift*t1669)*s_right_shoulder_pan
-      - (c_right_shoulder_pan*(t1674 + t1684 + k10*t1682) + k8*
-         (t1561*s_right_shoulder_pan - c_right_shoulder_pan*t1682));
-  const double t1686 = s_right_shoulder_pan*(c_right_shoulder_lift*t1661 + k10*t1549 + s_right_shoulder_lift*t1662)
-      - (c_right_shoulder_pan*(t1654 + k10*t1655) + k8*(-c_right_shoulder_pan*t1655 + s_right_shoulder_pan*t1549))
-      - t1685;
-  const double t1687 = t1477 + t1302 + t1392*k13;
-  const double t1688 = s_right_wrist_1*t1687;
-  const double t1689 = c_right_wrist_1*t1687;
-  const double t1690 = t1573*k13 + t1689;
-  const double t1691 = t1688*c_right_elbow + s_right_elbow*t1690;
-  const double t1692 = t1573*k12 - t1688*s_right_elbow + t1690*c_right_elbow;
-  const double t1693 = t1586 + t1585;
-  const double t1694 = -t1611 + t1693*c_right_shoulder_lift;
-  const double t1695 = s_right_wrist_1*t1507;
-  const double t1696 = t1472 + k13*t1414 + t1474;
-  const double t1697 = c_right_wrist_1*t1696;
-  const double t1698 = t1695 + t1697;
-  const double t1699 = c_right_wrist_1*k13*t1578 + t1698;
-  const double t1700 = -t1610*k12 + t1699;
-  const double t1701 = 0.25*t1686 + ((c_right_shoulder_lift*t1691 + k10*t1573 + s_right_shoulder_lift*t1692)*
-                                     s_right_shoulder_pan - (k8*(t1573*s_right_shoulder_pan
-      - c_right_shoulder_pan*t1694) + c_right_shoulder_pan*(t1700 + k10*t1694)));
-  const double t1702 = -t1541*k13 - t1688;
-  const double t1703 = c_right_elbow*t1689 + s_right_elbow*t1702;
-  const double t1704 = t1702*c_right_elbow - (t1541*k12 + s_right_elbow*t1689);
-  const double t1705 = t1584 - t1693*s_right_shoulder_lift;
-  const double t1706 = s_right_wrist_1*t1696;
-  const double t1707 = c_right_wrist_1*t1507;
-  const double t1708 = -(t1706 - t1707);
-  const double t1709 = t1708 - s_right_wrist_1*k13*t1578;
-  const double t1710 = t1709 - t1693*k12;
-  const double t1711 = t1514 + t1212;
-  const double t1712 = t1590 - t1554;
-  const double t1713 = c_right_wrist_1*t1711 + t1712*s_right_wrist_1;
-  const double t1714 = s_right_wrist_1*t1711;
-  const double t1715 = t1712*c_right_wrist_1;
-  const double t1716 = -t1714 + t1715;
-  const double t1717 = s_right_elbow*t1713 - t1716*c_right_elbow;
-  const double t1718 = -t1717*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t1713 + t1716*s_right_elbow);
-  const double t1719 = -t1546 + t1607;
-  const double t1720 = -t1660 - t1547*k13;
-  const double t1721 = t1720*c_right_elbow + (k12*t1719 - s_right_elbow*t1658);
-  const double t1722 = c_right_elbow*t1658 + t1720*s_right_elbow;
-  const double t1723 = -t1558 + t1597;
-  const double t1724 = -t1568 + t1600;
-  const double t1725 = t1724*c_right_wrist_1;
-  const double t1726 = t1519 + t1208;
-  const double t1727 = t1726*s_right_wrist_1;
-  const double t1728 = t1725 - t1727;
-  const double t1729 = t1724*s_right_wrist_1 + c_right_wrist_1*t1726;
-  const double t1730 = -c_right_elbow*t1728 + s_right_elbow*t1729;
-  const double t1731 = -t1730*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t1729 + s_right_elbow*t1728);
-  const double t1732 = s_right_wrist_1*t1672;
-  const double t1733 = c_right_wrist_1*t1670;
-  const double t1734 = -t1733;
-  const double t1735 = -(t1732 + t1734);
-  const double t1736 = -(t1727 - t1725)*k13;
-  const double t1737 = t1736 - t1730*k12;
-  const double t1738 = -t1667 - k13*t1559;
-  const double t1739 = t1665*c_right_elbow + t1738*s_right_elbow;
-  const double t1740 = k12*t1723 - t1665*s_right_elbow + t1738*c_right_elbow;
-  const double t1741 = (c_right_shoulder_lift*t1739 + k10*t1723 + t1740*s_right_shoulder_lift)*s_right_shoulder_pan
-      - ((t1723*s_right_shoulder_pan - t1731*c_right_shoulder_pan)*k8
-         + (t1735 + t1737 + k10*t1731)*c_right_shoulder_pan);
-  const double t1742 = c_right_wrist_1*t1643;
-  const double t1743 = s_right_wrist_1*t1641;
-  const double t1744 = -(-t1742 + t1743);
-  const double t1745 = t1744 - k13*(t1714 - t1715);
-  const double t1746 = -t1717*k12 + t1745;
-  const double t1747 = s_right_shoulder_pan*(k10*t1719 + s_right_shoulder_lift*t1721 + c_right_shoulder_lift*t1722)
-      - (k8*(-c_right_shoulder_pan*t1718 + t1719*s_right_shoulder_pan) + c_right_shoulder_pan*(t1746 + k10*t1718))
-      - t1741;
-  const double t1748 = s_right_shoulder_pan*(c_right_shoulder_lift*t1703 - t1541*k10 + t1704*s_right_shoulder_lift)
-      - (k8*(-c_right_shoulder_pan*t1705 - t1541*s_right_shoulder_pan) + (t1710 + k10*t1705)*c_right_shoulder_pan)
-      + 0.25*t1747;
-  const double t1749 = -t1541*c_right_wrist_2 + t1578*s_right_wrist_2;
-  const double t1750 = s_right_wrist_2*t1749;
-  const double t1751 = qd_r[11] + qd[11];
-  const double t1752 = t1511 + t1751 + t1512;
-  const double t1753 = t1510*c_right_wrist_2 + s_right_wrist_2*t1531;
-  const double t1754 = t1752*t1753;
-  const double t1755 = t1754*c_right_wrist_2;
-  const double t1756 = -t1510*s_right_wrist_2;
-  const double t1757 = c_right_wrist_2*t1531;
-  const double t1758 = t1756 + t1757;
-  const double t1759 = s_right_wrist_2*t1212 + t1751*t1758 - c_right_wrist_2*t1534;
-  const double t1760 = t1755 + t1759*s_right_wrist_2;
-  const double t1761 = t1753*t1758;
-  const double t1762 = t1754*s_right_wrist_2;
-  const double t1763 = -t1759*c_right_wrist_2 + t1762;
-  const double t1764 = -c_right_wrist_1*t1761 + t1763*s_right_wrist_1;
-  const double t1765 = -s_right_wrist_1*t1761 - t1763*c_right_wrist_1;
-  const double t1766 = t1764*c_right_elbow - s_right_elbow*t1765;
-  const double t1767 = t1764*s_right_elbow + c_right_elbow*t1765;
-  const double t1768 = c_right_wrist_2*t1521;
-  const double t1769 = -s_right_wrist_2*t1515;
-  const double t1770 = t1768 + t1769;
-  const double t1771 = t1521*s_right_wrist_2 + c_right_wrist_2*t1515;
-  const double t1772 = t1770*t1771;
-  const double t1773 = -qd_r[11] + qd[11];
-  const double t1774 = t1773 + t1516 + t1517;
-  const double t1775 = t1774*t1771;
-  const double t1776 = s_right_wrist_2*t1775;
-  const double t1777 = s_right_wrist_2*t1208 + t1773*t1770 - c_right_wrist_2*t1524;
-  const double t1778 = t1776 - c_right_wrist_2*t1777;
-  const double t1779 = -s_right_wrist_1*t1772 - c_right_wrist_1*t1778;
-  const double t1780 = -c_right_wrist_1*t1772 + t1778*s_right_wrist_1;
-  const double t1781 = c_right_elbow*t1779 + s_right_elbow*t1780;
-  const double t1782 = c_right_elbow*t1780 - s_right_elbow*t1779;
-  const double t1783 = c_right_wrist_2*t1775;
-  const double t1784 = t1777*s_right_wrist_2 + t1783;
-  const double t1785 = s_right_shoulder_pan*(s_right_shoulder_lift*t1766 + c_right_shoulder_lift*t1767)
-      - c_right_shoulder_pan*t1760 - (s_right_shoulder_pan*(c_right_shoulder_lift*t1781 + s_right_shoulder_lift*t1782)
-                                      - c_right_shoulder_pan*t1784);
-  const double t1786 = c_right_wrist_2*t1749;
-  const double t1787 = c_right_wrist_1*t1786;
-  const double t1788 = s_right_wrist_1*t1786;
-  const double t1789 = -t1787*s_right_elbow - c_right_elbow*t1788;
-  const double t1790 = t1787*c_right_elbow - s_right_elbow*t1788;
-  const double t1791 = c_right_wrist_2*t1578;
-  const double t1792 = t1541*s_right_wrist_2;
-  const double t1793 = t1791 + t1792;
-  const double t1794 = -c_right_wrist_2*t1793 + t1750;
-  const double t1795 = s_right_wrist_1*t1794;
-  const double t1796 = c_right_wrist_1*t1794;
-  const double t1797 = c_right_elbow*t1795 + s_right_elbow*t1796;
-  const double t1798 = -t1796*c_right_elbow + s_right_elbow*t1795;
-  const double t1799 = t1774*t1770;
-  const double t1800 = t1777 + t1799;
-  const double t1801 = c_right_wrist_2*t1208 - t1773*t1771 + s_right_wrist_2*t1524;
-  const double t1802 = -t1775 + t1801;
-  const double t1803 = t1800*c_right_wrist_2 + s_right_wrist_2*t1802;
-  const double t1804 = t1771*t1771;
-  const double t1805 = t1770*t1770;
-  const double t1806 = t1804 - t1805;
-  const double t1807 = t1800*s_right_wrist_2 - c_right_wrist_2*t1802;
-  const double t1808 = t1806*s_right_wrist_1 - c_right_wrist_1*t1807;
-  const double t1809 = c_right_wrist_1*t1806 + s_right_wrist_1*t1807;
-  const double t1810 = -t1808*s_right_elbow + t1809*c_right_elbow;
-  const double t1811 = s_right_elbow*t1809 + t1808*c_right_elbow;
-  const double t1812 = t1758*t1758;
-  const double t1813 = t1753*t1753;
-  const double t1814 = -t1812 + t1813;
-  const double t1815 = t1752*t1758;
-  const double t1816 = t1759 + t1815;
-  const double t1817 = c_right_wrist_2*t1212 - t1753*t1751 + s_right_wrist_2*t1534;
-  const double t1818 = t1817 - t1754;
-  const double t1819 = s_right_wrist_2*t1816 - c_right_wrist_2*t1818;
-  const double t1820 = c_right_wrist_1*t1814 + t1819*s_right_wrist_1;
-  const double t1821 = -c_right_wrist_1*t1819 + s_right_wrist_1*t1814;
-  const double t1822 = s_right_elbow*t1820 + c_right_elbow*t1821;
-  const double t1823 = c_right_elbow*t1820 - s_right_elbow*t1821;
-  const double t1824 = s_right_wrist_2*t1818 + c_right_wrist_2*t1816;
-  const double t1825 = (c_right_shoulder_lift*t1822 + s_right_shoulder_lift*t1823)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t1824 - (-c_right_shoulder_pan*t1803
-                                      + s_right_shoulder_pan*(t1810*s_right_shoulder_lift
-      + t1811*c_right_shoulder_lift));
-  const double t1826 = t1786 + s_right_wrist_2*t1793;
-  const double t1827 = s_right_wrist_1*t1749;
-  const double t1828 = t1571 + qdd_r[11] + t1572;
-  const double t1829 = c_right_wrist_2*t1828;
-  const double t1830 = c_right_wrist_1*t1829;
-  const double t1831 = t1827 + t1830;
-  const double t1832 = c_right_wrist_1*t1749;
-  const double t1833 = s_right_wrist_1*t1829;
-  const double t1834 = -t1833;
-  const double t1835 = t1832 + t1834;
-  const double t1836 = -t1831*s_right_elbow + t1835*c_right_elbow;
-  const double t1837 = t1831*c_right_elbow + t1835*s_right_elbow;
-  const double t1838 = s_right_wrist_2*t1828;
-  const double t1839 = t1774*t1774;
-  const double t1840 = -t1804;
-  const double t1841 = t1839 + t1840;
-  const double t1842 = t1772 + t1560;
-  const double t1843 = t1842*s_right_wrist_2;
-  const double t1844 = c_right_wrist_2*t1841 + t1843;
-  const double t1845 = -t1799;
-  const double t1846 = t1845 + t1777;
-  const double t1847 = c_right_wrist_2*t1842;
-  const double t1848 = -t1847;
-  const double t1849 = t1841*s_right_wrist_2 + t1848;
-  const double t1850 = t1846*c_right_wrist_1 + s_right_wrist_1*t1849;
-  const double t1851 = -c_right_wrist_1*t1849 + t1846*s_right_wrist_1;
-  const double t1852 = c_right_elbow*t1850 - s_right_elbow*t1851;
-  const double t1853 = s_right_elbow*t1850 + c_right_elbow*t1851;
-  const double t1854 = -t1813;
-  const double t1855 = t1752*t1752;
-  const double t1856 = t1854 + t1855;
-  const double t1857 = t1548 + t1761;
-  const double t1858 = c_right_wrist_2*t1857;
-  const double t1859 = -t1858;
-  const double t1860 = t1856*s_right_wrist_2 + t1859;
-  const double t1861 = -t1815;
-  const double t1862 = t1759 + t1861;
-  const double t1863 = -c_right_wrist_1*t1860 + s_right_wrist_1*t1862;
-  const double t1864 = c_right_wrist_1*t1862 + s_right_wrist_1*t1860;
-  const double t1865 = t1863*c_right_elbow + t1864*s_right_elbow;
-  const double t1866 = -t1863*s_right_elbow + t1864*c_right_elbow;
-  const double t1867 = t1857*s_right_wrist_2;
-  const double t1868 = t1856*c_right_wrist_2 + t1867;
-  const double t1869 = s_right_shoulder_pan*(c_right_shoulder_lift*t1865 + t1866*s_right_shoulder_lift)
-      - c_right_shoulder_pan*t1868 - (-c_right_shoulder_pan*t1844
-                                      + (s_right_shoulder_lift*t1852 + c_right_shoulder_lift*t1853)*
-                                      s_right_shoulder_pan);
-  const double t1870 = s_right_wrist_1*t1838;
-  const double t1871 = c_right_wrist_1*t1793;
-  const double t1872 = t1870 + t1871;
-  const double t1873 = c_right_wrist_1*t1838;
-  const double t1874 = s_right_wrist_1*t1793;
-  const double t1875 = -t1873 + t1874;
-  const double t1876 = t1872*s_right_elbow + c_right_elbow*t1875;
-  const double t1877 = -s_right_elbow*t1875 + t1872*c_right_elbow;
-  const double t1878 = -t1761;
-  const double t1879 = t1548 + t1878;
-  const double t1880 = c_right_wrist_2*t1879;
-  const double t1881 = -t1855;
-  const double t1882 = t1812 + t1881;
-  const double t1883 = t1880 + t1882*s_right_wrist_2;
-  const double t1884 = -t1839;
-  const double t1885 = t1884 + t1805;
-  const double t1886 = -t1772 + t1560;
-  const double t1887 = c_right_wrist_2*t1886;
-  const double t1888 = s_right_wrist_2*t1885 + t1887;
-  const double t1889 = t1801 + t1775;
-  const double t1890 = s_right_wrist_2*t1886;
-  const double t1891 = -c_right_wrist_2*t1885 + t1890;
-  const double t1892 = c_right_wrist_1*t1889 + s_right_wrist_1*t1891;
-  const double t1893 = s_right_wrist_1*t1889 - c_right_wrist_1*t1891;
-  const double t1894 = s_right_elbow*t1892 + t1893*c_right_elbow;
-  const double t1895 = -t1893*s_right_elbow + c_right_elbow*t1892;
-  const double t1896 = t1754 + t1817;
-  const double t1897 = s_right_wrist_2*t1879;
-  const double t1898 = -t1882*c_right_wrist_2 + t1897;
-  const double t1899 = t1896*c_right_wrist_1 + t1898*s_right_wrist_1;
-  const double t1900 = t1896*s_right_wrist_1 - c_right_wrist_1*t1898;
-  const double t1901 = t1899*c_right_elbow - t1900*s_right_elbow;
-  const double t1902 = t1900*c_right_elbow + t1899*s_right_elbow;
-  const double t1903 = (t1901*s_right_shoulder_lift + c_right_shoulder_lift*t1902)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t1883 - (-c_right_shoulder_pan*t1888
-                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1894
-      + t1895*s_right_shoulder_lift));
-  const double t1904 = -t1762 - c_right_wrist_2*t1815;
-  const double t1905 = s_right_wrist_1*t1548 - c_right_wrist_1*t1904;
-  const double t1906 = t1904*s_right_wrist_1 + c_right_wrist_1*t1548;
-  const double t1907 = c_right_elbow*t1905 + s_right_elbow*t1906;
-  const double t1908 = c_right_elbow*t1906 - s_right_elbow*t1905;
-  const double t1909 = -t1776 - c_right_wrist_2*t1799;
-  const double t1910 = s_right_wrist_1*t1560 - t1909*c_right_wrist_1;
-  const double t1911 = c_right_wrist_1*t1560 + t1909*s_right_wrist_1;
-  const double t1912 = t1910*c_right_elbow + s_right_elbow*t1911;
-  const double t1913 = c_right_elbow*t1911 - t1910*s_right_elbow;
-  const double t1914 = -t1783 + t1799*s_right_wrist_2;
-  const double t1915 = s_right_wrist_2*t1815 - t1755;
-  const double t1916 = (c_right_shoulder_lift*t1907 + s_right_shoulder_lift*t1908)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t1915 - ((c_right_shoulder_lift*t1912 + t1913*s_right_shoulder_lift)*s_right_shoulder_pan
-                                      - c_right_shoulder_pan*t1914);
-  const double t1917 = s_right_wrist_1*t1828;
-  const double t1918 = c_right_wrist_1*t1828;
-  const double t1919 = c_right_elbow*t1917 + s_right_elbow*t1918;
-  const double t1920 = -s_right_elbow*t1917 + c_right_elbow*t1918;
-  const double t1921 = t1695 + t1541*k14 + t1697;
-  const double t1922 = t1921*c_right_wrist_2;
-  const double t1923 = -k13*(t1870 - t1871) + t1922;
-  const double t1924 = t1873 + t1874;
-  const double t1925 = -t1870 + t1871;
-  const double t1926 = t1924*s_right_elbow - t1925*c_right_elbow;
-  const double t1927 = t1923 - k12*t1926;
-  const double t1928 = -s_right_shoulder_lift*t1926 + c_right_shoulder_lift*(t1925*s_right_elbow + t1924*c_right_elbow);
-  const double t1929 = c_right_wrist_1*t1802;
-  const double t1930 = t1839 + t1805;
-  const double t1931 = t1930*c_right_wrist_2 + t1843;
-  const double t1932 = s_right_wrist_1*t1931;
-  const double t1933 = -(-t1929 + t1932)*k13;
-  const double t1934 = -t1521*k14;
-  const double t1935 = t1671 + (t1524*k14 + t1934*t1518);
-  const double t1936 = t1935 + t1673;
-  const double t1937 = c_right_wrist_2*t1936;
-  const double t1938 = c_right_wrist_1*t1931 + s_right_wrist_1*t1802;
-  const double t1939 = -t1932 + t1929;
-  const double t1940 = t1938*s_right_elbow - c_right_elbow*t1939;
-  const double t1941 = t1937 - k12*t1940;
-  const double t1942 = -s_right_shoulder_lift*t1940 + c_right_shoulder_lift*(t1938*c_right_elbow + s_right_elbow*t1939);
-  const double t1943 = t1930*s_right_wrist_2;
-  const double t1944 = -t1943 + t1847;
-  const double t1945 = t1663 + (t1454 - (t1518*t1518 + t1515*t1515)*k14);
-  const double t1946 = c_right_wrist_2*t1945;
-  const double t1947 = t1733 + t1934*t1515 - t1732 + t1560*k14;
-  const double t1948 = s_right_wrist_2*t1947;
-  const double t1949 = t1946 + t1948;
-  const double t1950 = t1931*k14 + t1949;
-  const double t1951 = s_right_wrist_2*t1936;
-  const double t1952 = t1802*k14 + t1951;
-  const double t1953 = c_right_wrist_1*t1950 - k13*(t1943 + t1848) + t1952*s_right_wrist_1;
-  const double t1954 = -c_right_wrist_1*t1952 + s_right_wrist_1*t1950;
-  const double t1955 = k12*t1944 - t1954*s_right_elbow + c_right_elbow*t1953;
-  const double t1956 = t1954*c_right_elbow + s_right_elbow*t1953;
-  const double t1957 = (t1955*s_right_shoulder_lift + k10*t1944 + c_right_shoulder_lift*t1956)*s_right_shoulder_pan
-      - ((t1933 + t1941 + t1942*k10)*c_right_shoulder_pan + k8*
-         (s_right_shoulder_pan*t1944 - t1942*c_right_shoulder_pan));
-  const double t1958 = t1812 + t1855;
-  const double t1959 = t1958*c_right_wrist_2 + t1867;
-  const double t1960 = s_right_wrist_1*t1959;
-  const double t1961 = c_right_wrist_1*t1818;
-  const double t1962 = -t1960 + t1961;
-  const double t1963 = s_right_wrist_1*t1818 + c_right_wrist_1*t1959;
-  const double t1964 = -t1962*c_right_elbow + s_right_elbow*t1963;
-  const double t1965 = t1534*k14;
-  const double t1966 = -t1531*k14;
-  const double t1967 = (t1966*t1513 + t1644) + t1642;
-  const double t1968 = t1965 + t1967;
-  const double t1969 = c_right_wrist_2*t1968;
-  const double t1970 = t1969 - (-t1961 + t1960)*k13;
-  const double t1971 = -t1964*k12 + t1970;
-  const double t1972 = (t1963*c_right_elbow + s_right_elbow*t1962)*c_right_shoulder_lift - t1964*s_right_shoulder_lift;
-  const double t1973 = t1958*s_right_wrist_2;
-  const double t1974 = -t1973 + t1858;
-  const double t1975 = t1301 - (t1510*t1510 + t1513*t1513)*k14 + t1656;
-  const double t1976 = t1975*c_right_wrist_2;
-  const double t1977 = t1510*t1966 - t1743 + t1742 + t1548*k14;
-  const double t1978 = s_right_wrist_2*t1977;
-  const double t1979 = t1976 + t1978;
-  const double t1980 = t1959*k14 + t1979;
-  const double t1981 = s_right_wrist_2*t1968;
-  const double t1982 = t1981 + t1818*k14;
-  const double t1983 = t1980*c_right_wrist_1 + (s_right_wrist_1*t1982 - (t1859 + t1973)*k13);
-  const double t1984 = t1980*s_right_wrist_1 - c_right_wrist_1*t1982;
-  const double t1985 = s_right_elbow*t1983 + t1984*c_right_elbow;
-  const double t1986 = k12*t1974 - t1984*s_right_elbow + c_right_elbow*t1983;
-  const double t1987 = (c_right_shoulder_lift*t1985 + k10*t1974 + t1986*s_right_shoulder_lift)*s_right_shoulder_pan
-      - ((t1971 + t1972*k10)*c_right_shoulder_pan + (-t1972*c_right_shoulder_pan + t1974*s_right_shoulder_pan)*k8)
-      - t1957;
-  const double t1988 = t1707 + t1573*k14 - t1706;
-  const double t1989 = s_right_wrist_2*t1988;
-  const double t1990 = c_right_wrist_2*t1687;
-  const double t1991 = t1989 + t1990;
-  const double t1992 = t1991 + k14*t1838;
-  const double t1993 = t1921*s_right_wrist_2;
-  const double t1994 = t1993 + t1793*k14;
-  const double t1995 = s_right_wrist_1*t1992 - c_right_wrist_1*t1994;
-  const double t1996 = c_right_wrist_1*t1992 + (s_right_wrist_1*t1994 + t1829*k13);
-  const double t1997 = k12*t1829 - s_right_elbow*t1995 + t1996*c_right_elbow;
-  const double t1998 = t1996*s_right_elbow + c_right_elbow*t1995;
-  const double t1999 = s_right_shoulder_pan*(k10*t1829 + c_right_shoulder_lift*t1998 + s_right_shoulder_lift*t1997)
-      - (c_right_shoulder_pan*(t1927 + k10*t1928) + k8*(t1829*s_right_shoulder_pan - c_right_shoulder_pan*t1928))
-      + 0.25*t1987;
-  const double t2000 = t1834 - t1832;
-  const double t2001 = t1830 - t1827;
-  const double t2002 = -c_right_elbow*t2000 + s_right_elbow*t2001;
-  const double t2003 = -s_right_shoulder_lift*t2002 + c_right_shoulder_lift*(s_right_elbow*t2000 + c_right_elbow*t2001);
-  const double t2004 = -t1993;
-  const double t2005 = -(t1832 + t1833)*k13 + t2004;
-  const double t2006 = t2005 - k12*t2002;
-  const double t2007 = t1854 + t1881;
-  const double t2008 = c_right_wrist_2*t2007;
-  const double t2009 = t2008 - t1897;
-  const double t2010 = t1880 + s_right_wrist_2*t2007;
-  const double t2011 = -t1759 + t1861;
-  const double t2012 = c_right_wrist_1*t2010 + s_right_wrist_1*t2011;
-  const double t2013 = s_right_wrist_1*t2010;
-  const double t2014 = c_right_wrist_1*t2011;
-  const double t2015 = -t2013 + t2014;
-  const double t2016 = -t2015*c_right_elbow + t2012*s_right_elbow;
-  const double t2017 = c_right_shoulder_lift*(t2012*c_right_elbow + s_right_elbow*t2015) - t2016*s_right_shoulder_lift;
-  const double t2018 = t1840 + t1884;
-  const double t2019 = t2018*c_right_wrist_2;
-  const double t2020 = t2019 - t1890;
-  const double t2021 = t1945*s_right_wrist_2;
-  const double t2022 = c_right_wrist_2*t1947;
-  const double t2023 = -t2021 + t2022;
-  const double t2024 = t1887 + t2018*s_right_wrist_2;
-  const double t2025 = t2023 + t2024*k14;
-  const double t2026 = t1845 - t1777;
-  const double t2027 = t1937 + t2026*k14;
-  const double t2028 = s_right_wrist_1*t2025 - c_right_wrist_1*t2027;
-  const double t2029 = c_right_wrist_1*t2025 - k13*(-t2019 + t1890) + s_right_wrist_1*t2027;
-  const double t2030 = k12*t2020 - s_right_elbow*t2028 + t2029*c_right_elbow;
-  const double t2031 = c_right_elbow*t2028 + t2029*s_right_elbow;
-  const double t2032 = -t1951;
-  const double t2033 = s_right_wrist_1*t2026 + t2024*c_right_wrist_1;
-  const double t2034 = t2024*s_right_wrist_1;
-  const double t2035 = c_right_wrist_1*t2026;
-  const double t2036 = -t2034 + t2035;
-  const double t2037 = t2033*s_right_elbow - t2036*c_right_elbow;
-  const double t2038 = -k13*(t2034 - t2035);
-  const double t2039 = -k12*t2037 + t2038;
-  const double t2040 = c_right_shoulder_lift*(t2033*c_right_elbow + t2036*s_right_elbow) - s_right_shoulder_lift*t2037;
-  const double t2041 = (t2030*s_right_shoulder_lift + k10*t2020 + c_right_shoulder_lift*t2031)*s_right_shoulder_pan
-      - ((t2032 + t2039 + t2040*k10)*c_right_shoulder_pan + k8*
-         (t2020*s_right_shoulder_pan - t2040*c_right_shoulder_pan));
-  const double t2042 = t1969 + t2011*k14;
-  const double t2043 = c_right_wrist_2*t1977;
-  const double t2044 = t1975*s_right_wrist_2;
-  const double t2045 = t2043 - t2044;
-  const double t2046 = t2010*k14 + t2045;
-  const double t2047 = -c_right_wrist_1*t2042 + s_right_wrist_1*t2046;
-  const double t2048 = s_right_wrist_1*t2042 - (t1897 - t2008)*k13 + c_right_wrist_1*t2046;
-  const double t2049 = t2009*k12 - t2047*s_right_elbow + t2048*c_right_elbow;
-  const double t2050 = t2048*s_right_elbow + t2047*c_right_elbow;
-  const double t2051 = -t1981;
-  const double t2052 = -(t2013 - t2014)*k13 + t2051;
-  const double t2053 = -t2016*k12 + t2052;
-  const double t2054 = (t2049*s_right_shoulder_lift + (c_right_shoulder_lift*t2050 + t2009*k10))*s_right_shoulder_pan
-      - (k8*(t2009*s_right_shoulder_pan - c_right_shoulder_pan*t2017) + (k10*t2017 + t2053)*c_right_shoulder_pan)
-      - t2041;
-  const double t2055 = s_right_wrist_2*t1687;
-  const double t2056 = c_right_wrist_2*t1988;
-  const double t2057 = -t2055 + t2056;
-  const double t2058 = t2057 + t1829*k14;
-  const double t2059 = -k14*t1749 + t1922;
-  const double t2060 = s_right_wrist_1*t2058 - c_right_wrist_1*t2059;
-  const double t2061 = s_right_wrist_1*t2059 - k13*t1838 + c_right_wrist_1*t2058;
-  const double t2062 = t2061*c_right_elbow - (t2060*s_right_elbow + k12*t1838);
-  const double t2063 = t2061*s_right_elbow + t2060*c_right_elbow;
-  const double t2064 = (c_right_shoulder_lift*t2063 - k10*t1838 + s_right_shoulder_lift*t2062)*s_right_shoulder_pan
-      - (k8*(-c_right_shoulder_pan*t2003 - s_right_shoulder_pan*t1838) + (t2006 + k10*t2003)*c_right_shoulder_pan)
-      + 0.25*t2054;
-  const double t2065 = s_right_wrist_3*t1828 - c_right_wrist_3*t1749;
-  const double t2066 = t2065*c_right_wrist_3;
-  const double t2067 = c_right_wrist_2*t2066;
-  const double t2068 = t2065*s_right_wrist_3;
-  const double t2069 = -c_right_wrist_1*t2067 + s_right_wrist_1*t2068;
-  const double t2070 = s_right_wrist_1*t2067 + c_right_wrist_1*t2068;
-  const double t2071 = -t2069*s_right_elbow + t2070*c_right_elbow;
-  const double t2072 = t2070*s_right_elbow + t2069*c_right_elbow;
-  const double t2073 = s_right_wrist_2*t2066;
-  const double t2074 = qd_r[12] + qd[12];
-  const double t2075 = t1756 + (t2074 + t1757);
-  const double t2076 = -t1752*s_right_wrist_3 + t1753*c_right_wrist_3;
-  const double t2077 = t2075*t2076;
-  const double t2078 = t2077*s_right_wrist_3;
-  const double t2079 = t1752*c_right_wrist_3 + t1753*s_right_wrist_3;
-  const double t2080 = t2074*t2079 + t1548*s_right_wrist_3 - t1759*c_right_wrist_3;
-  const double t2081 = -t2078 - t2080*c_right_wrist_3;
-  const double t2082 = t2076*t2079;
-  const double t2083 = t2081*s_right_wrist_2 + t2082*c_right_wrist_2;
-  const double t2084 = t2077*c_right_wrist_3;
-  const double t2085 = t2080*s_right_wrist_3 - t2084;
-  const double t2086 = -t2081*c_right_wrist_2 + t2082*s_right_wrist_2;
-  const double t2087 = s_right_wrist_1*t2085 - c_right_wrist_1*t2086;
-  const double t2088 = c_right_wrist_1*t2085 + s_right_wrist_1*t2086;
-  const double t2089 = t2087*c_right_elbow + s_right_elbow*t2088;
-  const double t2090 = c_right_elbow*t2088 - t2087*s_right_elbow;
-  const double t2091 = -qd_r[12] + qd[12];
-  const double t2092 = t1768 + t2091 + t1769;
-  const double t2093 = c_right_wrist_3*t1771 - t1774*s_right_wrist_3;
-  const double t2094 = t2092*t2093;
-  const double t2095 = t2094*s_right_wrist_3;
-  const double t2096 = t1774*c_right_wrist_3 + s_right_wrist_3*t1771;
-  const double t2097 = s_right_wrist_3*t1560 + t2096*t2091 - t1777*c_right_wrist_3;
-  const double t2098 = -t2095 - c_right_wrist_3*t2097;
-  const double t2099 = t2096*t2093;
-  const double t2100 = t2098*s_right_wrist_2 + c_right_wrist_2*t2099;
-  const double t2101 = c_right_wrist_3*t2094;
-  const double t2102 = s_right_wrist_3*t2097 - t2101;
-  const double t2103 = -t2098*c_right_wrist_2 + t2099*s_right_wrist_2;
-  const double t2104 = c_right_wrist_1*t2102 + t2103*s_right_wrist_1;
-  const double t2105 = s_right_wrist_1*t2102 - t2103*c_right_wrist_1;
-  const double t2106 = s_right_elbow*t2104 + c_right_elbow*t2105;
-  const double t2107 = t2104*c_right_elbow - s_right_elbow*t2105;
-  const double t2108 = s_right_shoulder_pan*(c_right_shoulder_lift*t2089 + t2090*s_right_shoulder_lift)
-      - c_right_shoulder_pan*t2083 - (-t2100*c_right_shoulder_pan
-                                      + (c_right_shoulder_lift*t2106 + s_right_shoulder_lift*t2107)*
-                                      s_right_shoulder_pan);
-  const double t2109 = s_right_wrist_3*t1749 + c_right_wrist_3*t1828;
-  const double t2110 = -t2109*c_right_wrist_3 + t2068;
-  const double t2111 = c_right_wrist_2*t2110;
-  const double t2112 = t2109*s_right_wrist_3 + t2066;
-  const double t2113 = c_right_wrist_1*t2111 + s_right_wrist_1*t2112;
-  const double t2114 = -s_right_wrist_1*t2111 + c_right_wrist_1*t2112;
-  const double t2115 = -s_right_elbow*t2113 + t2114*c_right_elbow;
-  const double t2116 = c_right_elbow*t2113 + s_right_elbow*t2114;
-  const double t2117 = t2110*s_right_wrist_2;
-  const double t2118 = t1548*c_right_wrist_3 + t2076*t2074 + t1759*s_right_wrist_3;
-  const double t2119 = t2118 + t2077;
-  const double t2120 = t2075*t2079;
-  const double t2121 = t2080 + t2120;
-  const double t2122 = s_right_wrist_3*t2119 + t2121*c_right_wrist_3;
-  const double t2123 = t2079*t2079;
-  const double t2124 = -t2123;
-  const double t2125 = t2076*t2076;
-  const double t2126 = t2124 + t2125;
-  const double t2127 = t2121*s_right_wrist_3 - c_right_wrist_3*t2119;
-  const double t2128 = t2126*s_right_wrist_2 - c_right_wrist_2*t2127;
-  const double t2129 = t2122*s_right_wrist_1 - c_right_wrist_1*t2128;
-  const double t2130 = c_right_wrist_1*t2122 + s_right_wrist_1*t2128;
-  const double t2131 = c_right_elbow*t2129 + t2130*s_right_elbow;
-  const double t2132 = t2130*c_right_elbow - s_right_elbow*t2129;
-  const double t2133 = s_right_wrist_2*t2127 + t2126*c_right_wrist_2;
-  const double t2134 = t2096*t2092;
-  const double t2135 = t2134 + t2097;
-  const double t2136 = t1777*s_right_wrist_3 + (c_right_wrist_3*t1560 + t2091*t2093);
-  const double t2137 = t2136 + t2094;
-  const double t2138 = c_right_wrist_3*t2135 + s_right_wrist_3*t2137;
-  const double t2139 = -c_right_wrist_3*t2137 + s_right_wrist_3*t2135;
-  const double t2140 = t2093*t2093;
-  const double t2141 = t2096*t2096;
-  const double t2142 = -t2141;
-  const double t2143 = t2140 + t2142;
-  const double t2144 = -t2139*c_right_wrist_2 + s_right_wrist_2*t2143;
-  const double t2145 = c_right_wrist_1*t2138 + s_right_wrist_1*t2144;
-  const double t2146 = s_right_wrist_1*t2138 - c_right_wrist_1*t2144;
-  const double t2147 = t2145*s_right_elbow + t2146*c_right_elbow;
-  const double t2148 = t2145*c_right_elbow - t2146*s_right_elbow;
-  const double t2149 = c_right_wrist_2*t2143 + t2139*s_right_wrist_2;
-  const double t2150 = (c_right_shoulder_lift*t2131 + s_right_shoulder_lift*t2132)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t2133 - ((c_right_shoulder_lift*t2147 + t2148*s_right_shoulder_lift)*s_right_shoulder_pan
-                                      - c_right_shoulder_pan*t2149);
-  const double t2151 = t1791 + qdd_r[12] + t1792;
-  const double t2152 = t2151*c_right_wrist_3;
-  const double t2153 = t2152*c_right_wrist_2;
-  const double t2154 = -s_right_wrist_2*t2065;
-  const double t2155 = -t2153 + t2154;
-  const double t2156 = t2151*s_right_wrist_3;
-  const double t2157 = -s_right_wrist_1*t2156;
-  const double t2158 = -c_right_wrist_1*t2155 + t2157;
-  const double t2159 = c_right_wrist_1*t2156;
-  const double t2160 = -t2159;
-  const double t2161 = t2160 + s_right_wrist_1*t2155;
-  const double t2162 = -s_right_elbow*t2158 + c_right_elbow*t2161;
-  const double t2163 = c_right_elbow*t2158 + s_right_elbow*t2161;
-  const double t2164 = c_right_wrist_2*t2065;
-  const double t2165 = -t2164;
-  const double t2166 = t2152*s_right_wrist_2;
-  const double t2167 = t2165 + t2166;
-  const double t2168 = -t1801;
-  const double t2169 = t2099 + t2168;
-  const double t2170 = t2092*t2092;
-  const double t2171 = -t2170;
-  const double t2172 = t2140 + t2171;
-  const double t2173 = -t2169*c_right_wrist_3 + t2172*s_right_wrist_3;
-  const double t2174 = -t2097;
-  const double t2175 = t2134 + t2174;
-  const double t2176 = -c_right_wrist_2*t2173 + s_right_wrist_2*t2175;
-  const double t2177 = t2172*c_right_wrist_3 + t2169*s_right_wrist_3;
-  const double t2178 = s_right_wrist_1*t2176 + c_right_wrist_1*t2177;
-  const double t2179 = -c_right_wrist_1*t2176 + s_right_wrist_1*t2177;
-  const double t2180 = c_right_elbow*t2178 - t2179*s_right_elbow;
-  const double t2181 = s_right_elbow*t2178 + t2179*c_right_elbow;
-  const double t2182 = t2173*s_right_wrist_2 + c_right_wrist_2*t2175;
-  const double t2183 = -t1817;
-  const double t2184 = t2183 + t2082;
-  const double t2185 = t2075*t2075;
-  const double t2186 = -t2185;
-  const double t2187 = t2186 + t2125;
-  const double t2188 = t2184*s_right_wrist_3 + t2187*c_right_wrist_3;
-  const double t2189 = -t2080;
-  const double t2190 = t2189 + t2120;
-  const double t2191 = t2187*s_right_wrist_3 - t2184*c_right_wrist_3;
-  const double t2192 = t2190*s_right_wrist_2 - c_right_wrist_2*t2191;
-  const double t2193 = s_right_wrist_1*t2188 - c_right_wrist_1*t2192;
-  const double t2194 = c_right_wrist_1*t2188 + s_right_wrist_1*t2192;
-  const double t2195 = -t2193*s_right_elbow + t2194*c_right_elbow;
-  const double t2196 = t2193*c_right_elbow + t2194*s_right_elbow;
-  const double t2197 = s_right_wrist_2*t2191 + c_right_wrist_2*t2190;
-  const double t2198 = (t2195*s_right_shoulder_lift + c_right_shoulder_lift*t2196)*s_right_shoulder_pan
-      - t2197*c_right_shoulder_pan - ((t2180*s_right_shoulder_lift + c_right_shoulder_lift*t2181)*s_right_shoulder_pan
-                                      - t2182*c_right_shoulder_pan);
-  const double t2199 = s_right_wrist_2*t2156;
-  const double t2200 = -t2199;
-  const double t2201 = t2109*c_right_wrist_2;
-  const double t2202 = -t2201;
-  const double t2203 = t2200 + t2202;
-  const double t2204 = -t2136 + t2094;
-  const double t2205 = -t2099;
-  const double t2206 = t2168 + t2205;
-  const double t2207 = t2142 + t2170;
-  const double t2208 = t2206*s_right_wrist_3 - c_right_wrist_3*t2207;
-  const double t2209 = s_right_wrist_2*t2204 - c_right_wrist_2*t2208;
-  const double t2210 = t2207*s_right_wrist_3 + t2206*c_right_wrist_3;
-  const double t2211 = -c_right_wrist_1*t2209 + t2210*s_right_wrist_1;
-  const double t2212 = t2210*c_right_wrist_1 + s_right_wrist_1*t2209;
-  const double t2213 = t2211*c_right_elbow + t2212*s_right_elbow;
-  const double t2214 = -s_right_elbow*t2211 + t2212*c_right_elbow;
-  const double t2215 = s_right_wrist_2*t2208 + c_right_wrist_2*t2204;
-  const double t2216 = -t2082;
-  const double t2217 = t2183 + t2216;
-  const double t2218 = t2124 + t2185;
-  const double t2219 = t2217*s_right_wrist_3 - t2218*c_right_wrist_3;
-  const double t2220 = -t2118 + t2077;
-  const double t2221 = -c_right_wrist_2*t2219 + s_right_wrist_2*t2220;
-  const double t2222 = t2218*s_right_wrist_3 + t2217*c_right_wrist_3;
-  const double t2223 = s_right_wrist_1*t2221 + c_right_wrist_1*t2222;
-  const double t2224 = -c_right_wrist_1*t2221 + s_right_wrist_1*t2222;
-  const double t2225 = t2223*c_right_elbow - s_right_elbow*t2224;
-  const double t2226 = t2223*s_right_elbow + c_right_elbow*t2224;
-  const double t2227 = c_right_wrist_2*t2220 + s_right_wrist_2*t2219;
-  const double t2228 = (t2225*s_right_shoulder_lift + c_right_shoulder_lift*t2226)*s_right_shoulder_pan
-      - t2227*c_right_shoulder_pan - ((c_right_shoulder_lift*t2213 + t2214*s_right_shoulder_lift)*s_right_shoulder_pan
-                                      - c_right_shoulder_pan*t2215);
-  const double t2229 = t2152*s_right_wrist_1;
-  const double t2230 = t2109*s_right_wrist_2;
-  const double t2231 = c_right_wrist_2*t2156;
-  const double t2232 = -t2230 + t2231;
-  const double t2233 = -t2229 - c_right_wrist_1*t2232;
-  const double t2234 = t2152*c_right_wrist_1;
-  const double t2235 = -t2234;
-  const double t2236 = t2235 + s_right_wrist_1*t2232;
-  const double t2237 = -s_right_elbow*t2233 + c_right_elbow*t2236;
-  const double t2238 = s_right_elbow*t2236 + c_right_elbow*t2233;
-  const double t2239 = s_right_wrist_2*t2151;
-  const double t2240 = c_right_wrist_1*t2239;
-  const double t2241 = s_right_wrist_1*t2239;
-  const double t2242 = t2240*s_right_elbow + t2241*c_right_elbow;
-  const double t2243 = t2241*s_right_elbow - t2240*c_right_elbow;
-  const double t2244 = c_right_wrist_2*t2151;
-  const double t2245 = -t2134*c_right_wrist_3 + t2095;
-  const double t2246 = c_right_wrist_2*t1801 + t2245*s_right_wrist_2;
-  const double t2247 = s_right_wrist_2*t1801 - t2245*c_right_wrist_2;
-  const double t2248 = t2101 + t2134*s_right_wrist_3;
-  const double t2249 = -c_right_wrist_1*t2247 + s_right_wrist_1*t2248;
-  const double t2250 = c_right_wrist_1*t2248 + t2247*s_right_wrist_1;
-  const double t2251 = -t2249*s_right_elbow + c_right_elbow*t2250;
-  const double t2252 = s_right_elbow*t2250 + t2249*c_right_elbow;
-  const double t2253 = -t2120*c_right_wrist_3 + t2078;
-  const double t2254 = c_right_wrist_2*t1817 + t2253*s_right_wrist_2;
-  const double t2255 = -t2253*c_right_wrist_2 + t1817*s_right_wrist_2;
-  const double t2256 = t2120*s_right_wrist_3 + t2084;
-  const double t2257 = s_right_wrist_1*t2255 + c_right_wrist_1*t2256;
-  const double t2258 = s_right_wrist_1*t2256 - c_right_wrist_1*t2255;
-  const double t2259 = c_right_elbow*t2257 - t2258*s_right_elbow;
-  const double t2260 = t2258*c_right_elbow + s_right_elbow*t2257;
-  const double t2261 = s_right_shoulder_pan*(t2259*s_right_shoulder_lift + c_right_shoulder_lift*t2260)
-      - c_right_shoulder_pan*t2254 - (-c_right_shoulder_pan*t2246
-                                      + s_right_shoulder_pan*(s_right_shoulder_lift*t2251
-      + c_right_shoulder_lift*t2252));
-  const double t2262 = t2185 + t2123;
-  const double t2263 = t1817 + t2216;
-  const double t2264 = t2262*c_right_wrist_3 + s_right_wrist_3*t2263;
-  const double t2265 = s_right_wrist_2*t2264;
-  const double t2266 = c_right_wrist_2*t2119;
-  const double t2267 = -t2265 + t2266;
-  const double t2268 = s_right_wrist_2*t2119 + c_right_wrist_2*t2264;
-  const double t2269 = t2268*s_right_wrist_1;
-  const double t2270 = -t2262*s_right_wrist_3 + c_right_wrist_3*t2263;
-  const double t2271 = c_right_wrist_1*t2270;
-  const double t2272 = -t2269 + t2271;
-  const double t2273 = c_right_wrist_1*t2268 + s_right_wrist_1*t2270;
-  const double t2274 = s_right_elbow*t2273 - c_right_elbow*t2272;
-  const double t2275 = c_right_shoulder_lift*(s_right_elbow*t2272 + t2273*c_right_elbow) - s_right_shoulder_lift*t2274;
-  const double t2276 = t1801 + t2205;
-  const double t2277 = t2170 + t2141;
-  const double t2278 = t2276*s_right_wrist_3 + t2277*c_right_wrist_3;
-  const double t2279 = s_right_wrist_2*t2137 + t2278*c_right_wrist_2;
-  const double t2280 = s_right_wrist_1*t2279;
-  const double t2281 = -t2277*s_right_wrist_3 + t2276*c_right_wrist_3;
-  const double t2282 = c_right_wrist_1*t2281;
-  const double t2283 = -t2280 + t2282;
-  const double t2284 = s_right_wrist_1*t2281 + c_right_wrist_1*t2279;
-  const double t2285 = t2284*s_right_elbow - c_right_elbow*t2283;
-  const double t2286 = c_right_shoulder_lift*(s_right_elbow*t2283 + t2284*c_right_elbow) - s_right_shoulder_lift*t2285;
-  const double t2287 = t2278*s_right_wrist_2;
-  const double t2288 = c_right_wrist_2*t2137;
-  const double t2289 = -t2287 + t2288;
-  const double t2290 = t1946 + k15*t1774*t1770 - k15*t1777 + t1948;
-  const double t2291 = t2290*s_right_wrist_3;
-  const double t2292 = t2291 - k15*t2137;
-  const double t2293 = k15*t1889 + t2021 - t2022;
-  const double t2294 = k15*(t1771*t1771 + t1770*t1770) + t1673 + t1935;
-  const double t2295 = -t2293*s_right_wrist_3 + c_right_wrist_3*t2294;
-  const double t2296 = t2295 - k15*t2278;
-  const double t2297 = t2292*s_right_wrist_2 + c_right_wrist_2*t2296;
-  const double t2298 = -(t2280 - t2282)*k13;
-  const double t2299 = -k12*t2285 + t2298;
-  const double t2300 = t2296*s_right_wrist_2 + (t2281*k14 - t2292*c_right_wrist_2);
-  const double t2301 = t2290*c_right_wrist_3;
-  const double t2302 = t2301 + t2279*k14;
-  const double t2303 = t2300*s_right_wrist_1 + (c_right_wrist_1*t2302 - k13*(t2287 - t2288));
-  const double t2304 = s_right_wrist_1*t2302 - t2300*c_right_wrist_1;
-  const double t2305 = t2303*c_right_elbow + k12*t2289 - t2304*s_right_elbow;
-  const double t2306 = t2303*s_right_elbow + t2304*c_right_elbow;
-  const double t2307 = (k10*t2289 + t2306*c_right_shoulder_lift + s_right_shoulder_lift*t2305)*s_right_shoulder_pan
-      - (k8*(-t2286*c_right_shoulder_pan + t2289*s_right_shoulder_pan)
-         + c_right_shoulder_pan*(t2297 + t2299 + t2286*k10));
-  const double t2308 = t1976 + k15*t1752*t1758 - k15*t1759 + t1978;
-  const double t2309 = c_right_wrist_3*t2308;
-  const double t2310 = t2309 + t2268*k14;
-  const double t2311 = s_right_wrist_3*t2308;
-  const double t2312 = -k15*t2119 + t2311;
-  const double t2313 = t2044 - t2043 + t1896*k15;
-  const double t2314 = t1965 + (t1753*t1753 + t1758*t1758)*k15 + t1967;
-  const double t2315 = -t2313*s_right_wrist_3 + t2314*c_right_wrist_3;
-  const double t2316 = -k15*t2264 + t2315;
-  const double t2317 = t2270*k14 - c_right_wrist_2*t2312 + s_right_wrist_2*t2316;
-  const double t2318 = c_right_wrist_1*t2310 - (-t2266 + t2265)*k13 + t2317*s_right_wrist_1;
-  const double t2319 = -c_right_wrist_1*t2317 + s_right_wrist_1*t2310;
-  const double t2320 = s_right_elbow*t2318 + c_right_elbow*t2319;
-  const double t2321 = t2267*k12 + c_right_elbow*t2318 - s_right_elbow*t2319;
-  const double t2322 = c_right_wrist_2*t2316 + s_right_wrist_2*t2312;
-  const double t2323 = -(-t2271 + t2269)*k13 + t2322;
-  const double t2324 = -k12*t2274 + t2323;
-  const double t2325 = s_right_shoulder_pan*(t2320*c_right_shoulder_lift + k10*t2267 + t2321*s_right_shoulder_lift)
-      - (k8*(t2267*s_right_shoulder_pan - t2275*c_right_shoulder_pan) + c_right_shoulder_pan*(k10*t2275 + t2324))
-      - t2307;
-  const double t2326 = t2231 + t2230;
-  const double t2327 = t2326*s_right_wrist_1;
-  const double t2328 = t2234 - t2327;
-  const double t2329 = t2229 + t2326*c_right_wrist_1;
-  const double t2330 = -c_right_elbow*t2328 + s_right_elbow*t2329;
-  const double t2331 = c_right_shoulder_lift*(s_right_elbow*t2328 + c_right_elbow*t2329) - t2330*s_right_shoulder_lift;
-  const double t2332 = t2201 + t2200;
-  const double t2333 = t1989 + (t1990 - k15*t1749);
-  const double t2334 = t2333*c_right_wrist_3;
-  const double t2335 = t2334 + t2326*k14;
-  const double t2336 = t2333*s_right_wrist_3;
-  const double t2337 = t2336 - k15*t2109;
-  const double t2338 = t2055 + k15*t1793 - t2056;
-  const double t2339 = t1921*c_right_wrist_3 - t2338*s_right_wrist_3;
-  const double t2340 = -k15*t2156 + t2339;
-  const double t2341 = t2152*k14 - c_right_wrist_2*t2337 + s_right_wrist_2*t2340;
-  const double t2342 = s_right_wrist_1*t2335 - c_right_wrist_1*t2341;
-  const double t2343 = s_right_wrist_1*t2341 + (c_right_wrist_1*t2335 - k13*(t2202 + t2199));
-  const double t2344 = k12*t2332 - s_right_elbow*t2342 + t2343*c_right_elbow;
-  const double t2345 = s_right_elbow*t2343 + t2342*c_right_elbow;
-  const double t2346 = t2337*s_right_wrist_2 + c_right_wrist_2*t2340;
-  const double t2347 = t2346 - k13*(t2235 + t2327);
-  const double t2348 = t2347 - t2330*k12;
-  const double t2349 = 0.25*t2325 + ((s_right_shoulder_lift*t2344 + (k10*t2332 + t2345*c_right_shoulder_lift))*
-                                     s_right_shoulder_pan - (k8*(-c_right_shoulder_pan*t2331
-      + s_right_shoulder_pan*t2332) + c_right_shoulder_pan*(k10*t2331 + t2348)));
-  const double t2350 = t2154 + t2153;
-  const double t2351 = s_right_wrist_1*t2350;
-  const double t2352 = -t2351 + t2160;
-  const double t2353 = c_right_wrist_1*t2350 + t2157;
-  const double t2354 = -t2352*c_right_elbow + s_right_elbow*t2353;
-  const double t2355 = -t2354*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t2353 + t2352*s_right_elbow);
-  const double t2356 = -(t2338*c_right_wrist_3 + t1921*s_right_wrist_3);
-  const double t2357 = t2356 - t2152*k15;
-  const double t2358 = t2334 + k15*t2065;
-  const double t2359 = c_right_wrist_2*t2357 + s_right_wrist_2*t2358;
-  const double t2360 = t2359 - (t2351 + t2159)*k13;
-  const double t2361 = -t2354*k12 + t2360;
-  const double t2362 = t2165 - t2166;
-  const double t2363 = s_right_wrist_2*t2357 - (c_right_wrist_2*t2358 + k14*t2156);
-  const double t2364 = -t2336;
-  const double t2365 = t2364 + t2350*k14;
-  const double t2366 = -c_right_wrist_1*t2363 + s_right_wrist_1*t2365;
-  const double t2367 = c_right_wrist_1*t2365 - (t2164 + t2166)*k13 + s_right_wrist_1*t2363;
-  const double t2368 = k12*t2362 - s_right_elbow*t2366 + c_right_elbow*t2367;
-  const double t2369 = c_right_elbow*t2366 + s_right_elbow*t2367;
-  const double t2370 = t2171 - t2140;
-  const double t2371 = t2099 + t1801;
-  const double t2372 = t2370*s_right_wrist_3 + t2371*c_right_wrist_3;
-  const double t2373 = -t2134 + t2174;
-  const double t2374 = c_right_wrist_2*t2372 + s_right_wrist_2*t2373;
-  const double t2375 = -t2371*s_right_wrist_3 + c_right_wrist_3*t2370;
-  const double t2376 = c_right_wrist_1*t2374 + s_right_wrist_1*t2375;
-  const double t2377 = c_right_wrist_1*t2375;
-  const double t2378 = t2374*s_right_wrist_1;
-  const double t2379 = t2377 - t2378;
-  const double t2380 = s_right_elbow*t2376 - t2379*c_right_elbow;
-  const double t2381 = -t2380*s_right_shoulder_lift + c_right_shoulder_lift*(s_right_elbow*t2379 + t2376*c_right_elbow);
-  const double t2382 = -k15*t2373 + t2301;
-  const double t2383 = t2382*s_right_wrist_2;
-  const double t2384 = t2383 - (t2378 - t2377)*k13;
-  const double t2385 = s_right_wrist_3*t2294;
-  const double t2386 = t2293*c_right_wrist_3;
-  const double t2387 = -(t2385 + t2386) - k15*t2372;
-  const double t2388 = c_right_wrist_2*t2387;
-  const double t2389 = -t2380*k12 + t2388;
-  const double t2390 = t2375*k14 - t2382*c_right_wrist_2 + s_right_wrist_2*t2387;
-  const double t2391 = t2374*k14 - t2291;
-  const double t2392 = c_right_wrist_2*t2373;
-  const double t2393 = s_right_wrist_2*t2372;
-  const double t2394 = t2390*s_right_wrist_1 + (c_right_wrist_1*t2391 - (-t2392 + t2393)*k13);
-  const double t2395 = s_right_wrist_1*t2391 - t2390*c_right_wrist_1;
-  const double t2396 = s_right_elbow*t2394 + c_right_elbow*t2395;
-  const double t2397 = -t2393 + t2392;
-  const double t2398 = t2397*k12 - s_right_elbow*t2395 + c_right_elbow*t2394;
-  const double t2399 = (c_right_shoulder_lift*t2396 + k10*t2397 + s_right_shoulder_lift*t2398)*s_right_shoulder_pan
-      - ((k10*t2381 + (t2384 + t2389))*c_right_shoulder_pan + k8*
-         (t2397*s_right_shoulder_pan - c_right_shoulder_pan*t2381));
-  const double t2400 = -t2120 + t2189;
-  const double t2401 = c_right_wrist_2*t2400;
-  const double t2402 = t2082 + t1817;
-  const double t2403 = t2186 - t2125;
-  const double t2404 = t2402*c_right_wrist_3 + t2403*s_right_wrist_3;
-  const double t2405 = t2404*s_right_wrist_2;
-  const double t2406 = t2401 - t2405;
-  const double t2407 = s_right_wrist_2*t2400 + c_right_wrist_2*t2404;
-  const double t2408 = t2407*s_right_wrist_1;
-  const double t2409 = t2403*c_right_wrist_3 - t2402*s_right_wrist_3;
-  const double t2410 = c_right_wrist_1*t2409;
-  const double t2411 = -t2408 + t2410;
-  const double t2412 = s_right_wrist_1*t2409 + c_right_wrist_1*t2407;
-  const double t2413 = -c_right_elbow*t2411 + t2412*s_right_elbow;
-  const double t2414 = -t2413*s_right_shoulder_lift + c_right_shoulder_lift*(t2412*c_right_elbow + s_right_elbow*t2411);
-  const double t2415 = -t2311;
-  const double t2416 = t2415 + t2407*k14;
-  const double t2417 = t2309 - k15*t2400;
-  const double t2418 = -(t2313*c_right_wrist_3 + t2314*s_right_wrist_3);
-  const double t2419 = t2418 - k15*t2404;
-  const double t2420 = t2409*k14 - c_right_wrist_2*t2417 + s_right_wrist_2*t2419;
-  const double t2421 = s_right_wrist_1*t2416 - c_right_wrist_1*t2420;
-  const double t2422 = s_right_wrist_1*t2420 + (c_right_wrist_1*t2416 - k13*(t2405 - t2401));
-  const double t2423 = k12*t2406 - t2421*s_right_elbow + c_right_elbow*t2422;
-  const double t2424 = t2421*c_right_elbow + s_right_elbow*t2422;
-  const double t2425 = t2417*s_right_wrist_2 + c_right_wrist_2*t2419;
-  const double t2426 = -k13*(-t2410 + t2408) + t2425;
-  const double t2427 = -t2413*k12 + t2426;
-  const double t2428 = (k10*t2406 + c_right_shoulder_lift*t2424 + t2423*s_right_shoulder_lift)*s_right_shoulder_pan
-      - (k8*(t2406*s_right_shoulder_pan - c_right_shoulder_pan*t2414) + c_right_shoulder_pan*(k10*t2414 + t2427))
-      - t2399;
-  const double t2429 = (k10*t2362 + c_right_shoulder_lift*t2369 + t2368*s_right_shoulder_lift)*s_right_shoulder_pan
-      - (c_right_shoulder_pan*(k10*t2355 + t2361) + (-c_right_shoulder_pan*t2355 + s_right_shoulder_pan*t2362)*k8)
-      + 0.25*t2428;
-  const double t2430 = c_left_shoulder_lift*t52;
-  const double t2431 = t43*c_left_shoulder_lift;
-  const double t2432 = c_left_shoulder_lift*t55 + s_left_shoulder_lift*t56
-      + 0.25*(t59*c_left_shoulder_lift + s_left_shoulder_lift*t61
+  const double t73 = c_left_shoulder_lift*t57 + s_left_shoulder_lift*t58
+      + 0.25*(t61*c_left_shoulder_lift + s_left_shoulder_lift*t62
               - (t68*c_left_shoulder_lift + t66*s_left_shoulder_lift));
-  const double t2433 = c_left_shoulder_lift*t166 + s_left_shoulder_lift*t165
-      + 0.25*(s_left_shoulder_lift*t148 + t150*c_left_shoulder_lift
-              - (c_left_shoulder_lift*t158 + s_left_shoulder_lift*t160));
-  const double t2434 = 0.25*(s_left_shoulder_lift*t183 + c_left_shoulder_lift*t184
-                             - (c_left_shoulder_lift*t175 + t174*s_left_shoulder_lift))
-      + (s_left_shoulder_lift*t168 + c_left_shoulder_lift*t169);
-  const double t2435 = c_left_shoulder_lift*t278 - s_left_shoulder_lift*t276
-      + (c_left_shoulder_lift*t267 - t265*s_left_shoulder_lift - (c_left_shoulder_lift*t262
-      - t260*s_left_shoulder_lift))*0.25;
-  const double t2436 = t304*c_left_shoulder_lift - t277*s_left_shoulder_lift
-      + 0.25*(c_left_shoulder_lift*t294 - s_left_shoulder_lift*t266
-              - (-s_left_shoulder_lift*t261 + t283*c_left_shoulder_lift));
-  const double t2437 = (c_left_shoulder_lift*t335 + t334*s_left_shoulder_lift
-                        - (t320*s_left_shoulder_lift + c_left_shoulder_lift*t319))*0.25
-      + (c_left_shoulder_lift*t341 + t340*s_left_shoulder_lift);
-  const double t2438 = (s_left_shoulder_lift*t370 + c_left_shoulder_lift*t369
-                        - (t361*s_left_shoulder_lift + t360*c_left_shoulder_lift))*0.25
-      + (t348*s_left_shoulder_lift + t347*c_left_shoulder_lift);
-  const double t2439 = 0.25*(c_left_shoulder_lift*t426 + t425*s_left_shoulder_lift
-                             - (s_left_shoulder_lift*t420 + c_left_shoulder_lift*t419))
-      + (t428*s_left_shoulder_lift + t409);
-  const double t2440 = c_left_shoulder_lift*t443 + s_left_shoulder_lift*t444
-      + (s_left_shoulder_lift*t473 + c_left_shoulder_lift*t474 - (s_left_shoulder_lift*t481
-      + t482*c_left_shoulder_lift))*0.25;
-  const double t2441 = s_left_shoulder_lift*t500 + c_left_shoulder_lift*t501
-      + (s_left_shoulder_lift*t509 + c_left_shoulder_lift*t508 - (s_left_shoulder_lift*t536
-      + t535*c_left_shoulder_lift))*0.25;
-  const double t2442 = 0.25*(c_left_shoulder_lift*t556 + s_left_shoulder_lift*t555
-                             - (s_left_shoulder_lift*t570 + c_left_shoulder_lift*t571))
-      + (c_left_shoulder_lift*t581 + s_left_shoulder_lift*t580);
-  const double t2443 = 0.25*(t616*s_left_shoulder_lift + c_left_shoulder_lift*t617
-                             - (c_left_shoulder_lift*t608 + t607*s_left_shoulder_lift))
-      + (t622*s_left_shoulder_lift + c_left_shoulder_lift*t623);
-  const double t2444 = c_left_shoulder_lift*t657 + s_left_shoulder_lift*t656
-      + 0.25*(c_left_shoulder_lift*t647 + s_left_shoulder_lift*t646
-              - (s_left_shoulder_lift*t635 + c_left_shoulder_lift*t634));
-  const double t2445 = 0.25*(c_left_shoulder_lift*t677 + s_left_shoulder_lift*t676
-                             - (t685*s_left_shoulder_lift + c_left_shoulder_lift*t686))
-      + (s_left_shoulder_lift*t664 + t665*c_left_shoulder_lift);
-  const double t2446 = 0.25*(c_left_shoulder_lift*t697 + t698*s_left_shoulder_lift
-                             - (c_left_shoulder_lift*t703 + t704*s_left_shoulder_lift))
-      + (s_left_shoulder_lift*t693 + t692*c_left_shoulder_lift);
-  const double t2447 = 0.25*(t747*s_left_shoulder_lift + t746*c_left_shoulder_lift
-                             - (c_left_shoulder_lift*t766 + s_left_shoulder_lift*t767))
-      + (c_left_shoulder_lift*t718 + s_left_shoulder_lift*t717);
-  const double t2448 = t793*s_left_shoulder_lift + c_left_shoulder_lift*t792
-      + 0.25*(t805*c_left_shoulder_lift + t804*s_left_shoulder_lift
-              - (c_left_shoulder_lift*t832 + s_left_shoulder_lift*t833));
-  const double t2449 = 0.25*(c_left_shoulder_lift*t860 + t861*s_left_shoulder_lift
-                             - (c_left_shoulder_lift*t878 + t877*s_left_shoulder_lift))
-      + (c_left_shoulder_lift*t889 + t890*s_left_shoulder_lift);
-  const double t2450 = 0.25*(c_left_shoulder_lift*t926 + s_left_shoulder_lift*t925
-                             - (t907*s_left_shoulder_lift + t906*c_left_shoulder_lift))
-      + (t935*s_left_shoulder_lift + c_left_shoulder_lift*t936);
-  const double t2451 = 0.25*(c_left_shoulder_lift*t967 + t966*s_left_shoulder_lift
-                             - (s_left_shoulder_lift*t959 + c_left_shoulder_lift*t958))
-      + (t979*c_left_shoulder_lift + s_left_shoulder_lift*t980);
-  const double t2452 = c_left_shoulder_lift*t991 + t992*s_left_shoulder_lift
-      + 0.25*(t1007*c_left_shoulder_lift + t1006*s_left_shoulder_lift
-              - (c_left_shoulder_lift*t1020 + s_left_shoulder_lift*t1019));
-  const double t2453 = s_left_shoulder_lift*t1026 + c_left_shoulder_lift*t1027
-      + 0.25*(s_left_shoulder_lift*t1034 + c_left_shoulder_lift*t1033
-              - (t1042*c_left_shoulder_lift + s_left_shoulder_lift*t1041));
-  const double t2454 = 0.25*(t1111*s_left_shoulder_lift + c_left_shoulder_lift*t1110
-                             - (s_left_shoulder_lift*t1090 + c_left_shoulder_lift*t1089))
-      + (t1060*c_left_shoulder_lift + t1059*s_left_shoulder_lift);
-  const double t2455 = 0.25*(t1163*c_left_shoulder_lift + s_left_shoulder_lift*t1164
-                             - (c_left_shoulder_lift*t1190 + t1189*s_left_shoulder_lift))
-      + (c_left_shoulder_lift*t1148 + t1147*s_left_shoulder_lift);
-  const double t2456 = 0.25*(t82 + t11);
-  const double t2457 = 0.25*(t200 + t162);
-  const double t2458 = 0.25*(-t178 + t187);
-  const double t2459 = 0.25*(t210 - t197) + t164;
-  const double t2460 = 0.25*(t215 - t228) + t167;
-  const double t2461 = t2456 + t189;
-  const double t2462 = 0.25*(t310 + t379);
-  const double t2463 = 0.25*(-t352 + t374);
-  const double t2464 = 0.25*(-t397 + t376) + t337;
-  const double t2465 = 0.25*(-t414 + t412) - t344;
-  const double t2466 = t2456 + t399;
-  const double t2467 = t541 + 0.25*(-t573 + t575);
-  const double t2468 = t585 + 0.25*(-t599 + t591);
-  const double t2469 = t625 + 0.25*(t641 - t636);
-  const double t2470 = 0.25*(t669 - t688) + t649;
-  const double t2471 = 0.25*(-t699 + t705);
-  const double t2472 = 0.25*(-t871 + t854) + t884;
-  const double t2473 = 0.25*(-t908 + t920) - t930;
-  const double t2474 = t983 + 0.25*(t945 - t960);
-  const double t2475 = 0.25*(t1008 - t1021) + t995;
-  const double t2476 = 0.25*(t1035 - t1043) - t1045;
-  const double t2477 = c_right_shoulder_lift*t1254;
-  const double t2478 = c_right_shoulder_lift*t1246;
-  const double t2479 = c_right_shoulder_lift*t1240 - s_right_shoulder_lift*t1259
-      + 0.25*(t1262*s_right_shoulder_lift - c_right_shoulder_lift*t1264
-              - (t1273*s_right_shoulder_lift - c_right_shoulder_lift*t1275));
-  const double t2480 = c_right_shoulder_lift*t1341 + t1340*s_right_shoulder_lift
-      + 0.25*(s_right_shoulder_lift*t1364 - c_right_shoulder_lift*t1366
-              - (s_right_shoulder_lift*t1352 - c_right_shoulder_lift*t1354));
-  const double t2481 = t1393*s_right_shoulder_lift - c_right_shoulder_lift*t1394
-      + 0.25*(s_right_shoulder_lift*t1389 - c_right_shoulder_lift*t1390
-              - (-c_right_shoulder_lift*t1378 + t1379*s_right_shoulder_lift));
-  const double t2482 = t1431 + t1432 + 0.25*(s_right_shoulder_lift*t1403 - c_right_shoulder_lift*t1401
-                                             - (t1412*s_right_shoulder_lift - t1410*c_right_shoulder_lift));
-  const double t2483 = t1416 + t1418 + 0.25*(t1423*s_right_shoulder_lift - c_right_shoulder_lift*t1424
-                                             - (-c_right_shoulder_lift*t1427 + t1428*s_right_shoulder_lift));
-  const double t2484 = t1481*s_right_shoulder_lift - t1480*c_right_shoulder_lift
-      + 0.25*(t1470*s_right_shoulder_lift - c_right_shoulder_lift*t1469
-              - (t1458*s_right_shoulder_lift - t1457*c_right_shoulder_lift));
-  const double t2485 = s_right_shoulder_lift*t1479 - c_right_shoulder_lift*t1506
-      + 0.25*(s_right_shoulder_lift*t1468 - c_right_shoulder_lift*t1493
-              - (t1456*s_right_shoulder_lift - c_right_shoulder_lift*t1503));
-  const double t2486 = t1545*s_right_shoulder_lift - c_right_shoulder_lift*t1544
-      + 0.25*(s_right_shoulder_lift*t1538 - c_right_shoulder_lift*t1539
-              - (-c_right_shoulder_lift*t1529 + t1528*s_right_shoulder_lift));
-  const double t2487 = t1576*s_right_shoulder_lift - t1577*c_right_shoulder_lift
-      + 0.25*(t1553*s_right_shoulder_lift - t1552*c_right_shoulder_lift
-              - (-c_right_shoulder_lift*t1564 + t1565*s_right_shoulder_lift));
-  const double t2488 = t1583*s_right_shoulder_lift - t1612 + 0.25*
-      (s_right_shoulder_lift*t1595 - c_right_shoulder_lift*t1596
-       - (-c_right_shoulder_lift*t1606 + t1605*s_right_shoulder_lift));
-  const double t2489 = 0.25*(s_right_shoulder_lift*t1629 - c_right_shoulder_lift*t1630
-                             - (s_right_shoulder_lift*t1618 - t1619*c_right_shoulder_lift))
-      + (t1588 - t1610*c_right_shoulder_lift);
-  const double t2490 = (s_right_shoulder_lift*t1661 - c_right_shoulder_lift*t1662
-                        - (s_right_shoulder_lift*t1669 - t1668*c_right_shoulder_lift))*0.25
-      + (s_right_shoulder_lift*t1691 - c_right_shoulder_lift*t1692);
-  const double t2491 = 0.25*(s_right_shoulder_lift*t1722 - c_right_shoulder_lift*t1721
-                             - (s_right_shoulder_lift*t1739 - t1740*c_right_shoulder_lift))
-      + (t1703*s_right_shoulder_lift - c_right_shoulder_lift*t1704);
-  const double t2492 = 0.25*(s_right_shoulder_lift*t1767 - c_right_shoulder_lift*t1766
-                             - (t1781*s_right_shoulder_lift - c_right_shoulder_lift*t1782))
-      + (s_right_shoulder_lift*t1790 - t1789*c_right_shoulder_lift);
-  const double t2493 = 0.25*(t1822*s_right_shoulder_lift - c_right_shoulder_lift*t1823
-                             - (-t1810*c_right_shoulder_lift + t1811*s_right_shoulder_lift))
-      + (s_right_shoulder_lift*t1798 - c_right_shoulder_lift*t1797);
-  const double t2494 = s_right_shoulder_lift*t1837 - c_right_shoulder_lift*t1836
-      + 0.25*(t1865*s_right_shoulder_lift - c_right_shoulder_lift*t1866
-              - (s_right_shoulder_lift*t1853 - c_right_shoulder_lift*t1852));
-  const double t2495 = t1876*s_right_shoulder_lift - c_right_shoulder_lift*t1877
-      + 0.25*(s_right_shoulder_lift*t1902 - c_right_shoulder_lift*t1901
-              - (-t1895*c_right_shoulder_lift + t1894*s_right_shoulder_lift));
-  const double t2496 = 0.25*(s_right_shoulder_lift*t1907 - c_right_shoulder_lift*t1908
-                             - (-c_right_shoulder_lift*t1913 + s_right_shoulder_lift*t1912))
-      + (t1919*s_right_shoulder_lift - c_right_shoulder_lift*t1920);
-  const double t2497 = t1998*s_right_shoulder_lift - c_right_shoulder_lift*t1997
-      + 0.25*(s_right_shoulder_lift*t1985 - c_right_shoulder_lift*t1986
-              - (-c_right_shoulder_lift*t1955 + s_right_shoulder_lift*t1956));
-  const double t2498 = 0.25*(s_right_shoulder_lift*t2050 - c_right_shoulder_lift*t2049
-                             - (-c_right_shoulder_lift*t2030 + s_right_shoulder_lift*t2031))
-      + (s_right_shoulder_lift*t2063 - c_right_shoulder_lift*t2062);
-  const double t2499 = (s_right_shoulder_lift*t2089 - c_right_shoulder_lift*t2090
-                        - (-c_right_shoulder_lift*t2107 + t2106*s_right_shoulder_lift))*0.25
-      + (t2072*s_right_shoulder_lift - c_right_shoulder_lift*t2071);
-  const double t2500 = 0.25*(s_right_shoulder_lift*t2131 - c_right_shoulder_lift*t2132
-                             - (t2147*s_right_shoulder_lift - c_right_shoulder_lift*t2148))
-      + (t2116*s_right_shoulder_lift - c_right_shoulder_lift*t2115);
-  const double t2501 = s_right_shoulder_lift*t2163 - c_right_shoulder_lift*t2162
-      + 0.25*(s_right_shoulder_lift*t2196 - c_right_shoulder_lift*t2195
-              - (-c_right_shoulder_lift*t2180 + t2181*s_right_shoulder_lift));
-  const double t2502 = t2238*s_right_shoulder_lift - t2237*c_right_shoulder_lift
-      + 0.25*(s_right_shoulder_lift*t2226 - t2225*c_right_shoulder_lift
-              - (s_right_shoulder_lift*t2213 - c_right_shoulder_lift*t2214));
-  const double t2503 = t2243*s_right_shoulder_lift - t2242*c_right_shoulder_lift
-      + 0.25*(s_right_shoulder_lift*t2260 - c_right_shoulder_lift*t2259
-              - (s_right_shoulder_lift*t2252 - c_right_shoulder_lift*t2251));
-  const double t2504 = t2345*s_right_shoulder_lift - c_right_shoulder_lift*t2344
-      + (t2320*s_right_shoulder_lift - c_right_shoulder_lift*t2321
-         - (t2306*s_right_shoulder_lift - c_right_shoulder_lift*t2305))*0.25;
-  const double t2505 = 0.25*(s_right_shoulder_lift*t2424 - t2423*c_right_shoulder_lift
-                             - (t2396*s_right_shoulder_lift - c_right_shoulder_lift*t2398))
-      + (s_right_shoulder_lift*t2369 - c_right_shoulder_lift*t2368);
-  const double t2506 = 0.25*(t1219 + t1212);
-  const double t2507 = (t1483 + t1344)*0.25;
-  const double t2508 = 0.25*(-t1371 + t1382);
-  const double t2509 = 0.25*(t1395 - t1404) + t1339;
-  const double t2510 = 0.25*(t1420 - t1429) - t1392;
-  const double t2511 = t2506 + t1414;
-  const double t2512 = 0.25*(t1514 + t1614);
-  const double t2513 = 0.25*(t1557 - t1569);
-  const double t2514 = -t1541 + 0.25*(-t1598 + t1608);
-  const double t2515 = -t1573 + 0.25*(-t1621 + t1623);
-  const double t2516 = t1578 + t2506;
-  const double t2517 = 0.25*(t1760 - t1784) + t1750;
-  const double t2518 = t1826 + 0.25*(-t1803 + t1824);
-  const double t2519 = 0.25*(-t1844 + t1868) + t1838;
-  const double t2520 = 0.25*(-t1888 + t1883) + t1829;
-  const double t2521 = (t1915 - t1914)*0.25;
-  const double t2522 = -t2073 + (-t2100 + t2083)*0.25;
-  const double t2523 = (-t2149 + t2133)*0.25 + t2117;
-  const double t2524 = 0.25*(-t2182 + t2197) + t2167;
-  const double t2525 = (-t2215 + t2227)*0.25 + t2203;
-  const double t2526 = t2244 + 0.25*(-t2246 + t2254);
-  Y[0] = qdd_r[0];  // (0, 0)
-  Y[1] = 0.25*(t4 + t15 - (t9 + t12)) + t16*s_left_shoulder_pan;  // (0, 1)
-  Y[2] = t18;  // (0, 2)
-  Y[3] = -s_left_shoulder_pan*qdd_r[1] + c_left_shoulder_pan*(0.25*(t20 + t21));  // (0, 3)
-  Y[4] = -c_left_shoulder_pan*qdd_r[1] + 0.25*s_left_shoulder_pan*(t22 - (t20 + t22) - (-(t23 + t24) + t23));  // (0, 4)
-  Y[5] = 0.25*(t26 + t15 - (t9 + t25));  // (0, 5)
-  Y[6] = 0.25*t31 + s_left_shoulder_pan*t32;  // (0, 6)
-  Y[7] = 0.25*t37 + c_left_shoulder_pan*t32;  // (0, 7)
-  Y[8] = 0.25*t54 - s_left_shoulder_pan*c_left_shoulder_lift*t55;  // (0, 8)
-  Y[9] = -s_left_shoulder_pan*(c_left_shoulder_lift*t56 - t57) + t72*0.25;  // (0, 9)
-  Y[10] = c_left_shoulder_pan*t55 - t74*s_left_shoulder_pan + 0.25*t88;  // (0, 10)
-  Y[11] = c_left_shoulder_pan*t56 + t89*s_left_shoulder_pan + 0.25*t96;  // (0, 11)
-  Y[12] = t97;  // (0, 12)
-  Y[13] = t123;  // (0, 13)
-  Y[14] = t140;  // (0, 14)
-  Y[15] = 0.25*t163 - (c_left_shoulder_lift*t165 - t166*s_left_shoulder_lift)*s_left_shoulder_pan;  // (0, 15)
-  Y[16] = -(c_left_shoulder_lift*t168 - s_left_shoulder_lift*t169)*s_left_shoulder_pan + 0.25*t188;  // (0, 16)
-  Y[17] = c_left_shoulder_pan*t164 - t195*s_left_shoulder_pan + 0.25*t211;  // (0, 17)
-  Y[18] = c_left_shoulder_pan*t167 - s_left_shoulder_pan*t214 + 0.25*t229;  // (0, 18)
-  Y[19] = 0.25*t234 + c_left_shoulder_pan*t189;  // (0, 19)
-  Y[20] = t279;  // (0, 20)
-  Y[21] = t305;  // (0, 21)
-  Y[22] = 0.25*t336 - s_left_shoulder_pan*(c_left_shoulder_lift*t340 - t341*s_left_shoulder_lift);  // (0, 22)
-  Y[23] = -s_left_shoulder_pan*(-t347*s_left_shoulder_lift + c_left_shoulder_lift*t348) + 0.25*t375;  // (0, 23)
-  Y[24] = 0.25*t398 + (c_left_shoulder_pan*t337 - t410*s_left_shoulder_pan);  // (0, 24)
-  Y[25] = t427*0.25 - (s_left_shoulder_pan*(c_left_shoulder_lift*t428 - t429) + c_left_shoulder_pan*t344);  // (0, 25)
-  Y[26] = c_left_shoulder_pan*t399 + 0.25*t438;  // (0, 26)
-  Y[27] = t498;  // (0, 27)
-  Y[28] = t539;  // (0, 28)
-  Y[29] = c_left_shoulder_pan*t541 - s_left_shoulder_pan*(c_left_shoulder_lift*t580 - s_left_shoulder_lift*t581)
-      + 0.25*t576;  // (0, 29)
-  Y[30] = c_left_shoulder_pan*t585 - s_left_shoulder_pan*(c_left_shoulder_lift*t622 - t623*s_left_shoulder_lift)
-      + 0.25*t618;  // (0, 30)
-  Y[31] = c_left_shoulder_pan*t625 - s_left_shoulder_pan*(c_left_shoulder_lift*t656 - s_left_shoulder_lift*t657)
-      + 0.25*t648;  // (0, 31)
-  Y[32] = c_left_shoulder_pan*t649 - (c_left_shoulder_lift*t664 - t665*s_left_shoulder_lift)*s_left_shoulder_pan
-      + 0.25*t689;  // (0, 32)
-  Y[33] = -s_left_shoulder_pan*(-t692*s_left_shoulder_lift + c_left_shoulder_lift*t693) + 0.25*t706;  // (0, 33)
-  Y[34] = t784;  // (0, 34)
-  Y[35] = t844;  // (0, 35)
-  Y[36] = 0.25*t879 + (c_left_shoulder_pan*t884 - (-s_left_shoulder_lift*t889 + c_left_shoulder_lift*t890)*
+  Y[9] = -s_left_shoulder_pan*(c_left_shoulder_lift*t58 - t59) + t72*0.25;  // (0, 9)
+  Y[94] = t73;  // (1, 9)
+  const double t74 = qdd_r[2] + t19;
+  const double t75 = t74*c_left_shoulder_pan + 0.25*(t18 - s_left_shoulder_pan*(-t45 + t60*c_left_shoulder_lift)
+                                                     - (t17 - s_left_shoulder_pan*(-t55 + c_left_shoulder_lift*t67)));
+  Y[12] = t75;  // (0, 12)
+  const double t76 = t74*c_left_shoulder_lift;
+  const double t77 = -t67;
+  const double t78 = t77 + t52;
+  const double t79 = -t52 + t77;
+  const double t80 = t51*t51;
+  const double t81 = -t69 + t80;
+  const double t82 = (t69 + t80)*s_left_shoulder_lift;
+  const double t83 = -t11;
+  const double t84 = -t49;
+  Y[178] = 0.25*(t84 + t46);  // (2, 8)
+  const double t85 = t83 + t84;
+  const double t86 = -t3;
+  const double t87 = t86 - t46;
+  const double t88 = t39*t39;
+  const double t89 = -t63 + t88;
+  const double t90 = (t63 + t88)*s_left_shoulder_lift;
+  const double t91 = -t60;
+  const double t92 = t91 + t42;
+  const double t93 = -t42 + t91;
+  Y[180] = 0.25*(-t78 + t92) + t57;  // (2, 10)
+  const double t94 = c_left_shoulder_pan*t92 - s_left_shoulder_pan*(c_left_shoulder_lift*t87 - t89*s_left_shoulder_lift)
+      - (c_left_shoulder_pan*t78 - s_left_shoulder_pan*(-s_left_shoulder_lift*t81 + c_left_shoulder_lift*t85));
+  Y[10] = c_left_shoulder_pan*t57 - t76*s_left_shoulder_pan + 0.25*t94;  // (0, 10)
+  const double t95 = t74*s_left_shoulder_lift;
+  Y[95] = t95 + 0.25*(t87*s_left_shoulder_lift + t89*c_left_shoulder_lift
+                      - (t85*s_left_shoulder_lift + c_left_shoulder_lift*t81));  // (1, 10)
+  const double t96 = t70 - t80;
+  const double t97 = c_left_shoulder_lift*(t70 + t80);
+  const double t98 = t83 + t49;
+  const double t99 = t49 + t11;
+  const double t100 = t53 - t54;
+  const double t101 = c_left_shoulder_lift*t54;
+  const double t102 = t86 + t46;
+  const double t103 = t46 + t3;
+  const double t104 = -t88 + t64;
+  const double t105 = (t64 + t88)*c_left_shoulder_lift;
+  const double t106 = -t44 + t43;
+  const double t107 = t44*c_left_shoulder_lift;
+  Y[97] = 0.25*(t60*s_left_shoulder_lift + t107 - (s_left_shoulder_lift*t67 + t101));  // (1, 12)
+  Y[93] = 0.25*(t42*s_left_shoulder_lift - t107 - (-t101 + s_left_shoulder_lift*t52)) + t59;  // (1, 8)
+  Y[181] = t58 + 0.25*(-t100 + t106);  // (2, 11)
+  const double t108 = c_left_shoulder_pan*t106 - (-t102*s_left_shoulder_lift + c_left_shoulder_lift*t104)*
+      s_left_shoulder_pan - (-s_left_shoulder_pan*(c_left_shoulder_lift*t96 - s_left_shoulder_lift*t98)
+                             + c_left_shoulder_pan*t100);
+  Y[11] = c_left_shoulder_pan*t58 + t95*s_left_shoulder_pan + 0.25*t108;  // (0, 11)
+  const double t109 = c_left_shoulder_lift*t98;
+  const double t110 = t102*c_left_shoulder_lift;
+  Y[96] = (s_left_shoulder_lift*t104 + t110 - (t109 + t96*s_left_shoulder_lift))*0.25 + t76;  // (1, 11)
+  const double t111 = -s_left_shoulder_pan*k2;
+  Y[92] = k0*t19 + t111;  // (1, 7)
+  const double t112 = k1*t19 + t111;
+  const double t113 = s_left_shoulder_lift*t112;
+  const double t114 = c_left_shoulder_lift*t112;
+  const double t115 = t99*s_left_shoulder_lift;
+  const double t116 = t5*t5;
+  const double t117 = t28 + k3*t116;
+  const double t118 = -k8*t27 + k10*t116;
+  const double t119 = t27*k8;
+  const double t120 = c_left_shoulder_lift*t117;
+  const double t121 = t117*s_left_shoulder_lift;
+  const double t122 = s_left_shoulder_lift*t111;
+  const double t123 = c_left_shoulder_lift*t111;
+  const double t124 = -t120 + t122;
+  const double t125 = c_left_shoulder_pan*k2;
+  Y[91] = t125 + t16*k0;  // (1, 6)
+  const double t126 = t16*k1;
+  const double t127 = -t125*s_left_shoulder_lift;
+  const double t128 = c_left_shoulder_pan*(-(-t97 + t115)*k3 + t124) - s_left_shoulder_pan*(t127 - t66*k3)
+      + (c_left_shoulder_pan*(t97 - t115) + s_left_shoulder_pan*t66)*k0;
+  const double t129 = t1*t1;
+  const double t130 = t30 + t129*k3;
+  const double t131 = k10*t129 - k8*t29;
+  const double t132 = t29*k8;
+  const double t133 = c_left_shoulder_lift*t130;
+  const double t134 = s_left_shoulder_lift*t130;
+  const double t135 = t122 - t133;
+  Y[183] = 0.25*(t135 - t124) + t113;  // (2, 13)
+  const double t136 = -t122;
+  const double t137 = t136 + t120 + t99*k4;
+  const double t138 = t103*k4 + (t136 + t133);
+  const double t139 = s_left_shoulder_lift*t103;
+  const double t140 = c_left_shoulder_pan*(t135 - k3*(-t105 + t139)) - s_left_shoulder_pan*(t127 - k3*t62)
+      + k0*(c_left_shoulder_pan*(-t139 + t105) + s_left_shoulder_pan*t62) - t128;
+  const double t141 = t125 + t126;
+  const double t142 = -t141*s_left_shoulder_lift;
+  const double t143 = (t95*c_left_shoulder_pan + s_left_shoulder_pan*t58)*k0 + c_left_shoulder_pan*(t113 + t95*k3)
+      - s_left_shoulder_pan*(-k3*t58 + t142) + 0.25*t140;
+  Y[13] = t143;  // (0, 13)
+  Y[99] = t142;  // (1, 14)
+  const double t144 = c_left_shoulder_lift*t141;
+  const double t145 = -t74*k4 - t113;
+  Y[98] = t144;  // (1, 13)
+  const double t146 = t121 + t123;
+  const double t147 = t121 + t123 + (t51*t51 + t48*t48)*k4;
+  const double t148 = -c_left_shoulder_lift*t125;
+  const double t149 = c_left_shoulder_pan*(t146 - k3*(t82 - t109)) - s_left_shoulder_pan*(t148 - t79*k3)
+      + k0*(c_left_shoulder_pan*(t109 - t82) + t79*s_left_shoulder_pan);
+  const double t150 = t123 + t134;
+  const double t151 = (s_left_shoulder_pan*t93 + c_left_shoulder_pan*(t110 - t90))*k0
+      - s_left_shoulder_pan*(t148 - k3*t93) + c_left_shoulder_pan*(-(-t110 + t90)*k3 + t150) - t149;
+  const double t152 = (-s_left_shoulder_pan*t57 + c_left_shoulder_pan*t76)*k0 + c_left_shoulder_pan*(t76*k3 + t114)
+      - s_left_shoulder_pan*(-t144 + k3*t57) + 0.25*t151;
+  Y[184] = t114 + 0.25*(-t146 + t150);  // (2, 14)
+  const double t153 = k4*(t39*t39 + t40*t40) + (t123 + t134);
+  Y[14] = t152;  // (0, 14)
+  const double t154 = -s_left_elbow*t40 + t41*c_left_elbow;
+  const double t155 = c_left_elbow*t40 + s_left_elbow*t41;
+  const double t156 = t43*k4 + (t125 + t41*(t39*k4));
+  const double t157 = qd_r[3] + qd[3];
+  const double t158 = t39 + t157;
+  const double t159 = t154*t158;
+  const double t160 = s_left_elbow*t159;
+  const double t161 = t157*t155 + s_left_elbow*t43 + c_left_elbow*t42;
+  const double t162 = t154*t157 - s_left_elbow*t42 + c_left_elbow*t43;
+  const double t163 = t160 + c_left_elbow*t161;
+  const double t164 = c_left_elbow*t159;
+  const double t165 = s_left_elbow*t161 - t164;
+  const double t166 = -qd_r[3] + qd[3];
+  const double t167 = c_left_elbow*t48 + s_left_elbow*t47;
+  const double t168 = c_left_elbow*t47 - s_left_elbow*t48;
+  const double t169 = t51*k4*t47 + t125;
+  const double t170 = k4*t58 + t125;
+  const double t171 = c_left_elbow*t52 + s_left_elbow*t53 + t166*t167;
+  const double t172 = t168*t166 - s_left_elbow*t52 + c_left_elbow*t53;
+  const double t173 = t53*k4;
+  const double t174 = t51 + t166;
+  const double t175 = t168*t174;
+  const double t176 = c_left_elbow*t175;
+  const double t177 = s_left_elbow*t171 - t176;
+  const double t178 = s_left_elbow*t175;
+  const double t179 = c_left_elbow*t171 + t178;
+  const double t180 = t168*t167;
+  const double t181 = t154*t155;
+  const double t182 = c_left_shoulder_pan*t181 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t163 - t165*s_left_shoulder_lift) - (-s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t177 + c_left_shoulder_lift*t179) + c_left_shoulder_pan*t180);
+  const double t183 = s_left_elbow*t58 + c_left_elbow*t57;
+  const double t184 = c_left_elbow*t58 - s_left_elbow*t57;
+  const double t185 = c_left_elbow*t183;
+  const double t186 = s_left_elbow*t183;
+  const double t187 = c_left_shoulder_lift*t186 + s_left_shoulder_lift*t185
+      + 0.25*(s_left_shoulder_lift*t163 + t165*c_left_shoulder_lift
+              - (c_left_shoulder_lift*t177 + s_left_shoulder_lift*t179));
+  Y[15] = 0.25*t182 - (c_left_shoulder_lift*t185 - t186*s_left_shoulder_lift)*s_left_shoulder_pan;  // (0, 15)
+  Y[100] = t187;  // (1, 15)
+  const double t188 = c_left_elbow*t184 - t186;
+  const double t189 = s_left_elbow*t184 + t185;
+  const double t190 = t175 + t172;
+  const double t191 = -t175 + t172;
+  const double t192 = t174*t167;
+  const double t193 = c_left_elbow*t192 - t178;
+  const double t194 = t176 + s_left_elbow*t192;
+  const double t195 = t192 + t171;
+  const double t196 = -t192;
+  const double t197 = c_left_elbow*t190 - t195*s_left_elbow;
+  const double t198 = t195*c_left_elbow + s_left_elbow*t190;
+  const double t199 = t168*t168;
+  const double t200 = t167*t167;
+  const double t201 = t199 - t200;
+  const double t202 = t155*t158;
+  const double t203 = -t160 + t202*c_left_elbow;
+  const double t204 = t202*s_left_elbow + t164;
+  Y[104] = 0.25*(t204*c_left_shoulder_lift + t203*s_left_shoulder_lift
+                 - (c_left_shoulder_lift*t194 + t193*s_left_shoulder_lift));  // (1, 19)
+  const double t205 = t18 - s_left_shoulder_pan*(t203*c_left_shoulder_lift - t204*s_left_shoulder_lift)
+      - (-s_left_shoulder_pan*(t193*c_left_shoulder_lift - s_left_shoulder_lift*t194) + t17);
+  const double t206 = t202 + t161;
+  const double t207 = -t202;
+  const double t208 = t162 + t159;
+  const double t209 = t162 - t159;
+  const double t210 = -t206*s_left_elbow + c_left_elbow*t208;
+  const double t211 = s_left_elbow*t208 + t206*c_left_elbow;
+  const double t212 = t154*t154;
+  const double t213 = t155*t155;
+  const double t214 = t212 - t213;
+  const double t215 = c_left_shoulder_pan*t214 - (c_left_shoulder_lift*t210 - s_left_shoulder_lift*t211)*
+      s_left_shoulder_pan - (-s_left_shoulder_pan*(t197*c_left_shoulder_lift - t198*s_left_shoulder_lift)
+                             + c_left_shoulder_pan*t201);
+  const double t216 = 0.25*(s_left_shoulder_lift*t210 + c_left_shoulder_lift*t211
+                            - (c_left_shoulder_lift*t198 + t197*s_left_shoulder_lift))
+      + (s_left_shoulder_lift*t188 + c_left_shoulder_lift*t189);
+  Y[16] = -(c_left_shoulder_lift*t188 - s_left_shoulder_lift*t189)*s_left_shoulder_pan + 0.25*t215;  // (0, 16)
+  const double t217 = 0.25*(-t201 + t214);
+  Y[101] = t216;  // (1, 16)
+  Y[186] = t217;  // (2, 16)
+  Y[271] = t217;  // (3, 16)
+  const double t218 = t74 + qdd_r[3];
+  Y[19] = 0.25*t205 + c_left_shoulder_pan*t218;  // (0, 19)
+  const double t219 = s_left_elbow*t218;
+  const double t220 = t219*s_left_shoulder_lift;
+  const double t221 = c_left_shoulder_lift*t219;
+  const double t222 = -t220;
+  const double t223 = c_left_elbow*t218;
+  const double t224 = t223*c_left_shoulder_lift;
+  const double t225 = t223*s_left_shoulder_lift;
+  const double t226 = t222 + t224;
+  const double t227 = t196 + t171;
+  const double t228 = t196 - t171;
+  const double t229 = t174*t174;
+  const double t230 = -t199 + t229;
+  const double t231 = t199 + t229;
+  const double t232 = -t180;
+  const double t233 = t83 + t232;
+  const double t234 = 0.25*(t232 + t181);
+  Y[185] = t234;  // (2, 15)
+  Y[270] = t234;  // (3, 15)
+  const double t235 = t230*c_left_elbow + s_left_elbow*t233;
+  const double t236 = c_left_elbow*t233 - t230*s_left_elbow;
+  const double t237 = t86 - t181;
+  const double t238 = t158*t158;
+  const double t239 = -t212 + t238;
+  const double t240 = t212 + t238;
+  const double t241 = c_left_elbow*t237 - t239*s_left_elbow;
+  const double t242 = t239*c_left_elbow + s_left_elbow*t237;
+  Y[102] = 0.25*(c_left_shoulder_lift*t242 + s_left_shoulder_lift*t241
+                 - (c_left_shoulder_lift*t235 + t236*s_left_shoulder_lift)) + (t221 + t225);  // (1, 17)
+  const double t243 = t207 + t161;
+  const double t244 = c_left_shoulder_pan*t243 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t241 - s_left_shoulder_lift*t242) - (c_left_shoulder_pan*t227
+      - s_left_shoulder_pan*(-t235*s_left_shoulder_lift + t236*c_left_shoulder_lift));
+  const double t245 = 0.25*(t243 - t227) + t183;
+  Y[17] = c_left_shoulder_pan*t183 - t226*s_left_shoulder_pan + 0.25*t244;  // (0, 17)
+  const double t246 = -t161 + t207;
+  Y[187] = t245;  // (2, 17)
+  Y[272] = t245;  // (3, 17)
+  const double t247 = -t225 - t221;
+  const double t248 = t86 + t181;
+  const double t249 = t181 + t3;
+  const double t250 = s_left_elbow*t248;
+  const double t251 = c_left_elbow*t248;
+  const double t252 = t213 - t238;
+  const double t253 = t238 + t213;
+  const double t254 = -t250 + t252*c_left_elbow;
+  const double t255 = t252*s_left_elbow + t251;
+  const double t256 = c_left_elbow*t240 + t250;
+  const double t257 = c_left_shoulder_lift*(t251 - s_left_elbow*t240);
+  const double t258 = t200 - t229;
+  const double t259 = t229 + t200;
+  const double t260 = t83 + t180;
+  const double t261 = t180 + t11;
+  const double t262 = s_left_elbow*t260;
+  const double t263 = c_left_elbow*t260;
+  const double t264 = t258*c_left_elbow - t262;
+  const double t265 = t263 + t258*s_left_elbow;
+  Y[103] = t222 + t224 + 0.25*(c_left_shoulder_lift*t255 + t254*s_left_shoulder_lift
+                               - (c_left_shoulder_lift*t265 + t264*s_left_shoulder_lift));  // (1, 18)
+  const double t266 = c_left_shoulder_pan*t209 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t254 - t255*s_left_shoulder_lift) - (-s_left_shoulder_pan*
+      (c_left_shoulder_lift*t264 - s_left_shoulder_lift*t265) + c_left_shoulder_pan*t191);
+  const double t267 = 0.25*(t209 - t191) + t184;
+  Y[18] = c_left_shoulder_pan*t184 - s_left_shoulder_pan*t247 + 0.25*t266;  // (0, 18)
+  const double t268 = c_left_shoulder_lift*(t263 - s_left_elbow*t231);
+  const double t269 = c_left_elbow*t231 + t262;
+  Y[188] = t267;  // (2, 18)
+  Y[273] = t267;  // (3, 18)
+  const double t270 = s_left_elbow*t253 + t249*c_left_elbow;
+  const double t271 = (-t249*s_left_elbow + c_left_elbow*t253)*c_left_shoulder_lift;
+  const double t272 = -s_left_elbow*t153;
+  const double t273 = c_left_elbow*t153;
+  const double t274 = c_left_elbow*t138;
+  const double t275 = s_left_elbow*t138;
+  const double t276 = k5*t249 + t272 + t274;
+  const double t277 = -(t272 + t274);
+  const double t278 = -t270*k4 + t277;
+  const double t279 = t270*s_left_shoulder_lift;
+  const double t280 = c_left_elbow*t261 + s_left_elbow*t259;
+  const double t281 = (-s_left_elbow*t261 + c_left_elbow*t259)*c_left_shoulder_lift;
+  const double t282 = t280*s_left_shoulder_lift;
+  const double t283 = -t280*k4;
+  const double t284 = t137*c_left_elbow - s_left_elbow*t147;
+  const double t285 = t137*s_left_elbow;
+  const double t286 = c_left_elbow*t147;
+  const double t287 = t284 + k5*t261;
+  const double t288 = -t284;
+  const double t289 = t173 + t169;
+  const double t290 = (k5*t172 + k5*t174*t168) + t169;
+  const double t291 = t285 + k5*(t167*t167 + t174*t174) + t286;
+  const double t292 = t285 + t286;
+  const double t293 = s_left_elbow*t289;
+  const double t294 = c_left_elbow*t289;
+  const double t295 = t294 + t190*k4;
+  const double t296 = k0*(c_left_shoulder_pan*(-t282 + t281) + s_left_shoulder_pan*t190)
+      + c_left_shoulder_pan*(t288 + t283 - (-t281 + t282)*k3) + (c_left_shoulder_lift*t293 + t190*k3
+      + t295*s_left_shoulder_lift)*s_left_shoulder_pan;
+  const double t297 = s_left_elbow*t156;
+  const double t298 = c_left_elbow*t156;
+  const double t299 = k4*t208 + t298;
+  const double t300 = c_left_shoulder_pan*(t278 - (-t271 + t279)*k3)
+      + (s_left_shoulder_pan*t208 + c_left_shoulder_pan*(-t279 + t271))*k0
+      + s_left_shoulder_pan*(t297*c_left_shoulder_lift + k3*t208 + s_left_shoulder_lift*t299) - t296;
+  const double t301 = -s_left_elbow*t114;
+  const double t302 = s_left_elbow*t145 + c_left_elbow*t114;
+  const double t303 = c_left_elbow*t145;
+  const double t304 = -(t301 + t303);
+  Y[275] = t304 + (t284 + t277)*0.25;  // (3, 20)
+  const double t305 = t301 - k5*t218 + t303;
+  const double t306 = c_left_elbow*k4*t218 + t304;
+  Y[190] = 0.25*(-(t288 + t283) + t278) + t306;  // (2, 20)
+  const double t307 = t126 + t170;
+  const double t308 = k5*t184 + (t126 + t170);
+  const double t309 = s_left_elbow*t307;
+  const double t310 = c_left_elbow*t307;
+  const double t311 = t310 + k4*t184;
+  const double t312 = 0.25*t300 + (c_left_shoulder_pan*(t306 - k3*t247)
+                                   + (s_left_shoulder_pan*t184 + c_left_shoulder_pan*(t221 + t225))*k0
+                                   + s_left_shoulder_pan*(c_left_shoulder_lift*t309 + k3*t184
+                                                          + t311*s_left_shoulder_lift));
+  const double t313 = c_left_shoulder_lift*t311 - s_left_shoulder_lift*t309
+      + (c_left_shoulder_lift*t299 - t297*s_left_shoulder_lift - (c_left_shoulder_lift*t295
+      - t293*s_left_shoulder_lift))*0.25;
+  Y[20] = t312;  // (0, 20)
+  Y[105] = t313;  // (1, 20)
+  const double t314 = -t293 + k4*t228;
+  const double t315 = -t297 + t246*k4;
+  const double t316 = -t309 - k4*t183;
+  const double t317 = t302 - s_left_elbow*k4*t218;
+  const double t318 = s_left_shoulder_lift*t269;
+  const double t319 = -k4*t269;
+  const double t320 = s_left_shoulder_pan*(t314*s_left_shoulder_lift + (c_left_shoulder_lift*t294 + k3*t228))
+      + (c_left_shoulder_pan*(t268 - t318) + s_left_shoulder_pan*t228)*k0
+      + c_left_shoulder_pan*(t319 + t292 - (-t268 + t318)*k3);
+  const double t321 = t316*c_left_shoulder_lift - t310*s_left_shoulder_lift
+      + 0.25*(c_left_shoulder_lift*t315 - s_left_shoulder_lift*t298
+              - (-s_left_shoulder_lift*t294 + t314*c_left_shoulder_lift));
+  Y[106] = t321;  // (1, 21)
+  const double t322 = t273 + t275;
+  const double t323 = t273 + k5*(t155*t155 + t158*t158) + t275;
+  const double t324 = t154*(k5*t158) + k5*t162;
+  Y[276] = t302 + 0.25*(-t292 + t322);  // (3, 21)
+  const double t325 = -k4*t256 + t322;
+  Y[191] = 0.25*(-(t319 + t292) + t325) + t317;  // (2, 21)
+  const double t326 = s_left_shoulder_lift*t256;
+  const double t327 = s_left_shoulder_pan*(c_left_shoulder_lift*t298 + t246*k3 + s_left_shoulder_lift*t315)
+      + c_left_shoulder_pan*(t325 - (t326 - t257)*k3) + (c_left_shoulder_pan*(t257 - t326) + s_left_shoulder_pan*t246)*
+      k0 - t320;
+  const double t328 = c_left_shoulder_pan*(-(t220 - t224)*k3 + t317)
+      + (c_left_shoulder_pan*t226 - s_left_shoulder_pan*t183)*k0
+      - s_left_shoulder_pan*(k3*t183 - c_left_shoulder_lift*t310 - t316*s_left_shoulder_lift) + t327*0.25;
+  Y[21] = t328;  // (0, 21)
+  const double t329 = c_left_wrist_1*t167;
+  const double t330 = s_left_wrist_1*t167 - t168*c_left_wrist_1;
+  const double t331 = t168*s_left_wrist_1;
+  const double t332 = t329 + t331;
+  const double t333 = t332*t330;
+  const double t334 = qd[4] - qd_r[4];
+  const double t335 = t334 + t166 + t51;
+  const double t336 = t330*t335;
+  const double t337 = t336*s_left_wrist_1;
+  const double t338 = t172*s_left_wrist_1 + t332*t334 + c_left_wrist_1*t171;
+  const double t339 = s_left_wrist_1*t171 + t334*t330 - c_left_wrist_1*t172;
+  const double t340 = -t337 + c_left_wrist_1*t338;
+  const double t341 = t336*c_left_wrist_1;
+  const double t342 = t341 + s_left_wrist_1*t338;
+  const double t343 = t340*s_left_elbow + t342*c_left_elbow;
+  const double t344 = t340*c_left_elbow - t342*s_left_elbow;
+  const double t345 = c_left_wrist_1*t155;
+  const double t346 = -t154*c_left_wrist_1 + t155*s_left_wrist_1;
+  const double t347 = t154*s_left_wrist_1;
+  const double t348 = t345 + t347;
+  const double t349 = t348*t346;
+  const double t350 = qd[4] + qd_r[4];
+  const double t351 = t39 + (t157 + t350);
+  const double t352 = t162*s_left_wrist_1 + t348*t350 + c_left_wrist_1*t161;
+  const double t353 = s_left_wrist_1*t161 + t346*t350 - t162*c_left_wrist_1;
+  const double t354 = t351*t346;
+  const double t355 = c_left_wrist_1*t354;
+  const double t356 = s_left_wrist_1*t352 + t355;
+  const double t357 = s_left_wrist_1*t354;
+  const double t358 = c_left_wrist_1*t352 - t357;
+  const double t359 = -s_left_elbow*t356 + c_left_elbow*t358;
+  const double t360 = s_left_elbow*t358 + c_left_elbow*t356;
+  const double t361 = -((-c_left_shoulder_pan*t333 - s_left_shoulder_pan*
+                         (-s_left_shoulder_lift*t343 + t344*c_left_shoulder_lift))
+                        + (c_left_shoulder_pan*t349 + s_left_shoulder_pan*
+                           (c_left_shoulder_lift*t359 - t360*s_left_shoulder_lift)));
+  const double t362 = c_left_wrist_1*t183 + s_left_wrist_1*t184;
+  const double t363 = -c_left_wrist_1*t184;
+  const double t364 = s_left_wrist_1*t183;
+  const double t365 = c_left_wrist_1*t362;
+  const double t366 = s_left_wrist_1*t362;
+  const double t367 = c_left_elbow*t365 - s_left_elbow*t366;
+  const double t368 = c_left_elbow*t366 + s_left_elbow*t365;
+  const double t369 = (c_left_shoulder_lift*t360 + t359*s_left_shoulder_lift
+                       - (t344*s_left_shoulder_lift + c_left_shoulder_lift*t343))*0.25
+      + (c_left_shoulder_lift*t368 + t367*s_left_shoulder_lift);
+  Y[22] = 0.25*t361 - s_left_shoulder_pan*(c_left_shoulder_lift*t367 - t368*s_left_shoulder_lift);  // (0, 22)
+  Y[107] = t369;  // (1, 22)
+  const double t370 = t363 + t364;
+  const double t371 = qdd_r[5] + t363 + t364;
+  const double t372 = -s_left_wrist_1*t370 + t365;
+  const double t373 = -t366 - c_left_wrist_1*t370;
+  const double t374 = t372*c_left_elbow + s_left_elbow*t373;
+  const double t375 = c_left_elbow*t373 - s_left_elbow*t372;
+  const double t376 = t332*t332;
+  const double t377 = -t376;
+  const double t378 = t330*t330;
+  const double t379 = t377 + t378;
+  const double t380 = t336 + t339;
+  const double t381 = t332*t335;
+  const double t382 = -t341 + s_left_wrist_1*t381;
+  const double t383 = c_left_wrist_1*t381 + t337;
+  const double t384 = -t381;
+  const double t385 = -t338 + t384;
+  const double t386 = t384 + t338;
+  const double t387 = -t380*s_left_wrist_1 - t385*c_left_wrist_1;
+  const double t388 = t385*s_left_wrist_1 - t380*c_left_wrist_1;
+  const double t389 = c_left_elbow*t387 + s_left_elbow*t388;
+  const double t390 = c_left_elbow*t388 - s_left_elbow*t387;
+  const double t391 = t348*t351;
+  const double t392 = -t355 + t391*s_left_wrist_1;
+  const double t393 = t357 + t391*c_left_wrist_1;
+  const double t394 = -t391;
+  const double t395 = t394 - t352;
+  const double t396 = t394 + t352;
+  const double t397 = t353 + t354;
+  const double t398 = s_left_wrist_1*t395 - t397*c_left_wrist_1;
+  const double t399 = -c_left_wrist_1*t395 - t397*s_left_wrist_1;
+  const double t400 = s_left_elbow*t398 + c_left_elbow*t399;
+  const double t401 = -s_left_elbow*t399 + c_left_elbow*t398;
+  const double t402 = t346*t346;
+  const double t403 = t348*t348;
+  const double t404 = -t403;
+  const double t405 = t402 + t404;
+  const double t406 = c_left_shoulder_pan*t405 - (-s_left_shoulder_lift*t400 + c_left_shoulder_lift*t401)*
+      s_left_shoulder_pan - (c_left_shoulder_pan*t379 - (-t389*s_left_shoulder_lift + c_left_shoulder_lift*t390)*
+                             s_left_shoulder_pan);
+  const double t407 = (s_left_shoulder_lift*t401 + c_left_shoulder_lift*t400
+                       - (t390*s_left_shoulder_lift + t389*c_left_shoulder_lift))*0.25
+      + (t375*s_left_shoulder_lift + t374*c_left_shoulder_lift);
+  Y[23] = -s_left_shoulder_pan*(-t374*s_left_shoulder_lift + c_left_shoulder_lift*t375) + 0.25*t406;  // (0, 23)
+  const double t408 = 0.25*(-t379 + t405);
+  Y[108] = t407;  // (1, 23)
+  Y[193] = t408;  // (2, 23)
+  Y[278] = t408;  // (3, 23)
+  Y[363] = t408;  // (4, 23)
+  const double t409 = t351*t351;
+  const double t410 = t409 + t404;
+  const double t411 = t409 + t403;
+  const double t412 = -t409 + t402;
+  const double t413 = t402 + t409;
+  const double t414 = -t349;
+  const double t415 = t349 + t3;
+  const double t416 = t3 + t414;
+  const double t417 = -t416*s_left_wrist_1;
+  const double t418 = t416*c_left_wrist_1;
+  const double t419 = -t412*c_left_wrist_1 + t417;
+  const double t420 = t412*s_left_wrist_1 - t418;
+  const double t421 = t418 + t411*s_left_wrist_1;
+  const double t422 = t411*c_left_wrist_1 + t417;
+  const double t423 = c_left_elbow*t419 + s_left_elbow*t420;
+  const double t424 = -s_left_elbow*t419 + t420*c_left_elbow;
+  const double t425 = t335*t335;
+  const double t426 = t377 + t425;
+  const double t427 = t376 + t425;
+  const double t428 = -t425 + t378;
+  const double t429 = t425 + t378;
+  const double t430 = -t333;
+  const double t431 = t83 + t430;
+  const double t432 = t430 + t11;
+  const double t433 = -s_left_wrist_1*t432;
+  const double t434 = c_left_wrist_1*t432;
+  const double t435 = -t428*c_left_wrist_1 + t433;
+  const double t436 = t428*s_left_wrist_1 - t434;
+  const double t437 = c_left_wrist_1*t427 + t433;
+  const double t438 = t434 + s_left_wrist_1*t427;
+  const double t439 = -s_left_elbow*t435 + c_left_elbow*t436;
+  const double t440 = c_left_elbow*t435 + s_left_elbow*t436;
+  const double t441 = c_left_shoulder_pan*t396 - (-t423*s_left_shoulder_lift + c_left_shoulder_lift*t424)*
+      s_left_shoulder_pan - (-s_left_shoulder_pan*(c_left_shoulder_lift*t439 - s_left_shoulder_lift*t440)
+                             + c_left_shoulder_pan*t386);
+  const double t442 = 0.25*(-t386 + t396) + t362;
+  Y[194] = t442;  // (2, 24)
+  Y[279] = t442;  // (3, 24)
+  Y[364] = t442;  // (4, 24)
+  const double t443 = t74 + (qdd_r[3] + qdd_r[4]);
+  const double t444 = t443*s_left_wrist_1;
+  const double t445 = c_left_elbow*t444;
+  const double t446 = s_left_elbow*t444;
+  const double t447 = t443*c_left_wrist_1;
+  const double t448 = s_left_elbow*t447;
+  const double t449 = c_left_elbow*t447;
+  const double t450 = t445 + t448;
+  const double t451 = -t448 - t445;
+  const double t452 = s_left_shoulder_lift*t450;
+  const double t453 = t449 - t446;
+  const double t454 = t446 - t449;
+  const double t455 = c_left_shoulder_lift*t453;
+  const double t456 = s_left_shoulder_lift*t453;
+  const double t457 = -t452 + t455;
+  Y[24] = 0.25*t441 + (c_left_shoulder_pan*t362 - t457*s_left_shoulder_pan);  // (0, 24)
+  const double t458 = -t353;
+  const double t459 = t458 + t354;
+  const double t460 = -t354 + t458;
+  const double t461 = -t339;
+  Y[458] = t371 + 0.25*(t353 + t461);  // (5, 33)
+  const double t462 = t461 + t336;
+  const double t463 = t461 - t336;
+  const double t464 = t333 + t11;
+  const double t465 = 0.25*(t333 + t414);
+  const double t466 = t86 + t414;
+  const double t467 = 0.25*(t86 + t11);
+  Y[182] = t74 + t467;  // (2, 12)
+  const double t468 = t467 + t218;
+  const double t469 = t467 + t443;
+  Y[189] = t468;  // (2, 19)
+  Y[274] = t468;  // (3, 19)
+  Y[192] = t465;  // (2, 22)
+  Y[196] = t469;  // (2, 26)
+  Y[277] = t465;  // (3, 22)
+  Y[362] = t465;  // (4, 22)
+  Y[281] = t469;  // (3, 26)
+  Y[366] = t469;  // (4, 26)
+  const double t470 = -c_left_wrist_1*t426 + t464*s_left_wrist_1;
+  const double t471 = -s_left_wrist_1*t426 - t464*c_left_wrist_1;
+  const double t472 = s_left_elbow*t470 + c_left_elbow*t471;
+  const double t473 = -s_left_elbow*t471 + c_left_elbow*t470;
+  const double t474 = t415*s_left_wrist_1 - t410*c_left_wrist_1;
+  const double t475 = -t410*s_left_wrist_1 - c_left_wrist_1*t415;
+  const double t476 = c_left_elbow*t474 - t475*s_left_elbow;
+  const double t477 = t475*c_left_elbow + s_left_elbow*t474;
+  const double t478 = c_left_shoulder_pan*t459 - s_left_shoulder_pan*
+      (t476*c_left_shoulder_lift - t477*s_left_shoulder_lift) - (c_left_shoulder_pan*t462
+      - s_left_shoulder_pan*(-t472*s_left_shoulder_lift + c_left_shoulder_lift*t473));
+  const double t479 = 0.25*(c_left_shoulder_lift*t477 + t476*s_left_shoulder_lift
+                            - (s_left_shoulder_lift*t473 + c_left_shoulder_lift*t472))
+      + (t451*s_left_shoulder_lift + t455);
+  Y[25] = t478*0.25 - (s_left_shoulder_pan*(c_left_shoulder_lift*t451 - t456) + c_left_shoulder_pan*t370);  // (0, 25)
+  const double t480 = 0.25*(-t462 + t459) - t370;
+  Y[110] = t479;  // (1, 25)
+  Y[195] = t480;  // (2, 25)
+  Y[280] = t480;  // (3, 25)
+  Y[365] = t480;  // (4, 25)
+  const double t481 = c_left_elbow*t392 + s_left_elbow*t393;
+  const double t482 = c_left_elbow*t393 - s_left_elbow*t392;
+  const double t483 = c_left_elbow*t382 + s_left_elbow*t383;
+  const double t484 = -s_left_elbow*t382 + t383*c_left_elbow;
+  const double t485 = t18 - s_left_shoulder_pan*(-t481*s_left_shoulder_lift + c_left_shoulder_lift*t482)
+      - (t17 - s_left_shoulder_pan*(-t483*s_left_shoulder_lift + c_left_shoulder_lift*t484));
+  Y[111] = 0.25*(s_left_shoulder_lift*t482 + t481*c_left_shoulder_lift
+                 - (s_left_shoulder_lift*t484 + t483*c_left_shoulder_lift));  // (1, 26)
+  Y[26] = c_left_shoulder_pan*t443 + 0.25*t485;  // (0, 26)
+  const double t486 = t308*s_left_wrist_1;
+  const double t487 = t308*c_left_wrist_1;
+  const double t488 = -k5*t370 + t487;
+  const double t489 = c_left_elbow*t488 - (s_left_elbow*t486 + k4*t370);
+  const double t490 = -c_left_elbow*t486 - s_left_elbow*t488;
+  const double t491 = -t486 - k5*t362;
+  const double t492 = t454*s_left_shoulder_lift;
+  const double t493 = c_left_shoulder_lift*t450;
+  Y[109] = 0.25*(t423*c_left_shoulder_lift + t424*s_left_shoulder_lift
+                 - (s_left_shoulder_lift*t439 + c_left_shoulder_lift*t440)) + (t493 + t456);  // (1, 24)
+  const double t494 = c_left_wrist_1*t305;
+  const double t495 = t305*s_left_wrist_1;
+  const double t496 = t302*s_left_wrist_1;
+  const double t497 = t302*c_left_wrist_1;
+  const double t498 = -(t494 - t496);
+  const double t499 = t496 - k6*t362 - t494;
+  const double t500 = t498 + k5*c_left_wrist_1*t443;
+  const double t501 = t500 - t454*k4;
+  const double t502 = c_left_elbow*t421 + s_left_elbow*t422;
+  const double t503 = c_left_shoulder_lift*(-s_left_elbow*t421 + c_left_elbow*t422);
+  const double t504 = t502*s_left_shoulder_lift;
+  const double t505 = s_left_wrist_1*t323;
+  const double t506 = c_left_wrist_1*t323;
+  const double t507 = c_left_wrist_1*t276;
+  const double t508 = s_left_wrist_1*t276;
+  const double t509 = -(-t505 + t507);
+  const double t510 = (-k6*t352 - t507) + t505;
+  const double t511 = -k5*t421 + t509;
+  const double t512 = t511 - t502*k4;
+  const double t513 = t324 + t156;
+  const double t514 = (t346*t346 + t348*t348)*k6 + t156 + t324;
+  const double t515 = t348*(t351*k6);
+  const double t516 = s_left_wrist_1*t513;
+  const double t517 = c_left_wrist_1*t513;
+  const double t518 = k5*t460 + t517;
+  const double t519 = -c_left_elbow*t516 - t518*s_left_elbow;
+  const double t520 = t460*k4 - s_left_elbow*t516 + t518*c_left_elbow;
+  const double t521 = -t516 + k5*t395;
+  const double t522 = t173 + t290;
+  const double t523 = t173 + k6*(t332*t332 + t330*t330) + t290;
+  const double t524 = t522*c_left_wrist_1;
+  const double t525 = t522*s_left_wrist_1;
+  const double t526 = t524 + k5*t463;
+  const double t527 = -t526*s_left_elbow - c_left_elbow*t525;
+  const double t528 = t526*c_left_elbow + (t463*k4 - s_left_elbow*t525);
+  const double t529 = k5*t385 - t525;
+  const double t530 = c_left_shoulder_lift*(c_left_elbow*t437 - s_left_elbow*t438);
+  const double t531 = s_left_elbow*t437 + c_left_elbow*t438;
+  const double t532 = t531*s_left_shoulder_lift;
+  const double t533 = -t531*k4;
+  const double t534 = t287*c_left_wrist_1;
+  const double t535 = t287*s_left_wrist_1;
+  const double t536 = s_left_wrist_1*t291;
+  const double t537 = c_left_wrist_1*t291;
+  const double t538 = t332*(k6*t335) + (-t534 + t536);
+  const double t539 = -t536;
+  Y[367] = t498 + 0.25*(t534 + t539 + t509);  // (4, 27)
+  const double t540 = -(t534 + t539) - k5*t438;
+  const double t541 = (c_left_shoulder_pan*(t530 - t532) + s_left_shoulder_pan*t463)*k0
+      + c_left_shoulder_pan*(t540 + t533 - (t532 - t530)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t527 - t463*k3 - t528*s_left_shoulder_lift);
+  const double t542 = (s_left_shoulder_pan*t460 + c_left_shoulder_pan*(-t504 + t503))*k0
+      + c_left_shoulder_pan*(-(-t503 + t504)*k3 + t512) - (c_left_shoulder_lift*t519 - t460*k3
+                                                           - t520*s_left_shoulder_lift)*s_left_shoulder_pan - t541;
+  const double t543 = c_left_shoulder_lift*t489 + s_left_shoulder_lift*t490
+      + (s_left_shoulder_lift*t519 + c_left_shoulder_lift*t520 - (s_left_shoulder_lift*t527
+      + t528*c_left_shoulder_lift))*0.25;
+  const double t544 = (-s_left_shoulder_pan*t370 + c_left_shoulder_pan*(-t492 + t493))*k0
+      + (-k3*(t492 - t493) + t501)*c_left_shoulder_pan - s_left_shoulder_pan*
+      (k3*t370 - s_left_shoulder_lift*t489 + c_left_shoulder_lift*t490) + 0.25*t542;
+  Y[197] = (-(t540 + t533) + t512)*0.25 + t501;  // (2, 27)
+  Y[282] = t500 + (-t540 + t511)*0.25;  // (3, 27)
+  Y[27] = t544;  // (0, 27)
+  Y[112] = t543;  // (1, 27)
+  const double t545 = t495 + t497 + k6*t370;
+  const double t546 = t495 + t497;
+  const double t547 = -s_left_elbow*t491 - c_left_elbow*t487;
+  const double t548 = c_left_elbow*t491 - (k4*t362 + s_left_elbow*t487);
+  const double t549 = -k5*s_left_wrist_1*t443 + t546;
+  const double t550 = t549 - k4*t450;
+  const double t551 = k4*t395 - s_left_elbow*t517 + c_left_elbow*t521;
+  const double t552 = -s_left_elbow*t521 - c_left_elbow*t517;
+  const double t553 = c_left_wrist_1*t413 + t466*s_left_wrist_1;
+  const double t554 = -s_left_wrist_1*t413 + t466*c_left_wrist_1;
+  const double t555 = c_left_elbow*t553 + s_left_elbow*t554;
+  const double t556 = c_left_shoulder_lift*(-s_left_elbow*t553 + c_left_elbow*t554);
+  const double t557 = t508 + t506;
+  const double t558 = t508 - t351*k6*t346 + t506 + t353*k6;
+  const double t559 = t557 - k5*t553;
+  const double t560 = -k4*t555 + t559;
+  const double t561 = s_left_shoulder_lift*t555;
+  const double t562 = t537 + t535;
+  Y[368] = 0.25*(t557 - t562) + t546;  // (4, 28)
+  const double t563 = t537 - t330*(t335*k6) + t535 + k6*t339;
+  const double t564 = t429*c_left_wrist_1 + t431*s_left_wrist_1;
+  const double t565 = t431*c_left_wrist_1 - t429*s_left_wrist_1;
+  const double t566 = t562 - t564*k5;
+  Y[283] = t549 + 0.25*(t559 - t566);  // (3, 28)
+  const double t567 = s_left_elbow*t565 + t564*c_left_elbow;
+  const double t568 = c_left_shoulder_lift*(c_left_elbow*t565 - t564*s_left_elbow);
+  const double t569 = -t567*k4;
+  const double t570 = t567*s_left_shoulder_lift;
+  Y[198] = t550 + 0.25*(t560 - (t566 + t569));  // (2, 28)
+  const double t571 = c_left_elbow*t529 + (t385*k4 - t524*s_left_elbow);
+  const double t572 = -t524*c_left_elbow - s_left_elbow*t529;
+  const double t573 = c_left_shoulder_pan*(t566 + t569 - k3*(-t568 + t570))
+      + k0*(c_left_shoulder_pan*(-t570 + t568) + s_left_shoulder_pan*t385)
+      - (c_left_shoulder_lift*t572 - (t571*s_left_shoulder_lift + t385*k3))*s_left_shoulder_pan;
+  const double t574 = c_left_shoulder_pan*(t560 - k3*(t561 - t556))
+      + (s_left_shoulder_pan*t395 + (t556 - t561)*c_left_shoulder_pan)*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t552 - (t551*s_left_shoulder_lift + k3*t395)) - t573;
+  const double t575 = c_left_shoulder_pan*(t550 - (t452 - t455)*k3)
+      + (c_left_shoulder_pan*t457 - s_left_shoulder_pan*t362)*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t547 + k3*t362 - s_left_shoulder_lift*t548) + 0.25*t574;
+  const double t576 = s_left_shoulder_lift*t547 + c_left_shoulder_lift*t548
+      + (s_left_shoulder_lift*t552 + c_left_shoulder_lift*t551 - (s_left_shoulder_lift*t572
+      + t571*c_left_shoulder_lift))*0.25;
+  Y[28] = t575;  // (0, 28)
+  Y[113] = t576;  // (1, 28)
+  const double t577 = t443*s_left_wrist_2 + c_left_wrist_2*t362;
+  const double t578 = -t443*c_left_wrist_2;
+  const double t579 = t362*s_left_wrist_2;
+  const double t580 = t577*s_left_wrist_2;
+  const double t581 = qd[5] + qd_r[5];
+  const double t582 = t345 - t581 + t347;
+  const double t583 = t346*s_left_wrist_2;
+  const double t584 = t351*s_left_wrist_2 + c_left_wrist_2*t346;
+  const double t585 = t351*c_left_wrist_2;
+  const double t586 = t583 - t585;
+  const double t587 = c_left_wrist_2*t352 - (t581*t586 + t3*s_left_wrist_2);
+  const double t588 = t352*s_left_wrist_2 + (t581*t584 + c_left_wrist_2*t3);
+  const double t589 = t582*t584;
+  const double t590 = t589*s_left_wrist_2;
+  const double t591 = -t587*c_left_wrist_2 - t590;
+  const double t592 = t584*t586;
+  const double t593 = t458 + t592;
+  const double t594 = -t591*c_left_wrist_1 + s_left_wrist_1*t592;
+  const double t595 = -t591*s_left_wrist_1 - c_left_wrist_1*t592;
+  const double t596 = t594*c_left_elbow - s_left_elbow*t595;
+  const double t597 = c_left_elbow*t595 + t594*s_left_elbow;
+  const double t598 = t330*c_left_wrist_2 + t335*s_left_wrist_2;
+  const double t599 = t330*s_left_wrist_2;
+  const double t600 = t335*c_left_wrist_2;
+  const double t601 = qd[5] - qd_r[5];
+  const double t602 = t329 - t601 + t331;
+  const double t603 = t598*t602;
+  const double t604 = s_left_wrist_2*t603;
+  const double t605 = t599 - t600;
+  const double t606 = t338*c_left_wrist_2 - (t605*t601 + t11*s_left_wrist_2);
+  const double t607 = t11*c_left_wrist_2 + t601*t598;
+  const double t608 = -t604 - c_left_wrist_2*t606;
+  const double t609 = t605*t598;
+  const double t610 = t461 + t609;
+  const double t611 = -c_left_wrist_1*t608 + t609*s_left_wrist_1;
+  const double t612 = -t609*c_left_wrist_1 - s_left_wrist_1*t608;
+  const double t613 = c_left_elbow*t611 - s_left_elbow*t612;
+  const double t614 = s_left_elbow*t611 + c_left_elbow*t612;
+  const double t615 = c_left_wrist_2*t603;
+  const double t616 = s_left_wrist_2*t606 - t615;
+  const double t617 = c_left_wrist_2*t589;
+  const double t618 = -t617 + t587*s_left_wrist_2;
+  const double t619 = c_left_shoulder_pan*t618 - (c_left_shoulder_lift*t596 - t597*s_left_shoulder_lift)*
+      s_left_shoulder_pan - (-(c_left_shoulder_lift*t613 - s_left_shoulder_lift*t614)*s_left_shoulder_pan
+                             + c_left_shoulder_pan*t616);
+  const double t620 = t580 + 0.25*(-t616 + t618);
+  Y[199] = t620;  // (2, 29)
+  Y[284] = t620;  // (3, 29)
+  Y[369] = t620;  // (4, 29)
+  const double t621 = t577*c_left_wrist_2;
+  const double t622 = t621*s_left_wrist_1;
+  const double t623 = t621*c_left_wrist_1;
+  const double t624 = -s_left_elbow*t622 + c_left_elbow*t623;
+  const double t625 = c_left_elbow*t622 + s_left_elbow*t623;
+  const double t626 = 0.25*(c_left_shoulder_lift*t597 + s_left_shoulder_lift*t596
+                            - (s_left_shoulder_lift*t613 + c_left_shoulder_lift*t614))
+      + (c_left_shoulder_lift*t625 + s_left_shoulder_lift*t624);
+  Y[29] = c_left_shoulder_pan*t580 - s_left_shoulder_pan*(c_left_shoulder_lift*t624 - s_left_shoulder_lift*t625)
+      + 0.25*t619;  // (0, 29)
+  Y[114] = t626;  // (1, 29)
+  const double t627 = t578 + t579;
+  const double t628 = t578 - qdd_r[6] + t579;
+  const double t629 = t621 - t627*s_left_wrist_2;
+  const double t630 = t627*c_left_wrist_2 + t580;
+  const double t631 = t582*t586;
+  const double t632 = t590 - t631*c_left_wrist_2;
+  const double t633 = t631*s_left_wrist_2 + t617;
+  const double t634 = t631 + t587;
+  const double t635 = -t631 + t587;
+  const double t636 = -t589;
+  const double t637 = t636 + t588;
+  const double t638 = t634*c_left_wrist_2 - t637*s_left_wrist_2;
+  const double t639 = t338*s_left_wrist_2;
+  const double t640 = -k6*t338;
+  const double t641 = t607 + t639;
+  const double t642 = -t603;
+  const double t643 = t641 + t642;
+  const double t644 = -t641 + t642;
+  const double t645 = t605*t602;
+  const double t646 = t615 + t645*s_left_wrist_2;
+  const double t647 = -t645*c_left_wrist_2 + t604;
+  const double t648 = t645 + t606;
+  const double t649 = -t645 + t606;
+  Y[456] = t577 + 0.25*(-t649 + t635);  // (5, 31)
+  const double t650 = -t643*s_left_wrist_2 + t648*c_left_wrist_2;
+  const double t651 = t598*t598;
+  const double t652 = t605*t605;
+  const double t653 = -t652;
+  const double t654 = t651 + t653;
+  const double t655 = -t651;
+  const double t656 = t648*s_left_wrist_2 + t643*c_left_wrist_2;
+  const double t657 = -c_left_wrist_1*t654 - s_left_wrist_1*t656;
+  const double t658 = s_left_wrist_1*t654 - c_left_wrist_1*t656;
+  const double t659 = -s_left_elbow*t657 + t658*c_left_elbow;
+  const double t660 = s_left_elbow*t658 + c_left_elbow*t657;
+  const double t661 = t634*s_left_wrist_2 + t637*c_left_wrist_2;
+  const double t662 = t584*t584;
+  const double t663 = t586*t586;
+  const double t664 = -t663;
+  const double t665 = t662 + t664;
+  Y[455] = 0.25*(t665 - t654);  // (5, 30)
+  const double t666 = -t662;
+  const double t667 = -t661*c_left_wrist_1 + t665*s_left_wrist_1;
+  const double t668 = -t665*c_left_wrist_1 - t661*s_left_wrist_1;
+  const double t669 = c_left_elbow*t667 - t668*s_left_elbow;
+  const double t670 = s_left_elbow*t667 + t668*c_left_elbow;
+  const double t671 = c_left_shoulder_pan*t638 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t669 - s_left_shoulder_lift*t670) - (c_left_shoulder_pan*t650
+      - (c_left_shoulder_lift*t659 - s_left_shoulder_lift*t660)*s_left_shoulder_pan);
+  const double t672 = t629 + 0.25*(-t650 + t638);
+  Y[200] = t672;  // (2, 30)
+  Y[285] = t672;  // (3, 30)
+  Y[370] = t672;  // (4, 30)
+  const double t673 = c_left_wrist_1*t630;
+  const double t674 = s_left_wrist_1*t630;
+  const double t675 = -c_left_elbow*t673 + s_left_elbow*t674;
+  const double t676 = -c_left_elbow*t674 - s_left_elbow*t673;
+  const double t677 = 0.25*(t669*s_left_shoulder_lift + c_left_shoulder_lift*t670
+                            - (c_left_shoulder_lift*t660 + t659*s_left_shoulder_lift))
+      + (t675*s_left_shoulder_lift + c_left_shoulder_lift*t676);
+  Y[30] = c_left_shoulder_pan*t629 - s_left_shoulder_pan*(c_left_shoulder_lift*t675 - t676*s_left_shoulder_lift)
+      + 0.25*t671;  // (0, 30)
+  Y[115] = t677;  // (1, 30)
+  const double t678 = t371*s_left_wrist_2;
+  const double t679 = t602*t602;
+  const double t680 = t653 + t679;
+  const double t681 = t652 + t679;
+  const double t682 = t655 + t679;
+  const double t683 = t655 - t679;
+  const double t684 = t682*s_left_wrist_2 + t610*c_left_wrist_2;
+  const double t685 = t682*c_left_wrist_2 - t610*s_left_wrist_2;
+  const double t686 = -t684*s_left_wrist_1 - c_left_wrist_1*t649;
+  const double t687 = -t684*c_left_wrist_1 + s_left_wrist_1*t649;
+  const double t688 = t686*c_left_elbow + t687*s_left_elbow;
+  const double t689 = -t686*s_left_elbow + t687*c_left_elbow;
+  const double t690 = t582*t582;
+  const double t691 = t664 + t690;
+  const double t692 = t663 + t690;
+  const double t693 = t666 + t690;
+  const double t694 = -t690 + t666;
+  const double t695 = -t593*s_left_wrist_2 + t693*c_left_wrist_2;
+  const double t696 = t693*s_left_wrist_2 + t593*c_left_wrist_2;
+  const double t697 = -c_left_wrist_1*t635 - t696*s_left_wrist_1;
+  const double t698 = s_left_wrist_1*t635 - t696*c_left_wrist_1;
+  const double t699 = -s_left_elbow*t697 + t698*c_left_elbow;
+  const double t700 = s_left_elbow*t698 + c_left_elbow*t697;
+  const double t701 = c_left_shoulder_pan*t695 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t699 - s_left_shoulder_lift*t700) - (-s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t688 + c_left_shoulder_lift*t689) + c_left_shoulder_pan*t685);
+  const double t702 = t678 + 0.25*(t695 - t685);
+  Y[201] = t702;  // (2, 31)
+  Y[286] = t702;  // (3, 31)
+  Y[371] = t702;  // (4, 31)
+  const double t703 = t371*c_left_wrist_2;
+  const double t704 = t703*c_left_wrist_1;
+  const double t705 = t577*s_left_wrist_1;
+  const double t706 = t704 + t705;
+  const double t707 = t704 - t705;
+  const double t708 = t703*s_left_wrist_1;
+  const double t709 = t577*c_left_wrist_1;
+  const double t710 = t708 - t709;
+  const double t711 = t709 + t708;
+  const double t712 = t706*c_left_elbow - t710*s_left_elbow;
+  const double t713 = t706*s_left_elbow + t710*c_left_elbow;
+  const double t714 = c_left_shoulder_lift*t713 + s_left_shoulder_lift*t712
+      + 0.25*(c_left_shoulder_lift*t700 + s_left_shoulder_lift*t699
+              - (s_left_shoulder_lift*t689 + c_left_shoulder_lift*t688));
+  Y[31] = c_left_shoulder_pan*t678 - s_left_shoulder_pan*(c_left_shoulder_lift*t712 - s_left_shoulder_lift*t713)
+      + 0.25*t701;  // (0, 31)
+  Y[116] = t714;  // (1, 31)
+  const double t715 = t678*c_left_wrist_1;
+  const double t716 = -t627*s_left_wrist_1;
+  const double t717 = -t715 + t716;
+  const double t718 = t715 + t716;
+  const double t719 = t627*c_left_wrist_1;
+  const double t720 = t678*s_left_wrist_1;
+  const double t721 = t719 - t720;
+  const double t722 = t719 + t720;
+  const double t723 = c_left_elbow*t717 - s_left_elbow*t721;
+  const double t724 = c_left_elbow*t721 + s_left_elbow*t717;
+  const double t725 = t353 + t592;
+  const double t726 = c_left_wrist_2*t725;
+  const double t727 = s_left_wrist_2*t725;
+  const double t728 = t726 - t691*s_left_wrist_2;
+  const double t729 = c_left_wrist_2*t691 + t727;
+  const double t730 = -t694*c_left_wrist_2 + t727;
+  const double t731 = t726 + t694*s_left_wrist_2;
+  const double t732 = -t588;
+  Y[550] = 0.25*(t607 + t639 + t732) - t628;  // (6, 40)
+  const double t733 = t636 + t732;
+  Y[457] = -t627 + 0.25*(-t644 + t733);  // (5, 32)
+  const double t734 = -t729*c_left_wrist_1 + s_left_wrist_1*t733;
+  const double t735 = -t729*s_left_wrist_1 - c_left_wrist_1*t733;
+  const double t736 = t734*c_left_elbow - s_left_elbow*t735;
+  const double t737 = t734*s_left_elbow + c_left_elbow*t735;
+  const double t738 = t609 + t339;
+  const double t739 = -t609;
+  Y[454] = 0.25*(t739 + t592);  // (5, 29)
+  const double t740 = t353 - t592;
+  const double t741 = t739 + t339;
+  const double t742 = t738*s_left_wrist_2;
+  const double t743 = c_left_wrist_2*t738;
+  const double t744 = t680*c_left_wrist_2 + t742;
+  const double t745 = t743 - t680*s_left_wrist_2;
+  const double t746 = t743 + t683*s_left_wrist_2;
+  const double t747 = -t683*c_left_wrist_2 + t742;
+  const double t748 = t644*s_left_wrist_1 - c_left_wrist_1*t744;
+  const double t749 = -s_left_wrist_1*t744 - t644*c_left_wrist_1;
+  const double t750 = c_left_elbow*t748 - s_left_elbow*t749;
+  const double t751 = s_left_elbow*t748 + c_left_elbow*t749;
+  const double t752 = c_left_shoulder_pan*t728 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t736 - t737*s_left_shoulder_lift) - (-s_left_shoulder_pan*
+      (t750*c_left_shoulder_lift - s_left_shoulder_lift*t751) + c_left_shoulder_pan*t745);
+  const double t753 = 0.25*(c_left_shoulder_lift*t737 + s_left_shoulder_lift*t736
+                            - (t750*s_left_shoulder_lift + c_left_shoulder_lift*t751))
+      + (s_left_shoulder_lift*t723 + t724*c_left_shoulder_lift);
+  Y[32] = c_left_shoulder_pan*t703 - (c_left_shoulder_lift*t723 - t724*s_left_shoulder_lift)*s_left_shoulder_pan
+      + 0.25*t752;  // (0, 32)
+  const double t754 = 0.25*(t728 - t745) + t703;
+  Y[117] = t753;  // (1, 32)
+  Y[202] = t754;  // (2, 32)
+  Y[287] = t754;  // (3, 32)
+  Y[372] = t754;  // (4, 32)
+  const double t755 = t371*c_left_wrist_1;
+  const double t756 = t371*s_left_wrist_1;
+  const double t757 = -c_left_elbow*t755 + t756*s_left_elbow;
+  const double t758 = s_left_elbow*t755 + t756*c_left_elbow;
+  const double t759 = -t353*c_left_wrist_1 - t632*s_left_wrist_1;
+  const double t760 = t353*s_left_wrist_1 - t632*c_left_wrist_1;
+  const double t761 = c_left_elbow*t759 + s_left_elbow*t760;
+  const double t762 = c_left_elbow*t760 - s_left_elbow*t759;
+  const double t763 = -s_left_wrist_1*t647 - c_left_wrist_1*t339;
+  const double t764 = s_left_wrist_1*t339 - c_left_wrist_1*t647;
+  const double t765 = c_left_elbow*t763 + s_left_elbow*t764;
+  const double t766 = -s_left_elbow*t763 + c_left_elbow*t764;
+  const double t767 = c_left_shoulder_pan*t633 - s_left_shoulder_pan*
+      (-t761*s_left_shoulder_lift + c_left_shoulder_lift*t762) - (c_left_shoulder_pan*t646
+      - s_left_shoulder_pan*(-s_left_shoulder_lift*t765 + t766*c_left_shoulder_lift));
+  const double t768 = 0.25*(c_left_shoulder_lift*t761 + t762*s_left_shoulder_lift
+                            - (c_left_shoulder_lift*t765 + t766*s_left_shoulder_lift))
+      + (s_left_shoulder_lift*t758 + t757*c_left_shoulder_lift);
+  Y[33] = -s_left_shoulder_pan*(-t757*s_left_shoulder_lift + c_left_shoulder_lift*t758) + 0.25*t767;  // (0, 33)
+  const double t769 = 0.25*(-t646 + t633);
+  Y[118] = t768;  // (1, 33)
+  Y[203] = t769;  // (2, 33)
+  Y[288] = t769;  // (3, 33)
+  Y[373] = t769;  // (4, 33)
+  const double t770 = -t308*c_left_wrist_2;
+  const double t771 = t308*s_left_wrist_2;
+  const double t772 = t545*s_left_wrist_2;
+  const double t773 = t545*c_left_wrist_2;
+  const double t774 = t770 + t772;
+  const double t775 = t770 - t577*k7 + t772;
+  const double t776 = t678*k6 + t774;
+  const double t777 = t499*s_left_wrist_2;
+  const double t778 = -t627*k6 + t777;
+  const double t779 = -t777;
+  const double t780 = t627*k7 + t771 + t773;
+  const double t781 = t771 + t773;
+  const double t782 = t776*s_left_wrist_1 - c_left_wrist_1*t778;
+  const double t783 = -(t703*k5 + s_left_wrist_1*t778 + t776*c_left_wrist_1);
+  const double t784 = c_left_elbow*t782 - s_left_elbow*t783;
+  const double t785 = c_left_elbow*t783 - t703*k4 + s_left_elbow*t782;
+  const double t786 = c_left_shoulder_lift*(-t722*s_left_elbow + c_left_elbow*t718);
+  const double t787 = t722*c_left_elbow + s_left_elbow*t718;
+  const double t788 = t787*s_left_shoulder_lift;
+  const double t789 = -t740*c_left_wrist_2 + t692*s_left_wrist_2;
+  const double t790 = t740*s_left_wrist_2 + t692*c_left_wrist_2;
+  const double t791 = s_left_wrist_1*t790 + t637*c_left_wrist_1;
+  const double t792 = c_left_wrist_1*t790 - t637*s_left_wrist_1;
+  const double t793 = c_left_shoulder_lift*(-s_left_elbow*t791 + t792*c_left_elbow);
+  const double t794 = t792*s_left_elbow + c_left_elbow*t791;
+  const double t795 = t794*s_left_shoulder_lift;
+  const double t796 = t558*s_left_wrist_2;
+  const double t797 = t558*c_left_wrist_2;
+  const double t798 = -c_left_wrist_2*t514;
+  const double t799 = s_left_wrist_2*t514;
+  const double t800 = t797 + t799 + (t588 + t589)*k7;
+  const double t801 = t797 + t799;
+  const double t802 = t796 + t798;
+  const double t803 = t796 + (t582*k7*t586 + t798 - t587*k7);
+  const double t804 = t802 + k6*t790;
+  const double t805 = (t586*t586 + t584*t584)*k7 + t515 + t510;
+  const double t806 = t510 + t515;
+  const double t807 = t806*s_left_wrist_2;
+  const double t808 = -t637*k6 + t807;
+  const double t809 = t806*c_left_wrist_2;
+  const double t810 = t809 - k5*t791;
+  const double t811 = -t794*k4 + t810;
+  const double t812 = -t807;
+  const double t813 = k5*t789 - c_left_wrist_1*t804 - t808*s_left_wrist_1;
+  const double t814 = s_left_wrist_1*t804 - t808*c_left_wrist_1;
+  const double t815 = t789*k4 + s_left_elbow*t814 + c_left_elbow*t813;
+  const double t816 = -s_left_elbow*t813 + t814*c_left_elbow;
+  const double t817 = t640 + t538;
+  const double t818 = (t605*t605 + t598*t598)*k7 + t640 + t538;
+  const double t819 = t817*s_left_wrist_2;
+  const double t820 = t817*c_left_wrist_2;
+  Y[375] = 0.25*(t819 + t812) + t779;  // (4, 35)
+  const double t821 = -k5*t711 + t779;
+  const double t822 = -t643*k6 + t819;
+  const double t823 = -t819;
+  const double t824 = t741*s_left_wrist_2 + c_left_wrist_2*t681;
+  const double t825 = -t741*c_left_wrist_2 + t681*s_left_wrist_2;
+  const double t826 = -t523*c_left_wrist_2;
+  const double t827 = t523*s_left_wrist_2;
+  const double t828 = s_left_wrist_2*t563;
+  const double t829 = c_left_wrist_2*t563;
+  const double t830 = t826 + t605*(t602*k7) - k7*t606 + t828;
+  const double t831 = t826 + t828;
+  Y[459] = 0.25*(t802 - t831) + t774;  // (5, 34)
+  const double t832 = t824*k6 + t831;
+  const double t833 = (t641 + t603)*k7 + t827 + t829;
+  const double t834 = t829 + t827;
+  Y[460] = 0.25*(-t834 + t801) + t781;  // (5, 35)
+  const double t835 = t703*k6 + t781;
+  const double t836 = t801 + k6*t731;
+  const double t837 = t746*k6 + t834;
+  const double t838 = -c_left_wrist_1*t822 + s_left_wrist_1*t832;
+  const double t839 = k5*t825 - s_left_wrist_1*t822 - c_left_wrist_1*t832;
+  const double t840 = s_left_elbow*t838 + t825*k4 + c_left_elbow*t839;
+  const double t841 = -s_left_elbow*t839 + c_left_elbow*t838;
+  const double t842 = t824*c_left_wrist_1 - t643*s_left_wrist_1;
+  const double t843 = t643*c_left_wrist_1 + t824*s_left_wrist_1;
+  const double t844 = c_left_shoulder_lift*(c_left_elbow*t842 - t843*s_left_elbow);
+  const double t845 = s_left_elbow*t842 + t843*c_left_elbow;
+  const double t846 = -t843*k5;
+  const double t847 = s_left_shoulder_lift*t845;
+  const double t848 = -k4*t845 + t820;
+  const double t849 = (s_left_shoulder_pan*t825 + c_left_shoulder_pan*(t844 - t847))*k0
+      + c_left_shoulder_pan*(t848 + t846 - k3*(t847 - t844)) - (c_left_shoulder_lift*t841 - t825*k3
+      - t840*s_left_shoulder_lift)*s_left_shoulder_pan;
+  const double t850 = k0*(s_left_shoulder_pan*t789 + c_left_shoulder_pan*(t793 - t795))
+      + c_left_shoulder_pan*(t811 - (t795 - t793)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t816 - (t815*s_left_shoulder_lift + t789*k3)) - t849;
+  const double t851 = 0.25*(t816*s_left_shoulder_lift + t815*c_left_shoulder_lift
+                            - (c_left_shoulder_lift*t840 + s_left_shoulder_lift*t841))
+      + (c_left_shoulder_lift*t785 + s_left_shoulder_lift*t784);
+  Y[119] = t851;  // (1, 34)
+  const double t852 = t499*c_left_wrist_2;
+  const double t853 = -t722*k5 + t852;
+  Y[289] = t853 + 0.25*(t810 - (t820 + t846));  // (3, 34)
+  const double t854 = -t787*k4 + t853;
+  const double t855 = (c_left_shoulder_pan*(t786 - t788) - t703*s_left_shoulder_pan)*k0
+      + c_left_shoulder_pan*(t854 - (t788 - t786)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t784 + t703*k3 - t785*s_left_shoulder_lift) + 0.25*t850;
+  Y[204] = 0.25*(t811 - (t848 + t846)) + t854;  // (2, 34)
+  Y[34] = t855;  // (0, 34)
+  Y[374] = 0.25*(t809 - t820) + t852;  // (4, 34)
+  const double t856 = -t577*k6 + t852;
+  const double t857 = t809 - t634*k6;
+  const double t858 = -t648*k6 + t820;
+  const double t859 = k5*t678 - t856*s_left_wrist_1 - t835*c_left_wrist_1;
+  const double t860 = t835*s_left_wrist_1 - t856*c_left_wrist_1;
+  const double t861 = c_left_elbow*t859 + t678*k4 + s_left_elbow*t860;
+  const double t862 = c_left_elbow*t860 - s_left_elbow*t859;
+  const double t863 = k5*t730 - s_left_wrist_1*t857 - t836*c_left_wrist_1;
+  const double t864 = t836*s_left_wrist_1 - c_left_wrist_1*t857;
+  const double t865 = -t863*s_left_elbow + t864*c_left_elbow;
+  const double t866 = t863*c_left_elbow + (t864*s_left_elbow + t730*k4);
+  const double t867 = t634*c_left_wrist_1 + s_left_wrist_1*t731;
+  const double t868 = -t634*s_left_wrist_1 + c_left_wrist_1*t731;
+  const double t869 = -k5*t867 + t812;
+  const double t870 = c_left_elbow*t867 + s_left_elbow*t868;
+  const double t871 = (-s_left_elbow*t867 + c_left_elbow*t868)*c_left_shoulder_lift;
+  const double t872 = s_left_shoulder_lift*t870;
+  const double t873 = t869 - k4*t870;
+  const double t874 = t746*s_left_wrist_1 + t648*c_left_wrist_1;
+  const double t875 = t746*c_left_wrist_1 - t648*s_left_wrist_1;
+  const double t876 = c_left_elbow*t874 + s_left_elbow*t875;
+  const double t877 = c_left_shoulder_lift*(-s_left_elbow*t874 + c_left_elbow*t875);
+  const double t878 = -k5*t874;
+  Y[290] = 0.25*(-(t823 + t878) + t869) + t821;  // (3, 35)
+  const double t879 = -t876*k4 + t823;
+  const double t880 = t876*s_left_shoulder_lift;
+  const double t881 = -t858*c_left_wrist_1 + s_left_wrist_1*t837;
+  const double t882 = k5*t747 - t858*s_left_wrist_1 - c_left_wrist_1*t837;
+  const double t883 = t881*s_left_elbow + t747*k4 + t882*c_left_elbow;
+  const double t884 = -s_left_elbow*t882 + t881*c_left_elbow;
+  const double t885 = (c_left_shoulder_pan*(-t880 + t877) + s_left_shoulder_pan*t747)*k0
+      + c_left_shoulder_pan*(t879 + t878 - k3*(-t877 + t880)) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t884 - t747*k3 - t883*s_left_shoulder_lift);
+  const double t886 = k0*(c_left_shoulder_pan*(-t872 + t871) + s_left_shoulder_pan*t730)
+      + c_left_shoulder_pan*(-(-t871 + t872)*k3 + t873) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t865 - t730*k3 - t866*s_left_shoulder_lift) - t885;
+  const double t887 = t862*s_left_shoulder_lift + c_left_shoulder_lift*t861
+      + 0.25*(t866*c_left_shoulder_lift + t865*s_left_shoulder_lift
+              - (c_left_shoulder_lift*t883 + s_left_shoulder_lift*t884));
+  Y[120] = t887;  // (1, 35)
+  const double t888 = c_left_shoulder_lift*(c_left_elbow*t707 - s_left_elbow*t711);
+  const double t889 = c_left_elbow*t711 + s_left_elbow*t707;
+  const double t890 = t821 - k4*t889;
+  Y[205] = 0.25*(-(t879 + t878) + t873) + t890;  // (2, 35)
+  const double t891 = s_left_shoulder_lift*t889;
+  const double t892 = c_left_shoulder_pan*(-(-t888 + t891)*k3 + t890)
+      + (c_left_shoulder_pan*(-t891 + t888) + t678*s_left_shoulder_pan)*k0
+      - (c_left_shoulder_lift*t862 - t678*k3 - s_left_shoulder_lift*t861)*s_left_shoulder_pan + 0.25*t886;
+  Y[35] = t892;  // (0, 35)
+  const double t893 = c_left_wrist_3*t584 + t582*s_left_wrist_3;
+  const double t894 = c_left_wrist_3*t582 - t584*s_left_wrist_3;
+  const double t895 = t893*t894;
+  const double t896 = qd_r[6] + qd[6];
+  const double t897 = t585 + t896 - t583;
+  const double t898 = t893*t897;
+  const double t899 = t898*s_left_wrist_3;
+  const double t900 = t896*t894 - t353*s_left_wrist_3 + t587*c_left_wrist_3;
+  const double t901 = t893*t896 + t353*c_left_wrist_3 + t587*s_left_wrist_3;
+  const double t902 = t893*t893;
+  const double t903 = t899 - t900*c_left_wrist_3;
+  const double t904 = -t895*c_left_wrist_2 - t903*s_left_wrist_2;
+  const double t905 = -t895*s_left_wrist_2 + t903*c_left_wrist_2;
+  const double t906 = t898*c_left_wrist_3;
+  const double t907 = -t906 - t900*s_left_wrist_3;
+  const double t908 = -s_left_wrist_1*t905 - c_left_wrist_1*t907;
+  const double t909 = -c_left_wrist_1*t905 + t907*s_left_wrist_1;
+  const double t910 = c_left_elbow*t908 + s_left_elbow*t909;
+  const double t911 = c_left_elbow*t909 - s_left_elbow*t908;
+  const double t912 = c_left_wrist_3*t602 - t598*s_left_wrist_3;
+  const double t913 = t602*s_left_wrist_3 + c_left_wrist_3*t598;
+  const double t914 = t912*t913;
+  const double t915 = qd[6] - qd_r[6];
+  const double t916 = t600 + t915 - t599;
+  const double t917 = t915*t912 - t339*s_left_wrist_3 + c_left_wrist_3*t606;
+  const double t918 = c_left_wrist_3*t339 + t915*t913 + t606*s_left_wrist_3;
+  const double t919 = t916*t913;
+  const double t920 = t913*t913;
+  const double t921 = t919*s_left_wrist_3;
+  const double t922 = -t917*c_left_wrist_3 + t921;
+  const double t923 = -t914*c_left_wrist_2 - t922*s_left_wrist_2;
+  const double t924 = -t914*s_left_wrist_2 + t922*c_left_wrist_2;
+  const double t925 = c_left_wrist_3*t919;
+  const double t926 = -t917*s_left_wrist_3 - t925;
+  const double t927 = t926*s_left_wrist_1 - t924*c_left_wrist_1;
+  const double t928 = -t924*s_left_wrist_1 - t926*c_left_wrist_1;
+  const double t929 = t927*c_left_elbow - t928*s_left_elbow;
+  const double t930 = t927*s_left_elbow + t928*c_left_elbow;
+  const double t931 = c_left_shoulder_pan*t904 - (-s_left_shoulder_lift*t910 + c_left_shoulder_lift*t911)*
+      s_left_shoulder_pan - (c_left_shoulder_pan*t923 - s_left_shoulder_pan*
+                             (t929*c_left_shoulder_lift - t930*s_left_shoulder_lift));
+  const double t932 = t577*c_left_wrist_3;
+  const double t933 = t371*c_left_wrist_3 + t577*s_left_wrist_3;
+  const double t934 = -t371*s_left_wrist_3;
+  Y[549] = -t933 + 0.25*(t918 - t919 - (t901 - t898));  // (6, 39)
+  const double t935 = t932 + t934;
+  const double t936 = c_left_wrist_3*t935;
+  const double t937 = t936*s_left_wrist_2;
+  const double t938 = 0.25*(-t923 + t904) + t937;
+  Y[206] = t938;  // (2, 36)
+  Y[291] = t938;  // (3, 36)
+  Y[376] = t938;  // (4, 36)
+  const double t939 = t936*c_left_wrist_2;
+  const double t940 = -t936 + t933*s_left_wrist_3;
+  const double t941 = t935*s_left_wrist_3;
+  Y[461] = -t941 + 0.25*(-t926 + t907);  // (5, 36)
+  const double t942 = t939*s_left_wrist_1 + c_left_wrist_1*t941;
+  const double t943 = c_left_wrist_1*t939 - s_left_wrist_1*t941;
+  const double t944 = t933*c_left_wrist_3 + t941;
+  const double t945 = t942*c_left_elbow + s_left_elbow*t943;
+  const double t946 = c_left_elbow*t943 - t942*s_left_elbow;
+  const double t947 = 0.25*(c_left_shoulder_lift*t910 + t911*s_left_shoulder_lift
+                            - (c_left_shoulder_lift*t930 + t929*s_left_shoulder_lift))
+      + (c_left_shoulder_lift*t945 + t946*s_left_shoulder_lift);
+  Y[36] = 0.25*t931 + (c_left_shoulder_pan*t937 - (-s_left_shoulder_lift*t945 + c_left_shoulder_lift*t946)*
                        s_left_shoulder_pan);  // (0, 36)
-  Y[37] = 0.25*t927 - (c_left_shoulder_pan*t930 + s_left_shoulder_pan*
-                       (c_left_shoulder_lift*t935 - t936*s_left_shoulder_lift));  // (0, 37)
-  Y[38] = t968*0.25 + (c_left_shoulder_pan*t983 - (-t979*s_left_shoulder_lift + c_left_shoulder_lift*t980)*
-                       s_left_shoulder_pan);  // (0, 38)
-  Y[39] = c_left_shoulder_pan*t995 - s_left_shoulder_pan*(-s_left_shoulder_lift*t991 + c_left_shoulder_lift*t992)
-      + 0.25*t1022;  // (0, 39)
-  Y[40] = 0.25*t1044 - (s_left_shoulder_pan*(c_left_shoulder_lift*t1026 - s_left_shoulder_lift*t1027)
-                        + c_left_shoulder_pan*t1045);  // (0, 40)
-  Y[41] = t1129;  // (0, 41)
-  Y[42] = t1202;  // (0, 42)
-  Y[43] = 0.25*(t1213 + t1216 - (t1206 + t1209)) + t1217*s_right_shoulder_pan;  // (0, 43)
-  Y[44] = 0.25*t1222 + s_right_shoulder_pan*2.0*t1223;  // (0, 44)
+  Y[121] = t947;  // (1, 36)
+  const double t948 = -t917;
+  const double t949 = t916*t912;
+  const double t950 = t912*t912;
+  const double t951 = t916*t916;
+  const double t952 = -t949*s_left_wrist_3 + t925;
+  const double t953 = -t949*c_left_wrist_3 - t921;
+  const double t954 = -t949;
+  const double t955 = t948 + t954;
+  const double t956 = t917 + t954;
+  const double t957 = t949 + t917;
+  const double t958 = t919 + t918;
+  const double t959 = -t918 + t919;
+  const double t960 = t955*c_left_wrist_3 + t958*s_left_wrist_3;
+  const double t961 = t958*c_left_wrist_3 - t955*s_left_wrist_3;
+  const double t962 = -t950;
+  const double t963 = t920 + t962;
+  const double t964 = t961*c_left_wrist_2 + t963*s_left_wrist_2;
+  const double t965 = t963*c_left_wrist_2 - t961*s_left_wrist_2;
+  const double t966 = -t960*c_left_wrist_1 - t964*s_left_wrist_1;
+  const double t967 = -c_left_wrist_1*t964 + t960*s_left_wrist_1;
+  const double t968 = c_left_elbow*t966 + s_left_elbow*t967;
+  const double t969 = -s_left_elbow*t966 + t967*c_left_elbow;
+  const double t970 = t894*t894;
+  Y[547] = 0.25*(t950 - t920 - (-t902 + t970));  // (6, 37)
+  const double t971 = -t970;
+  const double t972 = t897*t894;
+  const double t973 = t897*t897;
+  const double t974 = t906 - t972*s_left_wrist_3;
+  const double t975 = -t899 - c_left_wrist_3*t972;
+  Y[465] = 0.25*(t974 - t952);  // (5, 40)
+  const double t976 = t902 + t971;
+  const double t977 = -t972;
+  const double t978 = -t900;
+  Y[548] = t932 + t934 + 0.25*(t949 + t948 - (t978 + t972));  // (6, 38)
+  const double t979 = t977 + t978;
+  const double t980 = t977 + t900;
+  const double t981 = t900 + t972;
+  const double t982 = t898 + t901;
+  const double t983 = t898 - t901;
+  const double t984 = -t979*s_left_wrist_3 + t982*c_left_wrist_3;
+  const double t985 = c_left_wrist_3*t979 + t982*s_left_wrist_3;
+  Y[462] = 0.25*(-t960 + t985) + t940;  // (5, 37)
+  const double t986 = c_left_wrist_2*t976 - t984*s_left_wrist_2;
+  const double t987 = t976*s_left_wrist_2 + t984*c_left_wrist_2;
+  const double t988 = -t987*s_left_wrist_1 - t985*c_left_wrist_1;
+  const double t989 = t985*s_left_wrist_1 - t987*c_left_wrist_1;
+  const double t990 = -s_left_elbow*t988 + c_left_elbow*t989;
+  const double t991 = c_left_elbow*t988 + s_left_elbow*t989;
+  const double t992 = c_left_shoulder_pan*t986 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t990 - t991*s_left_shoulder_lift) - (-s_left_shoulder_pan*
+      (-t968*s_left_shoulder_lift + c_left_shoulder_lift*t969) + t965*c_left_shoulder_pan);
+  const double t993 = t944*s_left_wrist_2;
+  const double t994 = 0.25*(-t965 + t986) - t993;
+  const double t995 = t944*c_left_wrist_2;
+  Y[207] = t994;  // (2, 37)
+  Y[292] = t994;  // (3, 37)
+  Y[377] = t994;  // (4, 37)
+  const double t996 = -t940*c_left_wrist_1 - t995*s_left_wrist_1;
+  const double t997 = t940*s_left_wrist_1 - t995*c_left_wrist_1;
+  const double t998 = -s_left_elbow*t996 + c_left_elbow*t997;
+  const double t999 = c_left_elbow*t996 + s_left_elbow*t997;
+  const double t1000 = 0.25*(c_left_shoulder_lift*t991 + s_left_shoulder_lift*t990
+                             - (t969*s_left_shoulder_lift + t968*c_left_shoulder_lift))
+      + (t998*s_left_shoulder_lift + c_left_shoulder_lift*t999);
+  Y[37] = 0.25*t992 - (c_left_shoulder_pan*t993 + s_left_shoulder_pan*
+                       (c_left_shoulder_lift*t998 - t999*s_left_shoulder_lift));  // (0, 37)
+  Y[122] = t1000;  // (1, 37)
+  const double t1001 = -t895;
+  const double t1002 = t895 + t588;
+  Y[546] = 0.25*(t914 + t1001);  // (6, 36)
+  const double t1003 = t1001 + t588;
+  const double t1004 = t1003*c_left_wrist_3;
+  const double t1005 = t1003*s_left_wrist_3;
+  const double t1006 = -t973;
+  const double t1007 = t902 + t1006;
+  const double t1008 = t971 + t1006;
+  const double t1009 = t971 + t973;
+  const double t1010 = t902 + t973;
+  const double t1011 = t1004 - t1007*s_left_wrist_3;
+  const double t1012 = t1007*c_left_wrist_3 + t1005;
+  const double t1013 = t1004 - t1008*s_left_wrist_3;
+  const double t1014 = c_left_wrist_3*t1008;
+  const double t1015 = -t1011*s_left_wrist_2 + t980*c_left_wrist_2;
+  const double t1016 = t980*s_left_wrist_2 + t1011*c_left_wrist_2;
+  const double t1017 = -t951;
+  const double t1018 = t1017 + t920;
+  const double t1019 = t1017 + t962;
+  const double t1020 = t962 + t951;
+  const double t1021 = t920 + t951;
+  const double t1022 = -t914 + t641;
+  const double t1023 = t914 + t641;
+  const double t1024 = t1022*c_left_wrist_3;
+  const double t1025 = t1022*s_left_wrist_3;
+  const double t1026 = -t1018*s_left_wrist_3 + t1024;
+  const double t1027 = t1018*c_left_wrist_3 + t1025;
+  const double t1028 = -t1019*s_left_wrist_3 + t1024;
+  const double t1029 = c_left_wrist_3*t1019;
+  const double t1030 = s_left_wrist_2*t956 + t1026*c_left_wrist_2;
+  const double t1031 = -t1026*s_left_wrist_2 + c_left_wrist_2*t956;
+  const double t1032 = -t1030*s_left_wrist_1 - t1027*c_left_wrist_1;
+  const double t1033 = -t1030*c_left_wrist_1 + t1027*s_left_wrist_1;
+  const double t1034 = c_left_elbow*t1032 + s_left_elbow*t1033;
+  const double t1035 = -s_left_elbow*t1032 + c_left_elbow*t1033;
+  const double t1036 = -c_left_wrist_1*t1016 + t1012*s_left_wrist_1;
+  const double t1037 = -s_left_wrist_1*t1016 - t1012*c_left_wrist_1;
+  const double t1038 = c_left_elbow*t1036 - s_left_elbow*t1037;
+  const double t1039 = s_left_elbow*t1036 + c_left_elbow*t1037;
+  const double t1040 = t1015*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t1038 - s_left_shoulder_lift*t1039)
+      - (-s_left_shoulder_pan*(-s_left_shoulder_lift*t1034 + c_left_shoulder_lift*t1035) + c_left_shoulder_pan*t1031);
+  const double t1041 = t935*s_left_wrist_2;
+  const double t1042 = t628*c_left_wrist_3;
+  const double t1043 = c_left_wrist_2*t1042;
+  const double t1044 = t1041 + t1043;
+  const double t1045 = -t1043 + t1041;
+  const double t1046 = t628*s_left_wrist_3;
+  Y[463] = t1046 + (t1012 - t1027)*0.25;  // (5, 38)
+  const double t1047 = -c_left_wrist_1*t1046;
+  const double t1048 = -t1044*s_left_wrist_1 + t1047;
+  const double t1049 = t1045*s_left_wrist_1 + t1047;
+  const double t1050 = s_left_wrist_1*t1046;
+  const double t1051 = t1050 - c_left_wrist_1*t1044;
+  const double t1052 = t1050 + c_left_wrist_1*t1045;
+  const double t1053 = c_left_elbow*t1048 + s_left_elbow*t1051;
+  const double t1054 = -s_left_elbow*t1048 + c_left_elbow*t1051;
+  const double t1055 = 0.25*(c_left_shoulder_lift*t1039 + t1038*s_left_shoulder_lift
+                             - (s_left_shoulder_lift*t1035 + c_left_shoulder_lift*t1034))
+      + (t1053*c_left_shoulder_lift + s_left_shoulder_lift*t1054);
+  Y[123] = t1055;  // (1, 38)
+  const double t1056 = t935*c_left_wrist_2;
+  const double t1057 = -t1042*s_left_wrist_2;
+  const double t1058 = t1056 + t1057;
+  Y[38] = t1040*0.25 + (c_left_shoulder_pan*t1058 - (-t1053*s_left_shoulder_lift + c_left_shoulder_lift*t1054)*
+                        s_left_shoulder_pan);  // (0, 38)
+  const double t1059 = t1058 + 0.25*(t1015 - t1031);
+  const double t1060 = -t1056 + t1057;
+  Y[208] = t1059;  // (2, 38)
+  Y[293] = t1059;  // (3, 38)
+  Y[378] = t1059;  // (4, 38)
+  const double t1061 = t933*s_left_wrist_2;
+  const double t1062 = -t1046*c_left_wrist_2;
+  const double t1063 = -t1061 + t1062;
+  const double t1064 = t1061 + t1062;
+  const double t1065 = c_left_wrist_1*t1042;
+  const double t1066 = -t1063*s_left_wrist_1 - t1065;
+  const double t1067 = t1064*s_left_wrist_1 + t1065;
+  const double t1068 = s_left_wrist_1*t1042;
+  const double t1069 = -t1063*c_left_wrist_1 + t1068;
+  const double t1070 = t1064*c_left_wrist_1 - t1068;
+  const double t1071 = t1066*c_left_elbow + t1069*s_left_elbow;
+  const double t1072 = -t1066*s_left_elbow + t1069*c_left_elbow;
+  const double t1073 = t1046*s_left_wrist_2;
+  const double t1074 = -t933*c_left_wrist_2;
+  const double t1075 = t1073 + t1074;
+  const double t1076 = -t1073 + t1074;
+  const double t1077 = -t1002*s_left_wrist_3;
+  const double t1078 = c_left_wrist_3*t1002;
+  const double t1079 = c_left_wrist_3*t1009 + t1077;
+  const double t1080 = t1009*s_left_wrist_3 + t1078;
+  const double t1081 = t1077 + t1010*c_left_wrist_3;
+  const double t1082 = t1010*s_left_wrist_3;
+  const double t1083 = t983*s_left_wrist_2 + t1079*c_left_wrist_2;
+  const double t1084 = -t1079*s_left_wrist_2 + t983*c_left_wrist_2;
+  const double t1085 = -c_left_wrist_1*t1083 + t1080*s_left_wrist_1;
+  const double t1086 = -t1083*s_left_wrist_1 - t1080*c_left_wrist_1;
+  const double t1087 = c_left_elbow*t1085 - s_left_elbow*t1086;
+  const double t1088 = c_left_elbow*t1086 + s_left_elbow*t1085;
+  const double t1089 = -t1023*s_left_wrist_3;
+  const double t1090 = c_left_wrist_3*t1023;
+  const double t1091 = t1020*c_left_wrist_3 + t1089;
+  const double t1092 = t1020*s_left_wrist_3 + t1090;
+  Y[464] = t1042 + 0.25*(t1080 - t1092);  // (5, 39)
+  const double t1093 = t1021*c_left_wrist_3 + t1089;
+  const double t1094 = t1021*s_left_wrist_3;
+  const double t1095 = t1091*c_left_wrist_2 + t959*s_left_wrist_2;
+  const double t1096 = -t1091*s_left_wrist_2 + t959*c_left_wrist_2;
+  const double t1097 = -t1095*c_left_wrist_1 + t1092*s_left_wrist_1;
+  const double t1098 = -c_left_wrist_1*t1092 - t1095*s_left_wrist_1;
+  const double t1099 = c_left_elbow*t1097 - s_left_elbow*t1098;
+  const double t1100 = s_left_elbow*t1097 + c_left_elbow*t1098;
+  const double t1101 = t1084*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t1087 - t1088*s_left_shoulder_lift)
+      - (-(c_left_shoulder_lift*t1099 - t1100*s_left_shoulder_lift)*s_left_shoulder_pan + c_left_shoulder_pan*t1096);
+  const double t1102 = c_left_shoulder_lift*t1071 + t1072*s_left_shoulder_lift
+      + 0.25*(t1088*c_left_shoulder_lift + t1087*s_left_shoulder_lift
+              - (c_left_shoulder_lift*t1100 + s_left_shoulder_lift*t1099));
+  Y[39] = c_left_shoulder_pan*t1075 - s_left_shoulder_pan*(-s_left_shoulder_lift*t1071 + c_left_shoulder_lift*t1072)
+      + 0.25*t1101;  // (0, 39)
+  const double t1103 = 0.25*(t1084 - t1096) + t1075;
+  Y[124] = t1102;  // (1, 39)
+  Y[209] = t1103;  // (2, 39)
+  Y[294] = t1103;  // (3, 39)
+  Y[379] = t1103;  // (4, 39)
+  const double t1104 = t628*s_left_wrist_2;
+  const double t1105 = t628*c_left_wrist_2;
+  const double t1106 = s_left_wrist_1*t1104;
+  const double t1107 = c_left_wrist_1*t1104;
+  const double t1108 = -s_left_elbow*t1106 + c_left_elbow*t1107;
+  const double t1109 = c_left_elbow*t1106 + s_left_elbow*t1107;
+  const double t1110 = t975*c_left_wrist_2 - t588*s_left_wrist_2;
+  const double t1111 = -c_left_wrist_2*t588 - t975*s_left_wrist_2;
+  const double t1112 = -t974*c_left_wrist_1 - t1110*s_left_wrist_1;
+  const double t1113 = -c_left_wrist_1*t1110 + t974*s_left_wrist_1;
+  const double t1114 = c_left_elbow*t1112 + s_left_elbow*t1113;
+  const double t1115 = -s_left_elbow*t1112 + c_left_elbow*t1113;
+  const double t1116 = -t641*s_left_wrist_2 + t953*c_left_wrist_2;
+  const double t1117 = -c_left_wrist_2*t641 - t953*s_left_wrist_2;
+  const double t1118 = t952*s_left_wrist_1 - c_left_wrist_1*t1116;
+  const double t1119 = -t952*c_left_wrist_1 - s_left_wrist_1*t1116;
+  const double t1120 = c_left_elbow*t1118 - s_left_elbow*t1119;
+  const double t1121 = s_left_elbow*t1118 + c_left_elbow*t1119;
+  const double t1122 = c_left_shoulder_pan*t1111 - s_left_shoulder_pan*
+      (-t1114*s_left_shoulder_lift + c_left_shoulder_lift*t1115)
+      - (-s_left_shoulder_pan*(c_left_shoulder_lift*t1120 - t1121*s_left_shoulder_lift) + c_left_shoulder_pan*t1117);
+  const double t1123 = s_left_shoulder_lift*t1108 + c_left_shoulder_lift*t1109
+      + 0.25*(s_left_shoulder_lift*t1115 + c_left_shoulder_lift*t1114
+              - (t1121*c_left_shoulder_lift + s_left_shoulder_lift*t1120));
+  Y[40] = 0.25*t1122 - (s_left_shoulder_pan*(c_left_shoulder_lift*t1108 - s_left_shoulder_lift*t1109)
+                        + c_left_shoulder_pan*t1105);  // (0, 40)
+  const double t1124 = 0.25*(t1111 - t1117) - t1105;
+  Y[125] = t1123;  // (1, 40)
+  Y[210] = t1124;  // (2, 40)
+  Y[295] = t1124;  // (3, 40)
+  Y[380] = t1124;  // (4, 40)
+  const double t1125 = c_left_wrist_3*t499 + t780*s_left_wrist_3;
+  const double t1126 = -(t499*s_left_wrist_3 - t780*c_left_wrist_3);
+  const double t1127 = t1125 + t1046*k7;
+  const double t1128 = -t775*s_left_wrist_3;
+  const double t1129 = t933*k7 + t1128;
+  const double t1130 = t775*c_left_wrist_3;
+  const double t1131 = t1130 + t1064*k6;
+  const double t1132 = t935*k7 - t1130;
+  const double t1133 = k6*t1045 + t1128;
+  const double t1134 = t1127*s_left_wrist_2 + (t1129*c_left_wrist_2 - k6*t1042);
+  const double t1135 = -t1129*s_left_wrist_2 + t1127*c_left_wrist_2;
+  const double t1136 = t1042*k7 + t1126;
+  const double t1137 = t1136*s_left_wrist_2 + (t1132*c_left_wrist_2 + k6*t1046);
+  const double t1138 = t1136*c_left_wrist_2 - t1132*s_left_wrist_2;
+  const double t1139 = k5*t1076 - t1131*c_left_wrist_1 - t1134*s_left_wrist_1;
+  const double t1140 = -t1134*c_left_wrist_1 + t1131*s_left_wrist_1;
+  const double t1141 = -s_left_elbow*t1139 + c_left_elbow*t1140;
+  const double t1142 = k4*t1076 + s_left_elbow*t1140 + c_left_elbow*t1139;
+  const double t1143 = t830*s_left_wrist_3;
+  const double t1144 = t830*c_left_wrist_3;
+  const double t1145 = -t1143;
+  const double t1146 = t1145 + t958*k7;
+  const double t1147 = -t1146*s_left_wrist_2;
+  const double t1148 = c_left_wrist_3*t818 + t833*s_left_wrist_3;
+  const double t1149 = -c_left_wrist_3*t833;
+  const double t1150 = t818*s_left_wrist_3;
+  const double t1151 = (t1029 + t1025)*k7 + t1148;
+  const double t1152 = -t1029 - t1025;
+  const double t1153 = t1151*s_left_wrist_2 + (t1146*c_left_wrist_2 - t1028*k6);
+  const double t1154 = c_left_wrist_2*t1151;
+  const double t1155 = c_left_wrist_2*t1152 + t958*s_left_wrist_2;
+  const double t1156 = -t958*c_left_wrist_2 + t1152*s_left_wrist_2;
+  const double t1157 = s_left_wrist_1*t1155 + t1028*c_left_wrist_1;
+  const double t1158 = c_left_wrist_1*t1155 - t1028*s_left_wrist_1;
+  const double t1159 = t1144 + k6*t1155;
+  const double t1160 = -t1144;
+  const double t1161 = t1147 + (t1154 - k5*t1157);
+  const double t1162 = c_left_shoulder_lift*(-s_left_elbow*t1157 + c_left_elbow*t1158);
+  const double t1163 = s_left_elbow*t1158 + c_left_elbow*t1157;
+  const double t1164 = s_left_shoulder_lift*t1163;
+  const double t1165 = -k4*t1163;
+  const double t1166 = k5*t1156 - t1159*c_left_wrist_1 - t1153*s_left_wrist_1;
+  const double t1167 = t1159*s_left_wrist_1 - c_left_wrist_1*t1153;
+  const double t1168 = c_left_elbow*t1166 + t1156*k4 + t1167*s_left_elbow;
+  const double t1169 = -s_left_elbow*t1166 + t1167*c_left_elbow;
+  const double t1170 = c_left_shoulder_pan*(t1161 + t1165 - k3*(-t1162 + t1164))
+      + (s_left_shoulder_pan*t1156 + c_left_shoulder_pan*(t1162 - t1164))*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1169 - k3*t1156 - t1168*s_left_shoulder_lift);
+  const double t1171 = c_left_wrist_3*t805 + t800*s_left_wrist_3;
+  Y[551] = t1125 + 0.25*(t1171 - t1148);  // (6, 41)
+  const double t1172 = -(-t800*c_left_wrist_3 + t805*s_left_wrist_3);
+  Y[552] = t1126 + 0.25*(t1172 + (t1149 + t1150));  // (6, 42)
+  const double t1173 = -(t1149 + t1150) + (t1090 + t1094)*k7;
+  const double t1174 = -t1094 - t1090;
+  const double t1175 = t1171 + (t1014 + t1005)*k7;
+  const double t1176 = -t1014 - t1005;
+  const double t1177 = (t1078 + t1082)*k7 + t1172;
+  const double t1178 = -t1078 - t1082;
+  const double t1179 = -t803*s_left_wrist_3;
+  Y[467] = 0.25*(t1143 + t1179) + t1128;  // (5, 42)
+  const double t1180 = c_left_wrist_3*t803;
+  Y[466] = t1130 + 0.25*(t1180 + t1160);  // (5, 41)
+  const double t1181 = t957*k7 + t1160;
+  const double t1182 = t1179 + t982*k7;
+  const double t1183 = t1175*s_left_wrist_2 + (t1182*c_left_wrist_2 - t1013*k6);
+  const double t1184 = -t1182*s_left_wrist_2 + t1175*c_left_wrist_2;
+  Y[381] = t1135 + 0.25*(t1184 - (t1154 + t1147));  // (4, 41)
+  const double t1185 = -k5*t1067 + t1135;
+  const double t1186 = c_left_wrist_2*t1176 + t982*s_left_wrist_2;
+  const double t1187 = -t982*c_left_wrist_2 + s_left_wrist_2*t1176;
+  const double t1188 = k6*t1186 + t1180;
+  const double t1189 = -t1180 + t981*k7;
+  const double t1190 = -t1183*c_left_wrist_1 + t1188*s_left_wrist_1;
+  const double t1191 = k5*t1187 - t1188*c_left_wrist_1 - t1183*s_left_wrist_1;
+  const double t1192 = s_left_elbow*t1190 + t1187*k4 + c_left_elbow*t1191;
+  const double t1193 = -s_left_elbow*t1191 + c_left_elbow*t1190;
+  const double t1194 = 0.25*(t1193*s_left_shoulder_lift + c_left_shoulder_lift*t1192
+                             - (s_left_shoulder_lift*t1169 + c_left_shoulder_lift*t1168))
+      + (t1142*c_left_shoulder_lift + t1141*s_left_shoulder_lift);
+  Y[126] = t1194;  // (1, 41)
+  const double t1195 = c_left_wrist_1*t1013 + s_left_wrist_1*t1186;
+  const double t1196 = -t1013*s_left_wrist_1 + c_left_wrist_1*t1186;
+  const double t1197 = t1184 - t1195*k5;
+  Y[296] = t1185 + 0.25*(t1197 - t1161);  // (3, 41)
+  const double t1198 = t1195*c_left_elbow + s_left_elbow*t1196;
+  const double t1199 = c_left_shoulder_lift*(c_left_elbow*t1196 - t1195*s_left_elbow);
+  const double t1200 = t1197 - t1198*k4;
+  const double t1201 = t1198*s_left_shoulder_lift;
+  const double t1202 = (c_left_shoulder_pan*(-t1201 + t1199) + s_left_shoulder_pan*t1187)*k0
+      + c_left_shoulder_pan*(-(-t1199 + t1201)*k3 + t1200) - (c_left_shoulder_lift*t1193 - k3*t1187
+      - s_left_shoulder_lift*t1192)*s_left_shoulder_pan - t1170;
+  const double t1203 = c_left_elbow*t1067 + s_left_elbow*t1070;
+  const double t1204 = c_left_shoulder_lift*(c_left_elbow*t1070 - s_left_elbow*t1067);
+  const double t1205 = -k4*t1203 + t1185;
+  Y[211] = t1205 + 0.25*(t1200 - (t1161 + t1165));  // (2, 41)
+  const double t1206 = s_left_shoulder_lift*t1203;
+  const double t1207 = c_left_shoulder_pan*(t1205 - (-t1204 + t1206)*k3)
+      + (s_left_shoulder_pan*t1076 + c_left_shoulder_pan*(t1204 - t1206))*k0
+      - s_left_shoulder_pan*(t1141*c_left_shoulder_lift - k3*t1076 - t1142*s_left_shoulder_lift) + 0.25*t1202;
+  Y[41] = t1207;  // (0, 41)
+  const double t1208 = c_left_shoulder_lift*(t1052*c_left_elbow - s_left_elbow*t1049);
+  const double t1209 = c_left_elbow*t1049 + t1052*s_left_elbow;
+  const double t1210 = t1138 - k5*t1049;
+  const double t1211 = t1209*s_left_shoulder_lift;
+  const double t1212 = -t1209*k4 + t1210;
+  const double t1213 = -t1137*c_left_wrist_1 + s_left_wrist_1*t1133;
+  const double t1214 = k5*t1060 - c_left_wrist_1*t1133 - t1137*s_left_wrist_1;
+  const double t1215 = t1213*c_left_elbow - s_left_elbow*t1214;
+  const double t1216 = t1213*s_left_elbow + t1060*k4 + c_left_elbow*t1214;
+  const double t1217 = s_left_wrist_2*t981 + t1178*c_left_wrist_2;
+  const double t1218 = -c_left_wrist_2*t981 + t1178*s_left_wrist_2;
+  const double t1219 = t1217*k6 + t1179;
+  const double t1220 = t1189*c_left_wrist_2 - t1081*k6 + t1177*s_left_wrist_2;
+  const double t1221 = t1177*c_left_wrist_2 - t1189*s_left_wrist_2;
+  const double t1222 = t1219*s_left_wrist_1 - t1220*c_left_wrist_1;
+  const double t1223 = k5*t1218 - t1219*c_left_wrist_1 - t1220*s_left_wrist_1;
+  const double t1224 = s_left_elbow*t1222 + k4*t1218 + c_left_elbow*t1223;
+  const double t1225 = -s_left_elbow*t1223 + c_left_elbow*t1222;
+  const double t1226 = t1081*c_left_wrist_1 + t1217*s_left_wrist_1;
+  const double t1227 = t1217*c_left_wrist_1 - t1081*s_left_wrist_1;
+  const double t1228 = t1221 - t1226*k5;
+  const double t1229 = t1226*c_left_elbow + s_left_elbow*t1227;
+  const double t1230 = c_left_shoulder_lift*(c_left_elbow*t1227 - t1226*s_left_elbow);
+  const double t1231 = t1228 - t1229*k4;
+  const double t1232 = t1229*s_left_shoulder_lift;
+  const double t1233 = -t957*c_left_wrist_2 + t1174*s_left_wrist_2;
+  const double t1234 = t1174*c_left_wrist_2 + t957*s_left_wrist_2;
+  const double t1235 = t1145 + k6*t1234;
+  const double t1236 = t1181*c_left_wrist_2 - t1093*k6 + t1173*s_left_wrist_2;
+  const double t1237 = -t1181*s_left_wrist_2;
+  const double t1238 = t1173*c_left_wrist_2;
+  Y[382] = t1138 + 0.25*(t1221 - (t1237 + t1238));  // (4, 42)
+  const double t1239 = k5*t1233 - c_left_wrist_1*t1235 - t1236*s_left_wrist_1;
+  const double t1240 = s_left_wrist_1*t1235 - t1236*c_left_wrist_1;
+  const double t1241 = -s_left_elbow*t1239 + c_left_elbow*t1240;
+  const double t1242 = s_left_elbow*t1240 + t1233*k4 + t1239*c_left_elbow;
+  const double t1243 = s_left_wrist_1*t1234 + t1093*c_left_wrist_1;
+  const double t1244 = c_left_wrist_1*t1234 - t1093*s_left_wrist_1;
+  const double t1245 = t1237 - k5*t1243;
+  Y[297] = 0.25*(t1228 - (t1245 + t1238)) + t1210;  // (3, 42)
+  const double t1246 = c_left_elbow*t1243 + s_left_elbow*t1244;
+  const double t1247 = c_left_shoulder_lift*(-s_left_elbow*t1243 + c_left_elbow*t1244);
+  const double t1248 = -k4*t1246 + t1245;
+  const double t1249 = s_left_shoulder_lift*t1246;
+  const double t1250 = k0*(c_left_shoulder_pan*(-t1249 + t1247) + s_left_shoulder_pan*t1233)
+      + c_left_shoulder_pan*(t1248 + t1238 - k3*(-t1247 + t1249))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1241 - t1233*k3 - t1242*s_left_shoulder_lift);
+  const double t1251 = c_left_shoulder_pan*(t1231 - (-t1230 + t1232)*k3)
+      + k0*(s_left_shoulder_pan*t1218 + c_left_shoulder_pan*(-t1232 + t1230))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1225 - k3*t1218 - t1224*s_left_shoulder_lift) - t1250;
+  const double t1252 = c_left_shoulder_pan*(-(-t1208 + t1211)*k3 + t1212)
+      + (s_left_shoulder_pan*t1060 + c_left_shoulder_pan*(t1208 - t1211))*k0
+      - s_left_shoulder_pan*(t1215*c_left_shoulder_lift - t1060*k3 - s_left_shoulder_lift*t1216) + 0.25*t1251;
+  const double t1253 = 0.25*(t1224*c_left_shoulder_lift + s_left_shoulder_lift*t1225
+                             - (c_left_shoulder_lift*t1242 + t1241*s_left_shoulder_lift))
+      + (c_left_shoulder_lift*t1216 + t1215*s_left_shoulder_lift);
+  Y[212] = 0.25*(t1231 - (t1248 + t1238)) + t1212;  // (2, 42)
+  Y[42] = t1252;  // (0, 42)
+  Y[127] = t1253;  // (1, 42)
+  const double t1254 = qd[7] - qd_r[7];
+  const double t1255 = t5*c_right_shoulder_pan;
+  const double t1256 = t5*s_right_shoulder_pan;
+  const double t1257 = t1254*t1255;
+  const double t1258 = t1257*s_right_shoulder_pan;
+  const double t1259 = t1254*t1256;
+  const double t1260 = c_right_shoulder_pan*t1259;
+  const double t1261 = t1*s_right_shoulder_pan;
+  const double t1262 = c_right_shoulder_pan*t1;
+  const double t1263 = qd_r[7] + qd[7];
+  const double t1264 = t1261*t1263;
+  const double t1265 = c_right_shoulder_pan*t1264;
+  const double t1266 = t1262*t1263;
+  const double t1267 = t1266*s_right_shoulder_pan;
+  const double t1268 = s_right_shoulder_pan*qdd_r[0];
+  Y[43] = 0.25*(t1265 + t1267 - (t1258 + t1260)) + t1268*s_right_shoulder_pan;  // (0, 43)
+  const double t1269 = -t1265;
+  const double t1270 = -t1260;
+  Y[47] = 0.25*(t1269 + t1267 - (t1270 + t1258));  // (0, 47)
+  Y[640] = t1268;  // (7, 45)
+  const double t1271 = -t1257;
+  const double t1272 = -t1259;
+  const double t1273 = -t1266;
+  const double t1274 = -t1264;
+  const double t1275 = (t1274 + t1274)*s_right_shoulder_pan - c_right_shoulder_pan*(t1273 + t1273)
+      - (-c_right_shoulder_pan*(t1271 + t1271) + (t1272 + t1272)*s_right_shoulder_pan);
+  const double t1276 = c_right_shoulder_pan*qdd_r[0];
+  Y[44] = 0.25*t1275 + s_right_shoulder_pan*2.0*t1276;  // (0, 44)
+  Y[641] = t1276;  // (7, 46)
+  const double t1277 = t1261*t1261;
+  const double t1278 = t1263*t1263;
+  const double t1279 = -t1278;
+  const double t1280 = t1256*t1256;
+  const double t1281 = t1254*t1254;
   Y[45] = qdd_r[7]*s_right_shoulder_pan + 0.25*c_right_shoulder_pan*
-      (t1224 - (t1224 + t1226) - (-(t1227 - t1228) + t1227));  // (0, 45)
-  Y[46] = 0.25*(t1228 + t1226)*s_right_shoulder_pan + qdd_r[7]*c_right_shoulder_pan;  // (0, 46)
-  Y[47] = 0.25*(t1229 + t1216 - (t1230 + t1206));  // (0, 47)
-  Y[48] = 0.25*t1235 + t1236*s_right_shoulder_pan;  // (0, 48)
-  Y[49] = 0.25*t1239 + t1236*c_right_shoulder_pan;  // (0, 49)
-  Y[50] = c_right_shoulder_lift*s_right_shoulder_pan*t1240 + 0.25*t1257;  // (0, 50)
-  Y[51] = s_right_shoulder_pan*(-t1258 - c_right_shoulder_lift*t1259) + 0.25*t1276;  // (0, 51)
-  Y[52] = t1278*s_right_shoulder_pan - c_right_shoulder_pan*t1240 + 0.25*t1289;  // (0, 52)
-  Y[53] = c_right_shoulder_pan*t1259 - t1299*s_right_shoulder_pan + 0.25*t1298;  // (0, 53)
-  Y[54] = t1300 - t1277*c_right_shoulder_pan;  // (0, 54)
-  Y[55] = t1323;  // (0, 55)
-  Y[56] = t1338;  // (0, 56)
-  Y[57] = s_right_shoulder_pan*(c_right_shoulder_lift*t1340 - s_right_shoulder_lift*t1341) + 0.25*t1368;  // (0, 57)
-  Y[58] = 0.25*t1391 + s_right_shoulder_pan*(c_right_shoulder_lift*t1393 + t1394*s_right_shoulder_lift);  // (0, 58)
-  Y[59] = t1419*s_right_shoulder_pan - c_right_shoulder_pan*t1339 + 0.25*t1413;  // (0, 59)
-  Y[60] = 0.25*t1430 + (t1392*c_right_shoulder_pan + (-t1431 - t1432)*s_right_shoulder_pan);  // (0, 60)
-  Y[61] = 0.25*t1437 - c_right_shoulder_pan*t1414;  // (0, 61)
-  Y[62] = t1482;  // (0, 62)
-  Y[63] = t1509;  // (0, 63)
-  Y[64] = 0.25*t1540 + (t1544*s_right_shoulder_lift + c_right_shoulder_lift*t1545)*s_right_shoulder_pan;  // (0, 64)
-  Y[65] = 0.25*t1570 + (c_right_shoulder_lift*t1576 + t1577*s_right_shoulder_lift)*s_right_shoulder_pan;  // (0, 65)
-  Y[66] = s_right_shoulder_pan*(t1584 + t1588) + t1541*c_right_shoulder_pan + 0.25*t1609;  // (0, 66)
-  Y[67] = (t1611 + t1612)*s_right_shoulder_pan + t1573*c_right_shoulder_pan + 0.25*t1631;  // (0, 67)
-  Y[68] = 0.25*t1640 - c_right_shoulder_pan*t1578;  // (0, 68)
-  Y[69] = t1701;  // (0, 69)
-  Y[70] = t1748;  // (0, 70)
-  Y[71] = (t1789*s_right_shoulder_lift + c_right_shoulder_lift*t1790)*s_right_shoulder_pan - c_right_shoulder_pan*t1750
-      + 0.25*t1785;  // (0, 71)
-  Y[72] = (s_right_shoulder_lift*t1797 + c_right_shoulder_lift*t1798)*s_right_shoulder_pan - t1826*c_right_shoulder_pan
-      + 0.25*t1825;  // (0, 72)
-  Y[73] = (s_right_shoulder_lift*t1836 + c_right_shoulder_lift*t1837)*s_right_shoulder_pan - c_right_shoulder_pan*t1838
-      + 0.25*t1869;  // (0, 73)
-  Y[74] = (c_right_shoulder_lift*t1876 + t1877*s_right_shoulder_lift)*s_right_shoulder_pan - c_right_shoulder_pan*t1829
-      + 0.25*t1903;  // (0, 74)
-  Y[75] = 0.25*t1916 + (c_right_shoulder_lift*t1919 + s_right_shoulder_lift*t1920)*s_right_shoulder_pan;  // (0, 75)
-  Y[76] = t1999;  // (0, 76)
-  Y[77] = t2064;  // (0, 77)
-  Y[78] = (s_right_shoulder_lift*t2071 + c_right_shoulder_lift*t2072)*s_right_shoulder_pan + t2073*c_right_shoulder_pan
-      + 0.25*t2108;  // (0, 78)
-  Y[79] = (s_right_shoulder_lift*t2115 + t2116*c_right_shoulder_lift)*s_right_shoulder_pan - c_right_shoulder_pan*t2117
-      + 0.25*t2150;  // (0, 79)
-  Y[80] = (t2162*s_right_shoulder_lift + c_right_shoulder_lift*t2163)*s_right_shoulder_pan - c_right_shoulder_pan*t2167
-      + 0.25*t2198;  // (0, 80)
-  Y[81] = s_right_shoulder_pan*(t2237*s_right_shoulder_lift + c_right_shoulder_lift*t2238) - c_right_shoulder_pan*t2203
-      + 0.25*t2228;  // (0, 81)
-  Y[82] = (t2242*s_right_shoulder_lift + t2243*c_right_shoulder_lift)*s_right_shoulder_pan - t2244*c_right_shoulder_pan
-      + 0.25*t2261;  // (0, 82)
-  Y[83] = t2349;  // (0, 83)
-  Y[84] = t2429;  // (0, 84)
+      (t1277 - (t1277 + t1279) - (-(t1280 - t1281) + t1280));  // (0, 45)
+  Y[46] = 0.25*(t1281 + t1279)*s_right_shoulder_pan + qdd_r[7]*c_right_shoulder_pan;  // (0, 46)
+  const double t1282 = t1262*t1262;
+  const double t1283 = t1255*t1255;
+  Y[639] = 0.25*(t1277 - t1282 - (-t1283 + t1280));  // (7, 44)
+  const double t1284 = -(k8*(-t1262*s_right_shoulder_pan*t1261 - c_right_shoulder_pan*(t1282 + t1278))
+                         + t132*c_right_shoulder_pan + (-k8*(-t1255*s_right_shoulder_pan*t1256
+      - c_right_shoulder_pan*(t1281 + t1283)) - c_right_shoulder_pan*t119));
+  const double t1285 = qdd_r[7]*k8;
+  Y[48] = 0.25*t1284 + t1285*s_right_shoulder_pan;  // (0, 48)
+  const double t1286 = t1255*t1256;
+  const double t1287 = t1262*t1261;
+  const double t1288 = t132*s_right_shoulder_pan - k8*((t1277 + t1278)*s_right_shoulder_pan
+                                                       + c_right_shoulder_pan*t1287) - (t119*s_right_shoulder_pan
+      - k8*(t1286*c_right_shoulder_pan + (t1281 + t1280)*s_right_shoulder_pan));
+  Y[49] = 0.25*t1288 + t1285*c_right_shoulder_pan;  // (0, 49)
+  Y[638] = 0.25*(t1286 - t1287);  // (7, 43)
+  const double t1289 = c_right_shoulder_lift*t1268 + qdd_r[7]*s_right_shoulder_lift;
+  const double t1290 = t1254*s_right_shoulder_lift + c_right_shoulder_lift*t1256;
+  const double t1291 = -t1256*s_right_shoulder_lift + t1254*c_right_shoulder_lift;
+  const double t1292 = t1290*t1291;
+  const double t1293 = qd[8] - qd_r[8];
+  const double t1294 = t1255 - t1293;
+  const double t1295 = -t1255;
+  const double t1296 = t1290*t1294;
+  const double t1297 = t1296*s_right_shoulder_lift;
+  const double t1298 = c_right_shoulder_lift*t1257 + t1293*t1291;
+  const double t1299 = t1290*t1293 + s_right_shoulder_lift*t1257;
+  const double t1300 = qd[8] + qd_r[8];
+  const double t1301 = c_right_shoulder_lift*t1263 - t1261*s_right_shoulder_lift;
+  const double t1302 = c_right_shoulder_lift*t1261 + t1263*s_right_shoulder_lift;
+  const double t1303 = t1300*t1301 + t1266*c_right_shoulder_lift;
+  const double t1304 = t1300*t1302 + t1266*s_right_shoulder_lift;
+  const double t1305 = t1262 - t1300;
+  const double t1306 = -t1262;
+  const double t1307 = t1305*t1302;
+  const double t1308 = s_right_shoulder_lift*t1307;
+  const double t1309 = t1302*t1301;
+  const double t1310 = s_right_shoulder_pan*(c_right_shoulder_lift*t1303 + t1308) + t1309*c_right_shoulder_pan
+      - (t1292*c_right_shoulder_pan + (t1297 + c_right_shoulder_lift*t1298)*s_right_shoulder_pan);
+  Y[50] = c_right_shoulder_lift*s_right_shoulder_pan*t1289 + 0.25*t1310;  // (0, 50)
+  const double t1311 = s_right_shoulder_lift*t1289;
+  const double t1312 = -qdd_r[7]*c_right_shoulder_lift + s_right_shoulder_lift*t1268;
+  const double t1313 = -t1304;
+  const double t1314 = t1313 + t1307;
+  const double t1315 = t1305*t1301;
+  const double t1316 = -t1303 + t1315;
+  const double t1317 = t1302*t1302;
+  const double t1318 = t1301*t1301;
+  const double t1319 = t1317 - t1318;
+  const double t1320 = t1290*t1290;
+  const double t1321 = t1291*t1291;
+  const double t1322 = t1320 - t1321;
+  Y[731] = (t1319 - t1322)*0.25;  // (8, 51)
+  const double t1323 = -t1299;
+  const double t1324 = t1323 + t1296;
+  const double t1325 = t1294*t1291;
+  const double t1326 = 0.25*(t1269 + (-t1308 - c_right_shoulder_lift*t1315)*s_right_shoulder_pan
+                             - (t1270 + (-t1297 - t1325*c_right_shoulder_lift)*s_right_shoulder_pan));
+  const double t1327 = t1325 - t1298;
+  const double t1328 = s_right_shoulder_pan*(c_right_shoulder_lift*t1314 + s_right_shoulder_lift*t1316)
+      - c_right_shoulder_pan*t1319 - (-c_right_shoulder_pan*t1322
+                                      + (c_right_shoulder_lift*t1324 + s_right_shoulder_lift*t1327)*
+                                      s_right_shoulder_pan);
+  const double t1329 = c_right_shoulder_lift*t1289 - s_right_shoulder_lift*t1312
+      + 0.25*(t1314*s_right_shoulder_lift - c_right_shoulder_lift*t1316
+              - (t1324*s_right_shoulder_lift - c_right_shoulder_lift*t1327));
+  Y[51] = s_right_shoulder_pan*(-t1311 - c_right_shoulder_lift*t1312) + 0.25*t1328;  // (0, 51)
+  Y[646] = t1329;  // (7, 51)
+  const double t1330 = -t1276 + qdd_r[8];
+  Y[54] = t1326 - t1330*c_right_shoulder_pan;  // (0, 54)
+  const double t1331 = t1330*c_right_shoulder_lift;
+  const double t1332 = t1303 + t1315;
+  const double t1333 = t1305*t1305;
+  const double t1334 = -t1333;
+  const double t1335 = t1317 + t1334;
+  const double t1336 = t1334 + t1318;
+  const double t1337 = t1309 + t1264;
+  const double t1338 = t1325 + t1298;
+  Y[732] = 0.25*(-t1338 + t1332) + t1289;  // (8, 52)
+  const double t1339 = t1292 + t1259;
+  const double t1340 = t1294*t1294;
+  const double t1341 = -t1340;
+  const double t1342 = t1341 + t1320;
+  const double t1343 = (s_right_shoulder_lift*t1335 + c_right_shoulder_lift*t1337)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1332 - (-t1338*c_right_shoulder_pan
+                                      + (t1339*c_right_shoulder_lift + t1342*s_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
+  Y[52] = t1331*s_right_shoulder_pan - c_right_shoulder_pan*t1289 + 0.25*t1343;  // (0, 52)
+  const double t1344 = t1341 + t1321;
+  const double t1345 = t1309 + t1274;
+  const double t1346 = -t1309;
+  const double t1347 = -s_right_shoulder_lift*(t1346 + t1274) + (t1318 + t1333)*c_right_shoulder_lift;
+  const double t1348 = c_right_shoulder_lift*(t1346 + t1264) - (t1317 + t1333)*s_right_shoulder_lift;
+  Y[730] = (t1292 + t1346)*0.25;  // (8, 50)
+  const double t1349 = -t1307;
+  const double t1350 = t1313 + t1349;
+  const double t1351 = t1304 + t1349;
+  const double t1352 = c_right_shoulder_lift*t1307;
+  const double t1353 = -t1296;
+  const double t1354 = t1353 + t1323;
+  const double t1355 = t1353 + t1299;
+  const double t1356 = c_right_shoulder_lift*t1296;
+  Y[645] = 0.25*(t1303*s_right_shoulder_lift - t1352 - (s_right_shoulder_lift*t1298 - t1356)) + t1311;  // (7, 50)
+  Y[649] = 0.25*(t1352 - s_right_shoulder_lift*t1315 - (-t1325*s_right_shoulder_lift + t1356));  // (7, 54)
+  const double t1357 = -t1315 + t1303;
+  const double t1358 = t1298 - t1325;
+  Y[733] = 0.25*(t1350 - t1354) - t1312;  // (8, 53)
+  const double t1359 = t1292 + t1272;
+  const double t1360 = s_right_shoulder_pan*(t1336*c_right_shoulder_lift + t1345*s_right_shoulder_lift)
+      - t1350*c_right_shoulder_pan - (-t1354*c_right_shoulder_pan
+                                      + (c_right_shoulder_lift*t1344 + s_right_shoulder_lift*t1359)*
+                                      s_right_shoulder_pan);
+  Y[648] = t1331 + (t1336*s_right_shoulder_lift - c_right_shoulder_lift*t1345
+                    - (-c_right_shoulder_lift*t1359 + s_right_shoulder_lift*t1344))*0.25;  // (7, 53)
+  const double t1361 = -t1292;
+  const double t1362 = -(t1272 + t1361)*s_right_shoulder_lift + (t1340 + t1321)*c_right_shoulder_lift;
+  const double t1363 = -(t1320 + t1340)*s_right_shoulder_lift + (t1259 + t1361)*c_right_shoulder_lift;
+  const double t1364 = t1330*s_right_shoulder_lift;
+  Y[647] = t1364 + (t1337*s_right_shoulder_lift - c_right_shoulder_lift*t1335
+                    - (-t1342*c_right_shoulder_lift + t1339*s_right_shoulder_lift))*0.25;  // (7, 52)
+  Y[53] = c_right_shoulder_pan*t1312 - t1364*s_right_shoulder_pan + 0.25*t1360;  // (0, 53)
+  const double t1365 = c_right_shoulder_pan*k2;
+  Y[643] = -(t1365 - k8*t1268);  // (7, 48)
+  const double t1366 = t1365 + t1268*k9;
+  const double t1367 = s_right_shoulder_lift*t1366;
+  Y[651] = t1367;  // (7, 56)
+  const double t1368 = t1365*s_right_shoulder_lift;
+  const double t1369 = k2*s_right_shoulder_pan;
+  Y[644] = k8*t1276 + t1369;  // (7, 49)
+  const double t1370 = k11*t1276 + t1369;
+  const double t1371 = s_right_shoulder_lift*t1369;
+  const double t1372 = c_right_shoulder_lift*t1369;
+  const double t1373 = -t1371;
+  const double t1374 = c_right_shoulder_lift*t118;
+  const double t1375 = s_right_shoulder_pan*(k10*t1355 + t1368) - c_right_shoulder_pan*(k10*t1362 - (t1373 + t1374))
+      - k8*(t1355*s_right_shoulder_pan - c_right_shoulder_pan*t1362);
+  const double t1376 = t118*s_right_shoulder_lift;
+  const double t1377 = t1371 - t1374 + t1339*k12;
+  const double t1378 = c_right_shoulder_lift*t131;
+  const double t1379 = t1371 - t1378 + t1337*k12;
+  const double t1380 = -(t1373 + t1378);
+  const double t1381 = (k10*t1351 + t1368)*s_right_shoulder_pan
+      - k8*(-c_right_shoulder_pan*t1347 + s_right_shoulder_pan*t1351) - (t1380 + k10*t1347)*c_right_shoulder_pan
+      - t1375;
+  const double t1382 = s_right_shoulder_lift*t131;
+  const double t1383 = t1370*s_right_shoulder_lift;
+  Y[735] = t1383 + 0.25*(t1373 + t1374 + t1380);  // (8, 55)
+  const double t1384 = (t1367 + k10*t1312)*s_right_shoulder_pan
+      - k8*(t1312*s_right_shoulder_pan - c_right_shoulder_pan*t1364)
+      - (t1383 + t1330*(k10*s_right_shoulder_lift))*c_right_shoulder_pan + 0.25*t1381;
+  Y[55] = t1384;  // (0, 55)
+  const double t1385 = c_right_shoulder_lift*t1370;
+  const double t1386 = t1383 + t1330*k12;
+  const double t1387 = c_right_shoulder_lift*t1366;
+  Y[650] = -t1387;  // (7, 55)
+  const double t1388 = t1372 + t1382;
+  const double t1389 = k12*(t1301*t1301 + t1305*t1305) + (t1372 + t1382);
+  const double t1390 = t1304*k12 - t1305*k12*t1302;
+  const double t1391 = t1372 + t1376;
+  const double t1392 = t1372 + t1376 + (t1294*t1294 + t1291*t1291)*k12;
+  const double t1393 = -t1290*(k12*t1294);
+  Y[736] = 0.25*(t1388 - t1391) + t1385;  // (8, 56)
+  const double t1394 = t1365*c_right_shoulder_lift;
+  const double t1395 = (t1394 + t1358*k10)*s_right_shoulder_pan - (k10*t1363 + t1391)*c_right_shoulder_pan
+      - k8*(t1358*s_right_shoulder_pan - t1363*c_right_shoulder_pan);
+  const double t1396 = (k10*t1357 + t1394)*s_right_shoulder_pan
+      - (-c_right_shoulder_pan*t1348 + s_right_shoulder_pan*t1357)*k8 - c_right_shoulder_pan*(t1388 + k10*t1348)
+      - t1395;
+  const double t1397 = (t1387 + k10*t1289)*s_right_shoulder_pan
+      - k8*(s_right_shoulder_pan*t1289 - c_right_shoulder_pan*t1331) - (t1385 + k10*t1331)*c_right_shoulder_pan
+      + t1396*0.25;
+  Y[56] = t1397;  // (0, 56)
+  const double t1398 = -s_right_elbow*t1312 + c_right_elbow*t1289;
+  const double t1399 = c_right_elbow*t1312 + s_right_elbow*t1289;
+  const double t1400 = k12*t1312;
+  const double t1401 = c_right_elbow*t1398;
+  const double t1402 = s_right_elbow*t1398;
+  const double t1403 = -t1290*s_right_elbow + c_right_elbow*t1291;
+  const double t1404 = s_right_elbow*t1291 + t1290*c_right_elbow;
+  const double t1405 = t1403*t1404;
+  const double t1406 = -qd_r[9] + qd[9];
+  const double t1407 = t1293 + t1406;
+  const double t1408 = c_right_elbow*t1298 - s_right_elbow*t1299 + t1403*t1406;
+  const double t1409 = t1406*t1404 + s_right_elbow*t1298 + c_right_elbow*t1299;
+  const double t1410 = t1365 + k12*t1299;
+  const double t1411 = t1295 + t1407;
+  const double t1412 = t1404*t1411;
+  const double t1413 = s_right_elbow*t1412;
+  const double t1414 = t1408*c_right_elbow - t1413;
+  const double t1415 = c_right_elbow*t1412;
+  const double t1416 = -t1415 - t1408*s_right_elbow;
+  const double t1417 = s_right_elbow*t1301 + t1302*c_right_elbow;
+  const double t1418 = c_right_elbow*t1301 - t1302*s_right_elbow;
+  const double t1419 = qd[9] + qd_r[9];
+  const double t1420 = t1419 + t1300;
+  const double t1421 = t1306 + t1420;
+  const double t1422 = t1417*t1421;
+  const double t1423 = s_right_elbow*t1422;
+  const double t1424 = t1419*t1418 - t1304*s_right_elbow + t1303*c_right_elbow;
+  const double t1425 = t1304*c_right_elbow + t1303*s_right_elbow + t1419*t1417;
+  const double t1426 = -t1423 + t1424*c_right_elbow;
+  const double t1427 = c_right_elbow*t1422;
+  const double t1428 = -t1424*s_right_elbow - t1427;
+  const double t1429 = t1417*t1418;
+  const double t1430 = (c_right_shoulder_lift*t1426 + s_right_shoulder_lift*t1428)*s_right_shoulder_pan
+      + t1429*c_right_shoulder_pan - (c_right_shoulder_pan*t1405
+                                      + (c_right_shoulder_lift*t1414 + s_right_shoulder_lift*t1416)*
+                                      s_right_shoulder_pan);
+  const double t1431 = c_right_shoulder_lift*t1402 + t1401*s_right_shoulder_lift
+      + 0.25*(s_right_shoulder_lift*t1426 - c_right_shoulder_lift*t1428
+              - (s_right_shoulder_lift*t1414 - c_right_shoulder_lift*t1416));
+  Y[57] = s_right_shoulder_pan*(c_right_shoulder_lift*t1401 - s_right_shoulder_lift*t1402) + 0.25*t1430;  // (0, 57)
+  Y[652] = t1431;  // (7, 57)
+  const double t1432 = -t1399*c_right_elbow - t1402;
+  const double t1433 = -t1401 + t1399*s_right_elbow;
+  const double t1434 = t1404*t1404;
+  const double t1435 = t1403*t1403;
+  const double t1436 = t1434 - t1435;
+  const double t1437 = t1403*t1411;
+  const double t1438 = -s_right_elbow*t1437 + t1415;
+  const double t1439 = t1413 + t1437*c_right_elbow;
+  const double t1440 = -t1437;
+  const double t1441 = t1408 + t1437;
+  const double t1442 = t1440 - t1408;
+  const double t1443 = t1440 + t1408;
+  const double t1444 = -t1409;
+  const double t1445 = -t1412 + t1444;
+  const double t1446 = t1412 + t1444;
+  const double t1447 = t1412 + t1409;
+  const double t1448 = c_right_elbow*t1442 - s_right_elbow*t1445;
+  const double t1449 = c_right_elbow*t1445 + s_right_elbow*t1442;
+  const double t1450 = t1418*t1418;
+  const double t1451 = t1417*t1417;
+  const double t1452 = -t1450 + t1451;
+  const double t1453 = -t1425;
+  const double t1454 = -t1422 + t1453;
+  const double t1455 = t1422 + t1453;
+  const double t1456 = t1422 + t1425;
+  const double t1457 = t1418*t1421;
+  const double t1458 = c_right_elbow*t1457 + t1423;
+  const double t1459 = t1427 - s_right_elbow*t1457;
+  Y[656] = (t1458*s_right_shoulder_lift - c_right_shoulder_lift*t1459
+            - (-c_right_shoulder_lift*t1438 + t1439*s_right_shoulder_lift))*0.25;  // (7, 61)
+  const double t1460 = t1269 + (c_right_shoulder_lift*t1458 + t1459*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (s_right_shoulder_pan*(s_right_shoulder_lift*t1438 + t1439*c_right_shoulder_lift) + t1270);
+  const double t1461 = -t1457;
+  const double t1462 = t1424 + t1457;
+  const double t1463 = -t1424 + t1461;
+  const double t1464 = t1424 + t1461;
+  const double t1465 = t1454*c_right_elbow + t1463*s_right_elbow;
+  const double t1466 = -s_right_elbow*t1454 + t1463*c_right_elbow;
+  const double t1467 = (c_right_shoulder_lift*t1465 + t1466*s_right_shoulder_lift)*s_right_shoulder_pan
+      - t1452*c_right_shoulder_pan - (-t1436*c_right_shoulder_pan
+                                      + s_right_shoulder_pan*(s_right_shoulder_lift*t1448
+      + t1449*c_right_shoulder_lift));
+  const double t1468 = t1432*s_right_shoulder_lift - c_right_shoulder_lift*t1433
+      + 0.25*(s_right_shoulder_lift*t1465 - c_right_shoulder_lift*t1466
+              - (-c_right_shoulder_lift*t1448 + t1449*s_right_shoulder_lift));
+  Y[58] = 0.25*t1467 + s_right_shoulder_pan*(c_right_shoulder_lift*t1432 + t1433*s_right_shoulder_lift);  // (0, 58)
+  const double t1469 = 0.25*(-t1436 + t1452);
+  Y[653] = t1468;  // (7, 58)
+  Y[738] = t1469;  // (8, 58)
+  Y[823] = t1469;  // (9, 58)
+  const double t1470 = t1429 + t1264;
+  const double t1471 = t1470*s_right_elbow;
+  const double t1472 = t1421*t1421;
+  const double t1473 = -t1472;
+  const double t1474 = t1450 + t1472;
+  const double t1475 = t1450 + t1473;
+  const double t1476 = t1473 + t1451;
+  const double t1477 = -t1451 + t1473;
+  const double t1478 = -t1471 + t1476*c_right_elbow;
+  const double t1479 = t1470*c_right_elbow;
+  const double t1480 = t1479 + t1476*s_right_elbow;
+  const double t1481 = -t1479 + t1474*s_right_elbow;
+  const double t1482 = c_right_shoulder_lift*(t1474*c_right_elbow + t1471) - t1481*s_right_shoulder_lift;
+  const double t1483 = t1259 + t1405;
+  const double t1484 = t1483*s_right_elbow;
+  const double t1485 = t1411*t1411;
+  const double t1486 = -t1485;
+  const double t1487 = t1435 + t1485;
+  const double t1488 = t1435 + t1486;
+  const double t1489 = t1434 + t1486;
+  const double t1490 = -t1434 + t1486;
+  const double t1491 = -t1484 + t1489*c_right_elbow;
+  const double t1492 = t1483*c_right_elbow;
+  const double t1493 = t1489*s_right_elbow + t1492;
+  const double t1494 = -t1492 + s_right_elbow*t1487;
+  const double t1495 = c_right_shoulder_lift*(t1484 + c_right_elbow*t1487) - t1494*s_right_shoulder_lift;
+  const double t1496 = -t1494*k12;
+  const double t1497 = s_right_shoulder_pan*(s_right_shoulder_lift*t1478 + c_right_shoulder_lift*t1480)
+      - t1464*c_right_shoulder_pan - (-c_right_shoulder_pan*t1443
+                                      + (t1491*s_right_shoulder_lift + t1493*c_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
+  const double t1498 = 0.25*(t1464 - t1443) + t1398;
+  Y[739] = t1498;  // (8, 59)
+  Y[824] = t1498;  // (9, 59)
+  const double t1499 = t1330 + qdd_r[9];
+  Y[61] = 0.25*t1460 - c_right_shoulder_pan*t1499;  // (0, 61)
+  const double t1500 = s_right_elbow*t1499;
+  const double t1501 = -s_right_shoulder_lift*t1500;
+  const double t1502 = c_right_elbow*t1499;
+  const double t1503 = c_right_shoulder_lift*t1502;
+  const double t1504 = t1501 + t1503;
+  Y[59] = t1504*s_right_shoulder_pan - c_right_shoulder_pan*t1398 + 0.25*t1497;  // (0, 59)
+  const double t1505 = t1429 + t1274;
+  const double t1506 = -t1429;
+  const double t1507 = t1475*c_right_elbow + s_right_elbow*t1505;
+  const double t1508 = t1505*c_right_elbow - t1475*s_right_elbow;
+  const double t1509 = t1272 + t1405;
+  const double t1510 = t1509*c_right_elbow - s_right_elbow*t1488;
+  const double t1511 = c_right_elbow*t1488 + t1509*s_right_elbow;
+  const double t1512 = t1501 + t1503 + 0.25*(t1507*s_right_shoulder_lift - c_right_shoulder_lift*t1508
+                                             - (-c_right_shoulder_lift*t1510 + t1511*s_right_shoulder_lift));
+  const double t1513 = s_right_shoulder_pan*(t1507*c_right_shoulder_lift + t1508*s_right_shoulder_lift)
+      - t1455*c_right_shoulder_pan - ((s_right_shoulder_lift*t1510 + t1511*c_right_shoulder_lift)*s_right_shoulder_pan
+                                      - t1446*c_right_shoulder_pan);
+  const double t1514 = 0.25*(t1455 - t1446) - t1399;
+  Y[655] = t1512;  // (7, 60)
+  Y[740] = t1514;  // (8, 60)
+  Y[825] = t1514;  // (9, 60)
+  const double t1515 = c_right_shoulder_lift*t1500;
+  const double t1516 = t1502*s_right_shoulder_lift;
+  const double t1517 = t1515 + t1516 + 0.25*(s_right_shoulder_lift*t1480 - c_right_shoulder_lift*t1478
+                                             - (t1493*s_right_shoulder_lift - t1491*c_right_shoulder_lift));
+  Y[60] = 0.25*t1513 + (t1399*c_right_shoulder_pan + (-t1515 - t1516)*s_right_shoulder_pan);  // (0, 60)
+  const double t1518 = t1515 + t1516;
+  Y[654] = t1517;  // (7, 59)
+  const double t1519 = t1392*s_right_elbow;
+  const double t1520 = t1392*c_right_elbow;
+  const double t1521 = t1377*c_right_elbow;
+  const double t1522 = -t1377*s_right_elbow;
+  const double t1523 = t1519 + t1521 + t1483*k13;
+  const double t1524 = t1519 + t1521;
+  const double t1525 = t1393 + t1410;
+  const double t1526 = t1393 + (t1404*(k13*t1411) + t1409*k13);
+  const double t1527 = t1520 + k13*(t1411*t1411 + t1403*t1403) + t1522;
+  const double t1528 = t1520 + t1522;
+  const double t1529 = c_right_elbow*t1525;
+  const double t1530 = s_right_elbow*t1525;
+  const double t1531 = k12*t1447 + t1529;
+  const double t1532 = (t1531*s_right_shoulder_lift + (k10*t1447 + t1530*c_right_shoulder_lift))*s_right_shoulder_pan
+      - c_right_shoulder_pan*(k10*t1495 + (t1496 + t1524)) - k8*
+      (-t1495*c_right_shoulder_pan + t1447*s_right_shoulder_pan);
+  const double t1533 = c_right_elbow*t1379;
+  const double t1534 = -s_right_elbow*t1379;
+  const double t1535 = s_right_elbow*t1389;
+  const double t1536 = c_right_elbow*t1389;
+  const double t1537 = t1533 + t1470*k13 + t1535;
+  const double t1538 = t1533 + t1535;
+  const double t1539 = t1538 - t1481*k12;
+  const double t1540 = t1365 + t1390;
+  const double t1541 = k13*t1425 + (t1390 + t1417*(k13*t1421));
+  const double t1542 = (t1418*t1418 + t1421*t1421)*k13 + t1536 + t1534;
+  const double t1543 = t1536 + t1534;
+  const double t1544 = c_right_elbow*t1540;
+  const double t1545 = s_right_elbow*t1540;
+  const double t1546 = k12*t1456 + t1544;
+  const double t1547 = (t1546*s_right_shoulder_lift + (c_right_shoulder_lift*t1545 + k10*t1456))*s_right_shoulder_pan
+      - (k8*(-c_right_shoulder_pan*t1482 + t1456*s_right_shoulder_pan) + (t1539 + k10*t1482)*c_right_shoulder_pan)
+      - t1532;
+  const double t1548 = s_right_elbow*t1385;
+  const double t1549 = c_right_elbow*t1385 - s_right_elbow*t1386;
+  const double t1550 = t1386*c_right_elbow;
+  const double t1551 = t1549 - k12*t1500;
+  Y[828] = t1549 + 0.25*(-t1528 + t1543);  // (9, 63)
+  const double t1552 = t1548 + t1550;
+  const double t1553 = t1548 + k13*t1499 + t1550;
+  Y[827] = t1552 + 0.25*(t1538 - t1524);  // (9, 62)
+  const double t1554 = k12*t1502 + t1552;
+  Y[742] = t1554 + 0.25*(-(t1496 + t1524) + t1539);  // (8, 62)
+  const double t1555 = t1400 + t1366;
+  const double t1556 = t1400 + t1366 + t1399*k13;
+  const double t1557 = c_right_elbow*t1555;
+  const double t1558 = s_right_elbow*t1555;
+  const double t1559 = t1399*k12 + t1557;
+  const double t1560 = (k10*t1399 + t1558*c_right_shoulder_lift + t1559*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((-c_right_shoulder_pan*t1518 + t1399*s_right_shoulder_pan)*k8 + (t1554 + k10*t1518)*c_right_shoulder_pan)
+      + t1547*0.25;
+  const double t1561 = t1558*s_right_shoulder_lift - t1559*c_right_shoulder_lift
+      + 0.25*(t1545*s_right_shoulder_lift - c_right_shoulder_lift*t1546
+              - (t1530*s_right_shoulder_lift - t1531*c_right_shoulder_lift));
+  Y[62] = t1560;  // (0, 62)
+  Y[657] = t1561;  // (7, 62)
+  const double t1562 = -t1545 + k12*t1462;
+  const double t1563 = k12*t1441 - t1530;
+  const double t1564 = -t1558 + k12*t1398;
+  const double t1565 = t1264 + t1506;
+  const double t1566 = (t1506 + t1405)*0.25;
+  const double t1567 = -t1405 + t1259;
+  Y[737] = t1566;  // (8, 57)
+  Y[822] = t1566;  // (9, 57)
+  const double t1568 = t1565*s_right_elbow - c_right_elbow*t1477;
+  const double t1569 = c_right_shoulder_lift*(t1565*c_right_elbow + s_right_elbow*t1477) - s_right_shoulder_lift*t1568;
+  const double t1570 = -k12*t1568 + t1543;
+  const double t1571 = -c_right_elbow*t1490 + t1567*s_right_elbow;
+  const double t1572 = -t1571*s_right_shoulder_lift + c_right_shoulder_lift*(t1567*c_right_elbow + s_right_elbow*t1490);
+  const double t1573 = -t1571*k12;
+  const double t1574 = (c_right_shoulder_lift*t1529 + k10*t1441 + s_right_shoulder_lift*t1563)*s_right_shoulder_pan
+      - (c_right_shoulder_pan*(t1528 + t1573 + k10*t1572) + k8*
+         (-c_right_shoulder_pan*t1572 + s_right_shoulder_pan*t1441));
+  const double t1575 = (t1562*s_right_shoulder_lift + (k10*t1462 + c_right_shoulder_lift*t1544))*s_right_shoulder_pan
+      - c_right_shoulder_pan*(k10*t1569 + t1570) - k8*(-c_right_shoulder_pan*t1569 + t1462*s_right_shoulder_pan)
+      - t1574;
+  const double t1576 = s_right_shoulder_lift*t1557 - c_right_shoulder_lift*t1564
+      + 0.25*(s_right_shoulder_lift*t1544 - c_right_shoulder_lift*t1562
+              - (t1529*s_right_shoulder_lift - c_right_shoulder_lift*t1563));
+  const double t1577 = 0.25*t1575 + (s_right_shoulder_pan*(c_right_shoulder_lift*t1557 + k10*t1398
+                                                           + s_right_shoulder_lift*t1564) - k8*
+                                     (-t1504*c_right_shoulder_pan + t1398*s_right_shoulder_pan)
+                                     - c_right_shoulder_pan*(k10*t1504 + t1551));
+  Y[743] = 0.25*(-(t1528 + t1573) + t1570) + t1551;  // (8, 63)
+  Y[63] = t1577;  // (0, 63)
+  Y[658] = t1576;  // (7, 63)
+  const double t1578 = t1417*c_right_wrist_1 + s_right_wrist_1*t1418;
+  const double t1579 = t1417*s_right_wrist_1;
+  const double t1580 = -c_right_wrist_1*t1418;
+  const double t1581 = t1579 + t1580;
+  const double t1582 = t1578*t1581;
+  const double t1583 = c_right_wrist_1*t1404 + s_right_wrist_1*t1403;
+  const double t1584 = -c_right_wrist_1*t1403;
+  const double t1585 = s_right_wrist_1*t1404;
+  const double t1586 = t1584 + t1585;
+  const double t1587 = t1583*t1586;
+  const double t1588 = -qd_r[10] + qd[10];
+  const double t1589 = t1295 + (t1588 + t1407);
+  const double t1590 = t1589*t1583;
+  const double t1591 = s_right_wrist_1*t1590;
+  const double t1592 = t1588*t1586 + s_right_wrist_1*t1409 - c_right_wrist_1*t1408;
+  const double t1593 = t1588*t1583 + c_right_wrist_1*t1409 + t1408*s_right_wrist_1;
+  const double t1594 = -t1591 - c_right_wrist_1*t1592;
+  const double t1595 = c_right_wrist_1*t1590;
+  const double t1596 = -t1595 + s_right_wrist_1*t1592;
+  const double t1597 = t1594*c_right_elbow + s_right_elbow*t1596;
+  const double t1598 = c_right_elbow*t1596 - t1594*s_right_elbow;
+  const double t1599 = qd_r[10] + qd[10];
+  const double t1600 = t1599 + t1420 + t1306;
+  const double t1601 = t1578*t1600;
+  const double t1602 = s_right_wrist_1*t1601;
+  const double t1603 = t1599*t1581 - c_right_wrist_1*t1424 + s_right_wrist_1*t1425;
+  const double t1604 = c_right_wrist_1*t1425 + t1599*t1578 + t1424*s_right_wrist_1;
+  const double t1605 = -t1602 - c_right_wrist_1*t1603;
+  const double t1606 = c_right_wrist_1*t1601;
+  const double t1607 = s_right_wrist_1*t1603 - t1606;
+  const double t1608 = t1605*c_right_elbow + t1607*s_right_elbow;
+  const double t1609 = -t1605*s_right_elbow + t1607*c_right_elbow;
+  const double t1610 = (c_right_shoulder_lift*t1608 + s_right_shoulder_lift*t1609)*s_right_shoulder_pan
+      - t1582*c_right_shoulder_pan - (-c_right_shoulder_pan*t1587
+                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1597
+      + s_right_shoulder_lift*t1598));
+  const double t1611 = s_right_wrist_1*t1399 - c_right_wrist_1*t1398;
+  const double t1612 = s_right_wrist_1*t1398;
+  const double t1613 = c_right_wrist_1*t1399;
+  const double t1614 = t1611*s_right_wrist_1;
+  const double t1615 = t1611*c_right_wrist_1;
+  const double t1616 = c_right_elbow*t1614 + t1615*s_right_elbow;
+  const double t1617 = -t1615*c_right_elbow + s_right_elbow*t1614;
+  const double t1618 = t1617*s_right_shoulder_lift - c_right_shoulder_lift*t1616
+      + 0.25*(s_right_shoulder_lift*t1608 - c_right_shoulder_lift*t1609
+              - (-c_right_shoulder_lift*t1598 + t1597*s_right_shoulder_lift));
+  Y[64] = 0.25*t1610 + (t1616*s_right_shoulder_lift + c_right_shoulder_lift*t1617)*s_right_shoulder_pan;  // (0, 64)
+  Y[659] = t1618;  // (7, 64)
+  const double t1619 = t1600*t1581;
+  const double t1620 = -c_right_wrist_1*t1619 + t1602;
+  const double t1621 = s_right_wrist_1*t1619 + t1606;
+  const double t1622 = t1619 + t1603;
+  const double t1623 = t1601 + t1604;
+  const double t1624 = s_right_wrist_1*t1622 - c_right_wrist_1*t1623;
+  const double t1625 = c_right_wrist_1*t1622 + s_right_wrist_1*t1623;
+  const double t1626 = -t1624*s_right_elbow + c_right_elbow*t1625;
+  const double t1627 = s_right_elbow*t1625 + t1624*c_right_elbow;
+  const double t1628 = t1578*t1578;
+  const double t1629 = t1581*t1581;
+  const double t1630 = -t1629;
+  const double t1631 = t1628 + t1630;
+  const double t1632 = t1589*t1586;
+  const double t1633 = -t1632*c_right_wrist_1 + t1591;
+  const double t1634 = t1595 + t1632*s_right_wrist_1;
+  const double t1635 = t1632 + t1592;
+  const double t1636 = t1590 + t1593;
+  const double t1637 = c_right_wrist_1*t1635 + s_right_wrist_1*t1636;
+  const double t1638 = -c_right_wrist_1*t1636 + s_right_wrist_1*t1635;
+  const double t1639 = t1637*c_right_elbow - s_right_elbow*t1638;
+  const double t1640 = t1637*s_right_elbow + c_right_elbow*t1638;
+  const double t1641 = t1586*t1586;
+  const double t1642 = -t1641;
+  const double t1643 = t1583*t1583;
+  const double t1644 = t1642 + t1643;
+  const double t1645 = (t1626*s_right_shoulder_lift + c_right_shoulder_lift*t1627)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1631 - ((t1639*s_right_shoulder_lift + t1640*c_right_shoulder_lift)*s_right_shoulder_pan
+                                      - t1644*c_right_shoulder_pan);
+  const double t1646 = 0.25*(t1631 - t1644);
+  Y[745] = t1646;  // (8, 65)
+  Y[830] = t1646;  // (9, 65)
+  Y[915] = t1646;  // (10, 65)
+  const double t1647 = t1612 + t1613;
+  const double t1648 = t1612 + qdd_r[11] + t1613;
+  const double t1649 = -c_right_wrist_1*t1647 + t1614;
+  const double t1650 = t1615 + t1647*s_right_wrist_1;
+  const double t1651 = c_right_elbow*t1649 + s_right_elbow*t1650;
+  const double t1652 = -s_right_elbow*t1649 + c_right_elbow*t1650;
+  const double t1653 = t1651*s_right_shoulder_lift - t1652*c_right_shoulder_lift
+      + 0.25*(t1627*s_right_shoulder_lift - t1626*c_right_shoulder_lift
+              - (-c_right_shoulder_lift*t1639 + t1640*s_right_shoulder_lift));
+  Y[65] = 0.25*t1645 + (c_right_shoulder_lift*t1651 + t1652*s_right_shoulder_lift)*s_right_shoulder_pan;  // (0, 65)
+  Y[660] = t1653;  // (7, 65)
+  const double t1654 = t1330 + (qdd_r[9] + qdd_r[10]);
+  const double t1655 = s_right_wrist_1*t1654;
+  const double t1656 = t1655*s_right_elbow;
+  const double t1657 = t1655*c_right_elbow;
+  const double t1658 = c_right_wrist_1*t1654;
+  const double t1659 = t1658*c_right_elbow;
+  const double t1660 = t1658*s_right_elbow;
+  const double t1661 = -t1656 + t1659;
+  const double t1662 = t1656 - t1659;
+  const double t1663 = t1661*c_right_shoulder_lift;
+  const double t1664 = -t1657 - t1660;
+  const double t1665 = t1660 + t1657;
+  const double t1666 = s_right_shoulder_lift*t1664;
+  const double t1667 = c_right_shoulder_lift*t1664;
+  const double t1668 = t1600*t1600;
+  const double t1669 = t1630 + t1668;
+  const double t1670 = t1668 + t1629;
+  const double t1671 = -t1668;
+  const double t1672 = t1628 + t1671;
+  const double t1673 = t1671 - t1628;
+  const double t1674 = t1582 + t1274;
+  const double t1675 = s_right_wrist_1*t1672 - c_right_wrist_1*t1674;
+  const double t1676 = s_right_wrist_1*t1674 + c_right_wrist_1*t1672;
+  const double t1677 = t1675*c_right_elbow + t1676*s_right_elbow;
+  const double t1678 = t1676*c_right_elbow - t1675*s_right_elbow;
+  const double t1679 = -t1592;
+  const double t1680 = t1632 + t1679;
+  const double t1681 = -t1632 + t1679;
+  const double t1682 = t1589*t1589;
+  const double t1683 = t1682 + t1642;
+  const double t1684 = t1641 + t1682;
+  const double t1685 = -t1682;
+  const double t1686 = t1685 + t1643;
+  const double t1687 = -t1643 + t1685;
+  const double t1688 = t1272 + t1587;
+  const double t1689 = c_right_wrist_1*t1686 + s_right_wrist_1*t1688;
+  const double t1690 = s_right_wrist_1*t1686 - c_right_wrist_1*t1688;
+  const double t1691 = s_right_elbow*t1689 + t1690*c_right_elbow;
+  const double t1692 = -t1690*s_right_elbow + c_right_elbow*t1689;
+  const double t1693 = t1661*s_right_shoulder_lift - t1667 + 0.25*
+      (s_right_shoulder_lift*t1677 - c_right_shoulder_lift*t1678
+       - (-c_right_shoulder_lift*t1692 + t1691*s_right_shoulder_lift));
+  Y[661] = t1693;  // (7, 66)
+  const double t1694 = -t1603;
+  const double t1695 = t1619 + t1694;
+  const double t1696 = (c_right_shoulder_lift*t1677 + s_right_shoulder_lift*t1678)*s_right_shoulder_pan
+      - t1695*c_right_shoulder_pan - (-c_right_shoulder_pan*t1680
+                                      + (t1691*c_right_shoulder_lift + t1692*s_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
+  const double t1697 = -t1619 + t1694;
+  const double t1698 = -t1611 + 0.25*(-t1680 + t1695);
+  Y[66] = s_right_shoulder_pan*(t1663 + t1666) + t1611*c_right_shoulder_pan + 0.25*t1696;  // (0, 66)
+  const double t1699 = t1663 - t1665*s_right_shoulder_lift;
+  Y[746] = t1698;  // (8, 66)
+  Y[831] = t1698;  // (9, 66)
+  Y[916] = t1698;  // (10, 66)
+  const double t1700 = t1662*s_right_shoulder_lift;
+  const double t1701 = -t1587;
+  const double t1702 = t1587 + t1259;
+  const double t1703 = t1272 + t1701;
+  const double t1704 = 0.25*(t1272 + t1264);
+  Y[734] = t1330 + t1704;  // (8, 54)
+  const double t1705 = t1704 + t1499;
+  const double t1706 = t1654 + t1704;
+  Y[741] = t1705;  // (8, 61)
+  Y[826] = t1705;  // (9, 61)
+  Y[748] = t1706;  // (8, 68)
+  Y[833] = t1706;  // (9, 68)
+  Y[918] = t1706;  // (10, 68)
+  const double t1707 = -c_right_wrist_1*t1683 + s_right_wrist_1*t1703;
+  const double t1708 = t1683*s_right_wrist_1 + c_right_wrist_1*t1703;
+  const double t1709 = c_right_elbow*t1707 + t1708*s_right_elbow;
+  const double t1710 = -s_right_elbow*t1707 + t1708*c_right_elbow;
+  const double t1711 = -t1593;
+  Y[1010] = 0.25*(t1604 + t1711) + t1648;  // (11, 75)
+  const double t1712 = t1590 + t1711;
+  const double t1713 = -t1604;
+  const double t1714 = t1713 + t1601;
+  const double t1715 = -t1582;
+  const double t1716 = t1274 + t1715;
+  const double t1717 = t1715 + t1264;
+  const double t1718 = t1716*s_right_wrist_1 - c_right_wrist_1*t1669;
+  const double t1719 = t1669*s_right_wrist_1 + t1716*c_right_wrist_1;
+  const double t1720 = c_right_elbow*t1718 + t1719*s_right_elbow;
+  const double t1721 = t1719*c_right_elbow - s_right_elbow*t1718;
+  const double t1722 = 0.25*(s_right_shoulder_lift*t1720 - c_right_shoulder_lift*t1721
+                             - (s_right_shoulder_lift*t1709 - t1710*c_right_shoulder_lift))
+      + (t1666 - t1662*c_right_shoulder_lift);
+  const double t1723 = (c_right_shoulder_lift*t1720 + s_right_shoulder_lift*t1721)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1714 - ((c_right_shoulder_lift*t1709 + t1710*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - t1712*c_right_shoulder_pan);
+  Y[67] = (t1700 + t1667)*s_right_shoulder_pan + t1647*c_right_shoulder_pan + 0.25*t1723;  // (0, 67)
+  const double t1724 = -t1647 + 0.25*(-t1712 + t1714);
+  Y[662] = t1722;  // (7, 67)
+  const double t1725 = -t1700 + t1665*c_right_shoulder_lift;
+  Y[747] = t1724;  // (8, 67)
+  Y[832] = t1724;  // (9, 67)
+  Y[917] = t1724;  // (10, 67)
+  const double t1726 = -s_right_elbow*t1633 + t1634*c_right_elbow;
+  const double t1727 = t1634*s_right_elbow + c_right_elbow*t1633;
+  const double t1728 = c_right_elbow*t1620 + s_right_elbow*t1621;
+  const double t1729 = -s_right_elbow*t1620 + c_right_elbow*t1621;
+  const double t1730 = t1269 + s_right_shoulder_pan*(c_right_shoulder_lift*t1728 + t1729*s_right_shoulder_lift)
+      - (t1270 + (t1726*s_right_shoulder_lift + t1727*c_right_shoulder_lift)*s_right_shoulder_pan);
+  Y[663] = 0.25*(t1728*s_right_shoulder_lift - c_right_shoulder_lift*t1729
+                 - (-c_right_shoulder_lift*t1726 + t1727*s_right_shoulder_lift));  // (7, 68)
+  Y[68] = 0.25*t1730 - c_right_shoulder_pan*t1654;  // (0, 68)
+  const double t1731 = c_right_wrist_1*t1537;
+  const double t1732 = s_right_wrist_1*t1537;
+  const double t1733 = s_right_wrist_1*t1542;
+  const double t1734 = c_right_wrist_1*t1542;
+  const double t1735 = t1731 + t1733;
+  const double t1736 = c_right_wrist_1*t1717;
+  const double t1737 = c_right_wrist_1*t1670 + s_right_wrist_1*t1717;
+  const double t1738 = s_right_wrist_1*t1670;
+  const double t1739 = t1735 - k13*(-t1736 + t1738);
+  const double t1740 = t1736 - t1738;
+  const double t1741 = -c_right_elbow*t1740 + s_right_elbow*t1737;
+  const double t1742 = c_right_shoulder_lift*(s_right_elbow*t1740 + t1737*c_right_elbow) - t1741*s_right_shoulder_lift;
+  const double t1743 = t1739 - t1741*k12;
+  const double t1744 = t1365 + t1541;
+  const double t1745 = t1365 - (t1578*t1578 + t1581*t1581)*k14 + t1541;
+  const double t1746 = c_right_wrist_1*t1744;
+  const double t1747 = -k13*(t1713 - t1601) + t1746;
+  const double t1748 = s_right_wrist_1*t1744;
+  const double t1749 = -t1748 - t1622*k13;
+  const double t1750 = s_right_elbow*t1747 + t1748*c_right_elbow;
+  const double t1751 = k12*t1623 - s_right_elbow*t1748 + c_right_elbow*t1747;
+  const double t1752 = t1526 + t1410;
+  const double t1753 = t1526 + (t1410 - (t1586*t1586 + t1583*t1583)*k14);
+  const double t1754 = c_right_wrist_1*t1752;
+  const double t1755 = t1754 - k13*(-t1590 + t1711);
+  const double t1756 = s_right_wrist_1*t1752;
+  const double t1757 = -t1756 - k13*t1635;
+  const double t1758 = k12*t1636 - t1756*s_right_elbow + t1755*c_right_elbow;
+  const double t1759 = t1756*c_right_elbow + t1755*s_right_elbow;
+  const double t1760 = t1527*s_right_wrist_1;
+  const double t1761 = c_right_wrist_1*t1527;
+  const double t1762 = c_right_wrist_1*t1523;
+  const double t1763 = s_right_wrist_1*t1523;
+  const double t1764 = t1760 + t1762;
+  const double t1765 = t1701 + t1259;
+  const double t1766 = 0.25*(t1582 + t1701);
+  const double t1767 = t1582 + t1264;
+  Y[744] = t1766;  // (8, 64)
+  Y[829] = t1766;  // (9, 64)
+  Y[914] = t1766;  // (10, 64)
+  const double t1768 = c_right_wrist_1*t1684 + t1765*s_right_wrist_1;
+  const double t1769 = t1684*s_right_wrist_1;
+  const double t1770 = t1765*c_right_wrist_1;
+  const double t1771 = -t1769 + t1770;
+  const double t1772 = -(t1769 - t1770)*k13;
+  const double t1773 = s_right_elbow*t1768 - c_right_elbow*t1771;
+  const double t1774 = (t1768*c_right_elbow + s_right_elbow*t1771)*c_right_shoulder_lift - t1773*s_right_shoulder_lift;
+  const double t1775 = t1772 - t1773*k12;
+  const double t1776 = (t1758*s_right_shoulder_lift + k10*t1636 + c_right_shoulder_lift*t1759)*s_right_shoulder_pan
+      - (c_right_shoulder_pan*(t1764 + t1775 + k10*t1774) + k8*
+         (t1636*s_right_shoulder_pan - c_right_shoulder_pan*t1774));
+  const double t1777 = s_right_shoulder_pan*(c_right_shoulder_lift*t1750 + k10*t1623 + s_right_shoulder_lift*t1751)
+      - (c_right_shoulder_pan*(t1743 + k10*t1742) + k8*(-c_right_shoulder_pan*t1742 + s_right_shoulder_pan*t1623))
+      - t1776;
+  const double t1778 = s_right_wrist_1*t1556;
+  const double t1779 = c_right_wrist_1*t1556;
+  const double t1780 = t1647*k13 + t1779;
+  const double t1781 = t1778*c_right_elbow + s_right_elbow*t1780;
+  const double t1782 = t1647*k12 - t1778*s_right_elbow + t1780*c_right_elbow;
+  const double t1783 = (s_right_shoulder_lift*t1750 - c_right_shoulder_lift*t1751
+                        - (s_right_shoulder_lift*t1759 - t1758*c_right_shoulder_lift))*0.25
+      + (s_right_shoulder_lift*t1781 - c_right_shoulder_lift*t1782);
+  Y[664] = t1783;  // (7, 69)
+  const double t1784 = -t1611*k13 - t1778;
+  const double t1785 = s_right_wrist_1*t1549;
+  const double t1786 = c_right_wrist_1*t1549;
+  const double t1787 = c_right_wrist_1*t1553;
+  const double t1788 = s_right_wrist_1*t1553;
+  const double t1789 = t1785 + t1787;
+  const double t1790 = t1785 + t1611*k14 + t1787;
+  Y[919] = 0.25*(t1735 - t1764) + t1789;  // (10, 69)
+  const double t1791 = c_right_wrist_1*k13*t1654 + t1789;
+  Y[834] = 0.25*(t1739 - (t1764 + t1772)) + t1791;  // (9, 69)
+  const double t1792 = -t1662*k12 + t1791;
+  const double t1793 = 0.25*t1777 + ((c_right_shoulder_lift*t1781 + k10*t1647 + s_right_shoulder_lift*t1782)*
+                                     s_right_shoulder_pan - (k8*(t1647*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1725) + c_right_shoulder_pan*(t1792 + k10*t1725)));
+  Y[749] = t1792 + 0.25*(t1743 - (t1764 + t1775));  // (8, 69)
+  Y[69] = t1793;  // (0, 69)
+  const double t1794 = t1786 + t1647*k14 - t1788;
+  const double t1795 = -(t1788 - t1786);
+  const double t1796 = c_right_elbow*t1779 + s_right_elbow*t1784;
+  const double t1797 = t1784*c_right_elbow - (t1611*k12 + s_right_elbow*t1779);
+  const double t1798 = t1795 - s_right_wrist_1*k13*t1654;
+  const double t1799 = t1798 - t1665*k12;
+  const double t1800 = c_right_wrist_1*t1767 + t1673*s_right_wrist_1;
+  const double t1801 = s_right_wrist_1*t1767;
+  const double t1802 = t1673*c_right_wrist_1;
+  const double t1803 = -t1801 + t1802;
+  const double t1804 = s_right_elbow*t1800 - t1803*c_right_elbow;
+  const double t1805 = -t1804*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t1800 + t1803*s_right_elbow);
+  const double t1806 = t1749*c_right_elbow + (k12*t1697 - s_right_elbow*t1746);
+  const double t1807 = c_right_elbow*t1746 + t1749*s_right_elbow;
+  const double t1808 = t1687*c_right_wrist_1;
+  const double t1809 = t1687*s_right_wrist_1 + c_right_wrist_1*t1702;
+  const double t1810 = t1702*s_right_wrist_1;
+  const double t1811 = t1808 - t1810;
+  const double t1812 = -(t1810 - t1808)*k13;
+  const double t1813 = -c_right_elbow*t1811 + s_right_elbow*t1809;
+  const double t1814 = -t1813*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t1809 + s_right_elbow*t1811);
+  const double t1815 = t1812 - t1813*k12;
+  const double t1816 = -t1761;
+  const double t1817 = -(t1763 + t1816);
+  const double t1818 = t1754*c_right_elbow + t1757*s_right_elbow;
+  const double t1819 = k12*t1681 - t1754*s_right_elbow + t1757*c_right_elbow;
+  const double t1820 = (c_right_shoulder_lift*t1818 + k10*t1681 + t1819*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((t1681*s_right_shoulder_pan - t1814*c_right_shoulder_pan)*k8
+         + (t1817 + t1815 + k10*t1814)*c_right_shoulder_pan);
+  const double t1821 = 0.25*(s_right_shoulder_lift*t1807 - c_right_shoulder_lift*t1806
+                             - (s_right_shoulder_lift*t1818 - t1819*c_right_shoulder_lift))
+      + (t1796*s_right_shoulder_lift - c_right_shoulder_lift*t1797);
+  Y[665] = t1821;  // (7, 70)
+  const double t1822 = -(-t1734 + t1732);
+  Y[920] = (t1822 + (t1763 + t1816))*0.25 + t1795;  // (10, 70)
+  const double t1823 = t1822 - k13*(t1801 - t1802);
+  Y[835] = 0.25*(t1823 - (t1812 + t1817)) + t1798;  // (9, 70)
+  const double t1824 = -t1804*k12 + t1823;
+  const double t1825 = s_right_shoulder_pan*(k10*t1697 + s_right_shoulder_lift*t1806 + c_right_shoulder_lift*t1807)
+      - (k8*(-c_right_shoulder_pan*t1805 + t1697*s_right_shoulder_pan) + c_right_shoulder_pan*(t1824 + k10*t1805))
+      - t1820;
+  const double t1826 = s_right_shoulder_pan*(c_right_shoulder_lift*t1796 - t1611*k10 + t1797*s_right_shoulder_lift)
+      - (k8*(-c_right_shoulder_pan*t1699 - t1611*s_right_shoulder_pan) + (t1799 + k10*t1699)*c_right_shoulder_pan)
+      + 0.25*t1825;
+  Y[750] = 0.25*(t1824 - (t1817 + t1815)) + t1799;  // (8, 70)
+  Y[70] = t1826;  // (0, 70)
+  const double t1827 = -t1611*c_right_wrist_2 + t1654*s_right_wrist_2;
+  const double t1828 = c_right_wrist_2*t1654;
+  const double t1829 = t1611*s_right_wrist_2;
+  const double t1830 = s_right_wrist_2*t1827;
+  const double t1831 = qd_r[11] + qd[11];
+  const double t1832 = t1579 + t1831 + t1580;
+  const double t1833 = t1578*c_right_wrist_2 + s_right_wrist_2*t1600;
+  const double t1834 = t1832*t1833;
+  const double t1835 = t1834*c_right_wrist_2;
+  const double t1836 = -t1578*s_right_wrist_2;
+  const double t1837 = c_right_wrist_2*t1600;
+  const double t1838 = -t1600*k14;
+  const double t1839 = (t1838*t1581 + t1733) + t1731;
+  const double t1840 = t1578*t1838 - t1732 + t1734 + t1604*k14;
+  const double t1841 = t1836 + t1837;
+  const double t1842 = s_right_wrist_2*t1264 + t1831*t1841 - c_right_wrist_2*t1603;
+  const double t1843 = c_right_wrist_2*t1264 - t1833*t1831 + s_right_wrist_2*t1603;
+  const double t1844 = t1603*k14;
+  const double t1845 = t1835 + t1842*s_right_wrist_2;
+  const double t1846 = t1833*t1841;
+  const double t1847 = t1834*s_right_wrist_2;
+  const double t1848 = -t1842*c_right_wrist_2 + t1847;
+  const double t1849 = -c_right_wrist_1*t1846 + t1848*s_right_wrist_1;
+  const double t1850 = -s_right_wrist_1*t1846 - t1848*c_right_wrist_1;
+  const double t1851 = t1849*c_right_elbow - s_right_elbow*t1850;
+  const double t1852 = t1849*s_right_elbow + c_right_elbow*t1850;
+  const double t1853 = c_right_wrist_2*t1589;
+  const double t1854 = -s_right_wrist_2*t1583;
+  const double t1855 = t1853 + t1854;
+  const double t1856 = t1589*s_right_wrist_2 + c_right_wrist_2*t1583;
+  const double t1857 = -t1589*k14;
+  const double t1858 = t1761 + t1857*t1583 - t1763 + t1593*k14;
+  const double t1859 = t1760 + (t1592*k14 + t1857*t1586);
+  const double t1860 = t1855*t1856;
+  const double t1861 = -qd_r[11] + qd[11];
+  const double t1862 = t1861 + t1584 + t1585;
+  const double t1863 = t1862*t1856;
+  const double t1864 = s_right_wrist_2*t1863;
+  const double t1865 = s_right_wrist_2*t1259 + t1861*t1855 - c_right_wrist_2*t1592;
+  const double t1866 = c_right_wrist_2*t1259 - t1861*t1856 + s_right_wrist_2*t1592;
+  const double t1867 = t1864 - c_right_wrist_2*t1865;
+  const double t1868 = -s_right_wrist_1*t1860 - c_right_wrist_1*t1867;
+  const double t1869 = -c_right_wrist_1*t1860 + t1867*s_right_wrist_1;
+  const double t1870 = c_right_elbow*t1868 + s_right_elbow*t1869;
+  const double t1871 = c_right_elbow*t1869 - s_right_elbow*t1868;
+  const double t1872 = c_right_wrist_2*t1863;
+  const double t1873 = t1865*s_right_wrist_2 + t1872;
+  const double t1874 = s_right_shoulder_pan*(s_right_shoulder_lift*t1851 + c_right_shoulder_lift*t1852)
+      - c_right_shoulder_pan*t1845 - (s_right_shoulder_pan*(c_right_shoulder_lift*t1870 + s_right_shoulder_lift*t1871)
+                                      - c_right_shoulder_pan*t1873);
+  const double t1875 = 0.25*(t1845 - t1873) + t1830;
+  Y[751] = t1875;  // (8, 71)
+  Y[836] = t1875;  // (9, 71)
+  Y[921] = t1875;  // (10, 71)
+  const double t1876 = c_right_wrist_2*t1827;
+  const double t1877 = c_right_wrist_1*t1876;
+  const double t1878 = s_right_wrist_1*t1876;
+  const double t1879 = -t1877*s_right_elbow - c_right_elbow*t1878;
+  const double t1880 = t1877*c_right_elbow - s_right_elbow*t1878;
+  const double t1881 = 0.25*(s_right_shoulder_lift*t1852 - c_right_shoulder_lift*t1851
+                             - (t1870*s_right_shoulder_lift - c_right_shoulder_lift*t1871))
+      + (s_right_shoulder_lift*t1880 - t1879*c_right_shoulder_lift);
+  Y[71] = (t1879*s_right_shoulder_lift + c_right_shoulder_lift*t1880)*s_right_shoulder_pan - c_right_shoulder_pan*t1830
+      + 0.25*t1874;  // (0, 71)
+  Y[666] = t1881;  // (7, 71)
+  const double t1882 = t1828 + t1829;
+  const double t1883 = t1828 + qdd_r[12] + t1829;
+  const double t1884 = -c_right_wrist_2*t1882 + t1830;
+  const double t1885 = t1876 + s_right_wrist_2*t1882;
+  const double t1886 = s_right_wrist_1*t1884;
+  const double t1887 = c_right_wrist_1*t1884;
+  const double t1888 = c_right_elbow*t1886 + s_right_elbow*t1887;
+  const double t1889 = -t1887*c_right_elbow + s_right_elbow*t1886;
+  const double t1890 = t1862*t1855;
+  const double t1891 = -t1864 - c_right_wrist_2*t1890;
+  const double t1892 = -t1872 + t1890*s_right_wrist_2;
+  const double t1893 = t1865 + t1890;
+  const double t1894 = -t1890;
+  const double t1895 = -t1863 + t1866;
+  const double t1896 = t1866 + t1863;
+  const double t1897 = t1893*c_right_wrist_2 + s_right_wrist_2*t1895;
+  const double t1898 = t1893*s_right_wrist_2 - c_right_wrist_2*t1895;
+  const double t1899 = t1856*t1856;
+  const double t1900 = t1855*t1855;
+  const double t1901 = t1899 - t1900;
+  const double t1902 = -t1899;
+  const double t1903 = t1901*s_right_wrist_1 - c_right_wrist_1*t1898;
+  const double t1904 = c_right_wrist_1*t1901 + s_right_wrist_1*t1898;
+  const double t1905 = -t1903*s_right_elbow + t1904*c_right_elbow;
+  const double t1906 = s_right_elbow*t1904 + t1903*c_right_elbow;
+  const double t1907 = t1841*t1841;
+  const double t1908 = t1833*t1833;
+  const double t1909 = -t1907 + t1908;
+  Y[1007] = (-t1901 + t1909)*0.25;  // (11, 72)
+  const double t1910 = -t1908;
+  const double t1911 = t1832*t1841;
+  const double t1912 = -t1847 - c_right_wrist_2*t1911;
+  const double t1913 = s_right_wrist_2*t1911 - t1835;
+  const double t1914 = t1842 + t1911;
+  const double t1915 = -t1911;
+  const double t1916 = t1843 - t1834;
+  const double t1917 = t1834 + t1843;
+  Y[1009] = t1882 + 0.25*(t1917 - t1896);  // (11, 74)
+  const double t1918 = s_right_wrist_2*t1914 - c_right_wrist_2*t1916;
+  const double t1919 = s_right_wrist_2*t1916 + c_right_wrist_2*t1914;
+  const double t1920 = c_right_wrist_1*t1909 + t1918*s_right_wrist_1;
+  const double t1921 = -c_right_wrist_1*t1918 + s_right_wrist_1*t1909;
+  const double t1922 = s_right_elbow*t1920 + c_right_elbow*t1921;
+  const double t1923 = c_right_elbow*t1920 - s_right_elbow*t1921;
+  const double t1924 = (c_right_shoulder_lift*t1922 + s_right_shoulder_lift*t1923)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1919 - (-c_right_shoulder_pan*t1897
+                                      + s_right_shoulder_pan*(t1905*s_right_shoulder_lift
+      + t1906*c_right_shoulder_lift));
+  const double t1925 = 0.25*(t1922*s_right_shoulder_lift - c_right_shoulder_lift*t1923
+                             - (-t1905*c_right_shoulder_lift + t1906*s_right_shoulder_lift))
+      + (s_right_shoulder_lift*t1889 - c_right_shoulder_lift*t1888);
+  Y[72] = (s_right_shoulder_lift*t1888 + c_right_shoulder_lift*t1889)*s_right_shoulder_pan - t1885*c_right_shoulder_pan
+      + 0.25*t1924;  // (0, 72)
+  const double t1926 = t1885 + 0.25*(-t1897 + t1919);
+  Y[667] = t1925;  // (7, 72)
+  Y[752] = t1926;  // (8, 72)
+  Y[837] = t1926;  // (9, 72)
+  Y[922] = t1926;  // (10, 72)
+  const double t1927 = s_right_wrist_1*t1827;
+  const double t1928 = c_right_wrist_2*t1648;
+  const double t1929 = c_right_wrist_1*t1928;
+  const double t1930 = t1927 + t1929;
+  const double t1931 = t1929 - t1927;
+  const double t1932 = c_right_wrist_1*t1827;
+  const double t1933 = s_right_wrist_1*t1928;
+  const double t1934 = -t1933;
+  const double t1935 = t1932 + t1934;
+  const double t1936 = t1934 - t1932;
+  const double t1937 = -t1930*s_right_elbow + t1935*c_right_elbow;
+  const double t1938 = t1930*c_right_elbow + t1935*s_right_elbow;
+  const double t1939 = s_right_wrist_2*t1648;
+  const double t1940 = t1862*t1862;
+  const double t1941 = t1940 + t1902;
+  const double t1942 = t1860 + t1593;
+  const double t1943 = t1942*s_right_wrist_2;
+  const double t1944 = c_right_wrist_2*t1942;
+  const double t1945 = c_right_wrist_2*t1941 + t1943;
+  const double t1946 = t1894 + t1865;
+  const double t1947 = t1894 - t1865;
+  const double t1948 = -t1944;
+  const double t1949 = t1941*s_right_wrist_2 + t1948;
+  const double t1950 = t1946*c_right_wrist_1 + s_right_wrist_1*t1949;
+  const double t1951 = -c_right_wrist_1*t1949 + t1946*s_right_wrist_1;
+  const double t1952 = c_right_elbow*t1950 - s_right_elbow*t1951;
+  const double t1953 = s_right_elbow*t1950 + c_right_elbow*t1951;
+  const double t1954 = t1832*t1832;
+  const double t1955 = t1910 + t1954;
+  const double t1956 = t1604 + t1846;
+  const double t1957 = -t1846;
+  Y[1006] = 0.25*(t1860 + t1957);  // (11, 71)
+  const double t1958 = t1604 + t1957;
+  const double t1959 = -t1860 + t1593;
+  const double t1960 = c_right_wrist_2*t1956;
+  const double t1961 = t1956*s_right_wrist_2;
+  const double t1962 = -t1960;
+  const double t1963 = t1955*s_right_wrist_2 + t1962;
+  const double t1964 = t1955*c_right_wrist_2 + t1961;
+  const double t1965 = t1842 + t1915;
+  Y[1008] = 0.25*(-t1946 + t1965) + t1827;  // (11, 73)
+  const double t1966 = -t1842 + t1915;
+  const double t1967 = -c_right_wrist_1*t1963 + s_right_wrist_1*t1965;
+  const double t1968 = c_right_wrist_1*t1965 + s_right_wrist_1*t1963;
+  const double t1969 = t1967*c_right_elbow + t1968*s_right_elbow;
+  const double t1970 = -t1967*s_right_elbow + t1968*c_right_elbow;
+  const double t1971 = s_right_shoulder_pan*(c_right_shoulder_lift*t1969 + t1970*s_right_shoulder_lift)
+      - c_right_shoulder_pan*t1964 - (-c_right_shoulder_pan*t1945
+                                      + (s_right_shoulder_lift*t1952 + c_right_shoulder_lift*t1953)*
+                                      s_right_shoulder_pan);
+  const double t1972 = s_right_shoulder_lift*t1938 - c_right_shoulder_lift*t1937
+      + 0.25*(t1969*s_right_shoulder_lift - c_right_shoulder_lift*t1970
+              - (s_right_shoulder_lift*t1953 - c_right_shoulder_lift*t1952));
+  Y[73] = (s_right_shoulder_lift*t1937 + c_right_shoulder_lift*t1938)*s_right_shoulder_pan - c_right_shoulder_pan*t1939
+      + 0.25*t1971;  // (0, 73)
+  const double t1973 = 0.25*(-t1945 + t1964) + t1939;
+  Y[668] = t1972;  // (7, 73)
+  Y[753] = t1973;  // (8, 73)
+  Y[838] = t1973;  // (9, 73)
+  Y[923] = t1973;  // (10, 73)
+  const double t1974 = s_right_wrist_1*t1939;
+  const double t1975 = c_right_wrist_1*t1882;
+  const double t1976 = t1974 + t1975;
+  const double t1977 = c_right_wrist_1*t1939;
+  const double t1978 = s_right_wrist_1*t1882;
+  const double t1979 = -t1977 + t1978;
+  const double t1980 = t1977 + t1978;
+  const double t1981 = t1976*s_right_elbow + c_right_elbow*t1979;
+  const double t1982 = -s_right_elbow*t1979 + t1976*c_right_elbow;
+  const double t1983 = c_right_wrist_2*t1958;
+  const double t1984 = s_right_wrist_2*t1958;
+  const double t1985 = -t1954;
+  const double t1986 = t1907 + t1954;
+  const double t1987 = t1907 + t1985;
+  const double t1988 = t1910 + t1985;
+  const double t1989 = t1986*c_right_wrist_2 + t1961;
+  const double t1990 = t1986*s_right_wrist_2;
+  const double t1991 = -t1990 + t1960;
+  const double t1992 = t1983 + t1987*s_right_wrist_2;
+  const double t1993 = -t1987*c_right_wrist_2 + t1984;
+  const double t1994 = t1983 + s_right_wrist_2*t1988;
+  const double t1995 = c_right_wrist_2*t1988;
+  const double t1996 = -t1940;
+  const double t1997 = t1940 + t1900;
+  const double t1998 = t1996 + t1900;
+  const double t1999 = t1902 + t1996;
+  const double t2000 = t1997*c_right_wrist_2 + t1943;
+  const double t2001 = t1997*s_right_wrist_2;
+  const double t2002 = -t2001 + t1944;
+  const double t2003 = c_right_wrist_2*t1959;
+  const double t2004 = s_right_wrist_2*t1959;
+  const double t2005 = s_right_wrist_2*t1998 + t2003;
+  const double t2006 = -c_right_wrist_2*t1998 + t2004;
+  const double t2007 = t2003 + t1999*s_right_wrist_2;
+  const double t2008 = t1999*c_right_wrist_2;
+  const double t2009 = c_right_wrist_1*t1896 + s_right_wrist_1*t2006;
+  const double t2010 = s_right_wrist_1*t1896 - c_right_wrist_1*t2006;
+  const double t2011 = s_right_elbow*t2009 + t2010*c_right_elbow;
+  const double t2012 = -t2010*s_right_elbow + c_right_elbow*t2009;
+  const double t2013 = t1917*c_right_wrist_1 + t1993*s_right_wrist_1;
+  const double t2014 = t1917*s_right_wrist_1 - c_right_wrist_1*t1993;
+  const double t2015 = t2013*c_right_elbow - t2014*s_right_elbow;
+  const double t2016 = t2014*c_right_elbow + t2013*s_right_elbow;
+  const double t2017 = (t2015*s_right_shoulder_lift + c_right_shoulder_lift*t2016)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1992 - (-c_right_shoulder_pan*t2005
+                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t2011
+      + t2012*s_right_shoulder_lift));
+  const double t2018 = t1981*s_right_shoulder_lift - c_right_shoulder_lift*t1982
+      + 0.25*(s_right_shoulder_lift*t2016 - c_right_shoulder_lift*t2015
+              - (-t2012*c_right_shoulder_lift + t2011*s_right_shoulder_lift));
+  Y[74] = (c_right_shoulder_lift*t1981 + t1982*s_right_shoulder_lift)*s_right_shoulder_pan - c_right_shoulder_pan*t1928
+      + 0.25*t2017;  // (0, 74)
+  const double t2019 = 0.25*(-t2005 + t1992) + t1928;
+  Y[669] = t2018;  // (7, 74)
+  Y[754] = t2019;  // (8, 74)
+  Y[839] = t2019;  // (9, 74)
+  Y[924] = t2019;  // (10, 74)
+  const double t2020 = s_right_wrist_1*t1604 - c_right_wrist_1*t1912;
+  const double t2021 = t1912*s_right_wrist_1 + c_right_wrist_1*t1604;
+  const double t2022 = c_right_elbow*t2020 + s_right_elbow*t2021;
+  const double t2023 = c_right_elbow*t2021 - s_right_elbow*t2020;
+  const double t2024 = s_right_wrist_1*t1593 - t1891*c_right_wrist_1;
+  const double t2025 = c_right_wrist_1*t1593 + t1891*s_right_wrist_1;
+  const double t2026 = t2024*c_right_elbow + s_right_elbow*t2025;
+  const double t2027 = c_right_elbow*t2025 - t2024*s_right_elbow;
+  const double t2028 = (c_right_shoulder_lift*t2022 + s_right_shoulder_lift*t2023)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1913 - ((c_right_shoulder_lift*t2026 + t2027*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - c_right_shoulder_pan*t1892);
+  const double t2029 = (t1913 - t1892)*0.25;
+  Y[755] = t2029;  // (8, 75)
+  Y[840] = t2029;  // (9, 75)
+  Y[925] = t2029;  // (10, 75)
+  const double t2030 = s_right_wrist_1*t1648;
+  const double t2031 = c_right_wrist_1*t1648;
+  const double t2032 = c_right_elbow*t2030 + s_right_elbow*t2031;
+  const double t2033 = -s_right_elbow*t2030 + c_right_elbow*t2031;
+  const double t2034 = 0.25*(s_right_shoulder_lift*t2022 - c_right_shoulder_lift*t2023
+                             - (-c_right_shoulder_lift*t2027 + s_right_shoulder_lift*t2026))
+      + (t2032*s_right_shoulder_lift - c_right_shoulder_lift*t2033);
+  Y[75] = 0.25*t2028 + (c_right_shoulder_lift*t2032 + s_right_shoulder_lift*t2033)*s_right_shoulder_pan;  // (0, 75)
+  Y[670] = t2034;  // (7, 75)
+  const double t2035 = t1790*c_right_wrist_2;
+  const double t2036 = -k13*(t1974 - t1975) + t2035;
+  const double t2037 = -t1974 + t1975;
+  const double t2038 = t1980*s_right_elbow - t2037*c_right_elbow;
+  const double t2039 = -s_right_shoulder_lift*t2038 + c_right_shoulder_lift*(t2037*s_right_elbow + t1980*c_right_elbow);
+  const double t2040 = t2036 - k12*t2038;
+  const double t2041 = c_right_wrist_1*t1895;
+  const double t2042 = s_right_wrist_1*t2000;
+  const double t2043 = -(-t2041 + t2042)*k13;
+  const double t2044 = -t2042 + t2041;
+  const double t2045 = t1859 + t1762;
+  const double t2046 = k15*(t1856*t1856 + t1855*t1855) + t1762 + t1859;
+  const double t2047 = c_right_wrist_2*t2045;
+  const double t2048 = s_right_wrist_2*t2045;
+  const double t2049 = c_right_wrist_1*t2000 + s_right_wrist_1*t1895;
+  const double t2050 = t1895*k14 + t2048;
+  const double t2051 = t2049*s_right_elbow - c_right_elbow*t2044;
+  const double t2052 = -s_right_shoulder_lift*t2051 + c_right_shoulder_lift*(t2049*c_right_elbow + s_right_elbow*t2044);
+  const double t2053 = t2047 - k12*t2051;
+  const double t2054 = c_right_wrist_2*t1753;
+  const double t2055 = t1753*s_right_wrist_2;
+  const double t2056 = s_right_wrist_2*t1858;
+  const double t2057 = c_right_wrist_2*t1858;
+  const double t2058 = t2054 + k15*t1862*t1855 - k15*t1865 + t2056;
+  const double t2059 = t2054 + t2056;
+  const double t2060 = t2000*k14 + t2059;
+  const double t2061 = c_right_wrist_1*t2060 - k13*(t2001 + t1948) + t2050*s_right_wrist_1;
+  const double t2062 = -c_right_wrist_1*t2050 + s_right_wrist_1*t2060;
+  const double t2063 = k15*t1896 + t2055 - t2057;
+  const double t2064 = -t2055 + t2057;
+  const double t2065 = k12*t2002 - t2062*s_right_elbow + c_right_elbow*t2061;
+  const double t2066 = t2062*c_right_elbow + s_right_elbow*t2061;
+  const double t2067 = (t2065*s_right_shoulder_lift + k10*t2002 + c_right_shoulder_lift*t2066)*s_right_shoulder_pan
+      - ((t2043 + t2053 + t2052*k10)*c_right_shoulder_pan + k8*
+         (s_right_shoulder_pan*t2002 - t2052*c_right_shoulder_pan));
+  const double t2068 = s_right_wrist_1*t1989;
+  const double t2069 = c_right_wrist_1*t1916;
+  const double t2070 = -t2068 + t2069;
+  const double t2071 = s_right_wrist_1*t1916 + c_right_wrist_1*t1989;
+  const double t2072 = -t2070*c_right_elbow + s_right_elbow*t2071;
+  const double t2073 = (t2071*c_right_elbow + s_right_elbow*t2070)*c_right_shoulder_lift - t2072*s_right_shoulder_lift;
+  const double t2074 = t1844 + t1839;
+  const double t2075 = t1844 + (t1833*t1833 + t1841*t1841)*k15 + t1839;
+  const double t2076 = c_right_wrist_2*t2074;
+  const double t2077 = t2076 - (-t2069 + t2068)*k13;
+  Y[841] = t2036 + 0.25*(-(t2047 + t2043) + t2077);  // (9, 76)
+  const double t2078 = -t2072*k12 + t2077;
+  Y[756] = t2040 + 0.25*(t2078 - (t2043 + t2053));  // (8, 76)
+  const double t2079 = s_right_wrist_2*t2074;
+  const double t2080 = t2079 + t1916*k14;
+  const double t2081 = -t2079;
+  Y[926] = t2035 + 0.25*(-t2047 + t2076);  // (10, 76)
+  const double t2082 = t2047 + t1947*k14;
+  const double t2083 = t2076 + t1966*k14;
+  const double t2084 = -k14*t1827 + t2035;
+  const double t2085 = t1745*c_right_wrist_2;
+  const double t2086 = t1745*s_right_wrist_2;
+  const double t2087 = s_right_wrist_2*t1840;
+  const double t2088 = c_right_wrist_2*t1840;
+  const double t2089 = t2085 + k15*t1832*t1841 - k15*t1842 + t2087;
+  const double t2090 = t2085 + t2087;
+  const double t2091 = t1989*k14 + t2090;
+  const double t2092 = t2091*c_right_wrist_1 + (s_right_wrist_1*t2080 - (t1962 + t1990)*k13);
+  const double t2093 = t2091*s_right_wrist_1 - c_right_wrist_1*t2080;
+  const double t2094 = t2086 - t2088 + t1917*k15;
+  const double t2095 = t2088 - t2086;
+  const double t2096 = s_right_elbow*t2092 + t2093*c_right_elbow;
+  const double t2097 = k12*t1991 - t2093*s_right_elbow + c_right_elbow*t2092;
+  const double t2098 = (c_right_shoulder_lift*t2096 + k10*t1991 + t2097*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((t2078 + t2073*k10)*c_right_shoulder_pan + (-t2073*c_right_shoulder_pan + t1991*s_right_shoulder_pan)*k8)
+      - t2067;
+  const double t2099 = s_right_wrist_2*t1794;
+  const double t2100 = c_right_wrist_2*t1794;
+  const double t2101 = c_right_wrist_2*t1556;
+  const double t2102 = s_right_wrist_2*t1556;
+  const double t2103 = t2099 + t2101;
+  Y[1011] = t2103 + 0.25*(t2090 - t2059);  // (11, 76)
+  const double t2104 = t2099 + (t2101 - k15*t1827);
+  const double t2105 = t2103 + k14*t1939;
+  const double t2106 = t1790*s_right_wrist_2;
+  const double t2107 = t2106 + t1882*k14;
+  const double t2108 = -t2106;
+  const double t2109 = -(t1932 + t1933)*k13 + t2108;
+  Y[927] = t2108 + 0.25*(t2048 + t2081);  // (10, 77)
+  const double t2110 = -t2048;
+  const double t2111 = t2102 + k15*t1882 - t2100;
+  const double t2112 = -t2102 + t2100;
+  Y[1012] = t2112 + 0.25*(-t2064 + t2095);  // (11, 77)
+  const double t2113 = t2064 + t2007*k14;
+  const double t2114 = t1994*k14 + t2095;
+  const double t2115 = t2112 + t1928*k14;
+  const double t2116 = s_right_wrist_1*t2105 - c_right_wrist_1*t2107;
+  const double t2117 = c_right_wrist_1*t2105 + (s_right_wrist_1*t2107 + t1928*k13);
+  const double t2118 = k12*t1928 - s_right_elbow*t2116 + t2117*c_right_elbow;
+  const double t2119 = t2117*s_right_elbow + c_right_elbow*t2116;
+  const double t2120 = s_right_shoulder_pan*(k10*t1928 + c_right_shoulder_lift*t2119 + s_right_shoulder_lift*t2118)
+      - (c_right_shoulder_pan*(t2040 + k10*t2039) + k8*(t1928*s_right_shoulder_pan - c_right_shoulder_pan*t2039))
+      + 0.25*t2098;
+  const double t2121 = t2119*s_right_shoulder_lift - c_right_shoulder_lift*t2118
+      + 0.25*(s_right_shoulder_lift*t2096 - c_right_shoulder_lift*t2097
+              - (-c_right_shoulder_lift*t2065 + s_right_shoulder_lift*t2066));
+  Y[76] = t2120;  // (0, 76)
+  Y[671] = t2121;  // (7, 76)
+  const double t2122 = -c_right_elbow*t1936 + s_right_elbow*t1931;
+  const double t2123 = -s_right_shoulder_lift*t2122 + c_right_shoulder_lift*(s_right_elbow*t1936 + c_right_elbow*t1931);
+  const double t2124 = t2109 - k12*t2122;
+  const double t2125 = t1995 - t1984;
+  const double t2126 = s_right_wrist_1*t2083 - (t1984 - t1995)*k13 + c_right_wrist_1*t2114;
+  const double t2127 = -c_right_wrist_1*t2083 + s_right_wrist_1*t2114;
+  const double t2128 = c_right_wrist_1*t1994 + s_right_wrist_1*t1966;
+  const double t2129 = s_right_wrist_1*t1994;
+  const double t2130 = c_right_wrist_1*t1966;
+  const double t2131 = -(t2129 - t2130)*k13 + t2081;
+  const double t2132 = -t2129 + t2130;
+  const double t2133 = -t2132*c_right_elbow + t2128*s_right_elbow;
+  const double t2134 = c_right_shoulder_lift*(t2128*c_right_elbow + s_right_elbow*t2132) - t2133*s_right_shoulder_lift;
+  const double t2135 = -t2133*k12 + t2131;
+  const double t2136 = t2008 - t2004;
+  const double t2137 = c_right_wrist_1*t2113 - k13*(-t2008 + t2004) + s_right_wrist_1*t2082;
+  const double t2138 = s_right_wrist_1*t2113 - c_right_wrist_1*t2082;
+  const double t2139 = k12*t2136 - s_right_elbow*t2138 + t2137*c_right_elbow;
+  const double t2140 = c_right_elbow*t2138 + t2137*s_right_elbow;
+  const double t2141 = s_right_wrist_1*t1947 + t2007*c_right_wrist_1;
+  const double t2142 = t2007*s_right_wrist_1;
+  const double t2143 = c_right_wrist_1*t1947;
+  const double t2144 = -t2142 + t2143;
+  const double t2145 = -k13*(t2142 - t2143);
+  Y[842] = t2109 + 0.25*(-(t2110 + t2145) + t2131);  // (9, 77)
+  const double t2146 = t2141*s_right_elbow - t2144*c_right_elbow;
+  const double t2147 = c_right_shoulder_lift*(t2141*c_right_elbow + t2144*s_right_elbow) - s_right_shoulder_lift*t2146;
+  const double t2148 = -k12*t2146 + t2145;
+  const double t2149 = (t2139*s_right_shoulder_lift + k10*t2136 + c_right_shoulder_lift*t2140)*s_right_shoulder_pan
+      - ((t2110 + t2148 + t2147*k10)*c_right_shoulder_pan + k8*
+         (t2136*s_right_shoulder_pan - t2147*c_right_shoulder_pan));
+  Y[757] = 0.25*(t2135 - (t2110 + t2148)) + t2124;  // (8, 77)
+  const double t2150 = t2125*k12 - t2127*s_right_elbow + t2126*c_right_elbow;
+  const double t2151 = t2126*s_right_elbow + t2127*c_right_elbow;
+  const double t2152 = (t2150*s_right_shoulder_lift + (c_right_shoulder_lift*t2151 + t2125*k10))*s_right_shoulder_pan
+      - (k8*(t2125*s_right_shoulder_pan - c_right_shoulder_pan*t2134) + (k10*t2134 + t2135)*c_right_shoulder_pan)
+      - t2149;
+  const double t2153 = s_right_wrist_1*t2115 - c_right_wrist_1*t2084;
+  const double t2154 = s_right_wrist_1*t2084 - k13*t1939 + c_right_wrist_1*t2115;
+  const double t2155 = t2154*c_right_elbow - (t2153*s_right_elbow + k12*t1939);
+  const double t2156 = t2154*s_right_elbow + t2153*c_right_elbow;
+  const double t2157 = (c_right_shoulder_lift*t2156 - k10*t1939 + s_right_shoulder_lift*t2155)*s_right_shoulder_pan
+      - (k8*(-c_right_shoulder_pan*t2123 - s_right_shoulder_pan*t1939) + (t2124 + k10*t2123)*c_right_shoulder_pan)
+      + 0.25*t2152;
+  const double t2158 = 0.25*(s_right_shoulder_lift*t2151 - c_right_shoulder_lift*t2150
+                             - (-c_right_shoulder_lift*t2139 + s_right_shoulder_lift*t2140))
+      + (s_right_shoulder_lift*t2156 - c_right_shoulder_lift*t2155);
+  Y[77] = t2157;  // (0, 77)
+  Y[672] = t2158;  // (7, 77)
+  const double t2159 = s_right_wrist_3*t1648 - c_right_wrist_3*t1827;
+  const double t2160 = s_right_wrist_3*t1827 + c_right_wrist_3*t1648;
+  const double t2161 = t2159*c_right_wrist_3;
+  const double t2162 = c_right_wrist_2*t2161;
+  const double t2163 = t2159*s_right_wrist_3;
+  const double t2164 = -c_right_wrist_1*t2162 + s_right_wrist_1*t2163;
+  const double t2165 = s_right_wrist_1*t2162 + c_right_wrist_1*t2163;
+  const double t2166 = -t2164*s_right_elbow + t2165*c_right_elbow;
+  const double t2167 = t2165*s_right_elbow + t2164*c_right_elbow;
+  const double t2168 = s_right_wrist_2*t2161;
+  const double t2169 = t2160*s_right_wrist_3 + t2161;
+  const double t2170 = qd_r[12] + qd[12];
+  const double t2171 = t1836 + (t2170 + t1837);
+  const double t2172 = -t1832*s_right_wrist_3 + t1833*c_right_wrist_3;
+  const double t2173 = t1832*c_right_wrist_3 + t1833*s_right_wrist_3;
+  const double t2174 = t2171*t2172;
+  const double t2175 = t2174*s_right_wrist_3;
+  const double t2176 = t2170*t2173 + t1604*s_right_wrist_3 - t1842*c_right_wrist_3;
+  const double t2177 = t1604*c_right_wrist_3 + t2172*t2170 + t1842*s_right_wrist_3;
+  const double t2178 = -t2175 - t2176*c_right_wrist_3;
+  const double t2179 = t2172*t2173;
+  const double t2180 = t2172*t2172;
+  const double t2181 = t2178*s_right_wrist_2 + t2179*c_right_wrist_2;
+  const double t2182 = -t2178*c_right_wrist_2 + t2179*s_right_wrist_2;
+  const double t2183 = t2174*c_right_wrist_3;
+  const double t2184 = t2176*s_right_wrist_3 - t2183;
+  const double t2185 = s_right_wrist_1*t2184 - c_right_wrist_1*t2182;
+  const double t2186 = c_right_wrist_1*t2184 + s_right_wrist_1*t2182;
+  const double t2187 = t2185*c_right_elbow + s_right_elbow*t2186;
+  const double t2188 = c_right_elbow*t2186 - t2185*s_right_elbow;
+  const double t2189 = -qd_r[12] + qd[12];
+  const double t2190 = t1853 + t2189 + t1854;
+  const double t2191 = c_right_wrist_3*t1856 - t1862*s_right_wrist_3;
+  const double t2192 = t1862*c_right_wrist_3 + s_right_wrist_3*t1856;
+  const double t2193 = t2190*t2191;
+  const double t2194 = t2193*s_right_wrist_3;
+  const double t2195 = s_right_wrist_3*t1593 + t2192*t2189 - t1865*c_right_wrist_3;
+  const double t2196 = t1865*s_right_wrist_3 + (c_right_wrist_3*t1593 + t2189*t2191);
+  const double t2197 = -t2194 - c_right_wrist_3*t2195;
+  const double t2198 = t2192*t2191;
+  const double t2199 = t2191*t2191;
+  const double t2200 = t2197*s_right_wrist_2 + c_right_wrist_2*t2198;
+  const double t2201 = -t2197*c_right_wrist_2 + t2198*s_right_wrist_2;
+  const double t2202 = c_right_wrist_3*t2193;
+  const double t2203 = s_right_wrist_3*t2195 - t2202;
+  Y[1013] = 0.25*(-t2203 + t2184) + t2163;  // (11, 78)
+  const double t2204 = -t2160*c_right_wrist_3 + t2163;
+  const double t2205 = c_right_wrist_1*t2203 + t2201*s_right_wrist_1;
+  const double t2206 = s_right_wrist_1*t2203 - t2201*c_right_wrist_1;
+  const double t2207 = s_right_elbow*t2205 + c_right_elbow*t2206;
+  const double t2208 = t2205*c_right_elbow - s_right_elbow*t2206;
+  const double t2209 = s_right_shoulder_pan*(c_right_shoulder_lift*t2187 + t2188*s_right_shoulder_lift)
+      - c_right_shoulder_pan*t2181 - (-t2200*c_right_shoulder_pan
+                                      + (c_right_shoulder_lift*t2207 + s_right_shoulder_lift*t2208)*
+                                      s_right_shoulder_pan);
+  const double t2210 = (s_right_shoulder_lift*t2187 - c_right_shoulder_lift*t2188
+                        - (-c_right_shoulder_lift*t2208 + t2207*s_right_shoulder_lift))*0.25
+      + (t2167*s_right_shoulder_lift - c_right_shoulder_lift*t2166);
+  Y[78] = (s_right_shoulder_lift*t2166 + c_right_shoulder_lift*t2167)*s_right_shoulder_pan + t2168*c_right_shoulder_pan
+      + 0.25*t2209;  // (0, 78)
+  const double t2211 = -t2168 + (-t2200 + t2181)*0.25;
+  Y[673] = t2210;  // (7, 78)
+  Y[758] = t2211;  // (8, 78)
+  Y[843] = t2211;  // (9, 78)
+  Y[928] = t2211;  // (10, 78)
+  const double t2212 = c_right_wrist_2*t2204;
+  const double t2213 = t2204*s_right_wrist_2;
+  const double t2214 = c_right_wrist_1*t2212 + s_right_wrist_1*t2169;
+  const double t2215 = -s_right_wrist_1*t2212 + c_right_wrist_1*t2169;
+  const double t2216 = -s_right_elbow*t2214 + t2215*c_right_elbow;
+  const double t2217 = c_right_elbow*t2214 + s_right_elbow*t2215;
+  const double t2218 = t2177 + t2174;
+  const double t2219 = -t2177 + t2174;
+  const double t2220 = t2171*t2173;
+  const double t2221 = t2173*t2173;
+  const double t2222 = t2171*t2171;
+  const double t2223 = -t2220*c_right_wrist_3 + t2175;
+  const double t2224 = t2220*s_right_wrist_3 + t2183;
+  const double t2225 = t2176 + t2220;
+  const double t2226 = -t2176;
+  const double t2227 = s_right_wrist_3*t2218 + t2225*c_right_wrist_3;
+  const double t2228 = t2225*s_right_wrist_3 - c_right_wrist_3*t2218;
+  const double t2229 = -t2221;
+  const double t2230 = t2222 + t2221;
+  const double t2231 = t2229 + t2180;
+  const double t2232 = t2229 + t2222;
+  const double t2233 = -t2222;
+  const double t2234 = t2231*s_right_wrist_2 - c_right_wrist_2*t2228;
+  const double t2235 = s_right_wrist_2*t2228 + t2231*c_right_wrist_2;
+  const double t2236 = t2227*s_right_wrist_1 - c_right_wrist_1*t2234;
+  const double t2237 = c_right_wrist_1*t2227 + s_right_wrist_1*t2234;
+  const double t2238 = c_right_elbow*t2236 + t2237*s_right_elbow;
+  const double t2239 = t2237*c_right_elbow - s_right_elbow*t2236;
+  const double t2240 = t2192*t2190;
+  const double t2241 = t2192*t2192;
+  const double t2242 = t2190*t2190;
+  const double t2243 = -t2240*c_right_wrist_3 + t2194;
+  const double t2244 = t2202 + t2240*s_right_wrist_3;
+  Y[1017] = 0.25*(-t2244 + t2224);  // (11, 82)
+  const double t2245 = t2240 + t2195;
+  const double t2246 = -t2195;
+  const double t2247 = t2196 + t2193;
+  const double t2248 = -t2196 + t2193;
+  Y[1101] = -t2160 + 0.25*(-t2248 + t2219);  // (12, 81)
+  const double t2249 = c_right_wrist_3*t2245 + s_right_wrist_3*t2247;
+  Y[1014] = 0.25*(t2227 - t2249) + t2169;  // (11, 79)
+  const double t2250 = -c_right_wrist_3*t2247 + s_right_wrist_3*t2245;
+  const double t2251 = -t2241;
+  const double t2252 = t2242 + t2241;
+  const double t2253 = t2199 + t2251;
+  Y[1099] = 0.25*(t2231 - t2253);  // (12, 79)
+  const double t2254 = t2251 + t2242;
+  const double t2255 = -t2242;
+  const double t2256 = -t2250*c_right_wrist_2 + s_right_wrist_2*t2253;
+  const double t2257 = c_right_wrist_2*t2253 + t2250*s_right_wrist_2;
+  const double t2258 = c_right_wrist_1*t2249 + s_right_wrist_1*t2256;
+  const double t2259 = s_right_wrist_1*t2249 - c_right_wrist_1*t2256;
+  const double t2260 = t2258*s_right_elbow + t2259*c_right_elbow;
+  const double t2261 = t2258*c_right_elbow - t2259*s_right_elbow;
+  const double t2262 = (c_right_shoulder_lift*t2238 + s_right_shoulder_lift*t2239)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t2235 - ((c_right_shoulder_lift*t2260 + t2261*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - c_right_shoulder_pan*t2257);
+  const double t2263 = 0.25*(s_right_shoulder_lift*t2238 - c_right_shoulder_lift*t2239
+                             - (t2260*s_right_shoulder_lift - c_right_shoulder_lift*t2261))
+      + (t2217*s_right_shoulder_lift - c_right_shoulder_lift*t2216);
+  Y[79] = (s_right_shoulder_lift*t2216 + t2217*c_right_shoulder_lift)*s_right_shoulder_pan - c_right_shoulder_pan*t2213
+      + 0.25*t2262;  // (0, 79)
+  const double t2264 = (-t2257 + t2235)*0.25 + t2213;
+  Y[674] = t2263;  // (7, 79)
+  Y[759] = t2264;  // (8, 79)
+  Y[844] = t2264;  // (9, 79)
+  Y[929] = t2264;  // (10, 79)
+  const double t2265 = t1883*c_right_wrist_3;
+  const double t2266 = t2265*c_right_wrist_2;
+  const double t2267 = -s_right_wrist_2*t2159;
+  const double t2268 = -t2266 + t2267;
+  const double t2269 = t2267 + t2266;
+  const double t2270 = t1883*s_right_wrist_3;
+  const double t2271 = -s_right_wrist_1*t2270;
+  const double t2272 = -c_right_wrist_1*t2268 + t2271;
+  const double t2273 = c_right_wrist_1*t2269 + t2271;
+  const double t2274 = c_right_wrist_1*t2270;
+  const double t2275 = -t2274;
+  const double t2276 = t2275 + s_right_wrist_1*t2268;
+  const double t2277 = -s_right_elbow*t2272 + c_right_elbow*t2276;
+  const double t2278 = c_right_elbow*t2272 + s_right_elbow*t2276;
+  const double t2279 = c_right_wrist_2*t2159;
+  const double t2280 = -t2279;
+  const double t2281 = t2265*s_right_wrist_2;
+  const double t2282 = t2280 + t2281;
+  const double t2283 = t2280 - t2281;
+  const double t2284 = -t1866;
+  Y[1102] = t1883 + 0.25*(t1843 + t2284);  // (12, 82)
+  const double t2285 = t2198 + t2284;
+  const double t2286 = t2199 + t2255;
+  const double t2287 = t2255 - t2199;
+  const double t2288 = -t2285*c_right_wrist_3 + t2286*s_right_wrist_3;
+  const double t2289 = t2286*c_right_wrist_3 + t2285*s_right_wrist_3;
+  const double t2290 = t2240 + t2246;
+  const double t2291 = -t2240 + t2246;
+  const double t2292 = -c_right_wrist_2*t2288 + s_right_wrist_2*t2290;
+  const double t2293 = t2288*s_right_wrist_2 + c_right_wrist_2*t2290;
+  const double t2294 = s_right_wrist_1*t2292 + c_right_wrist_1*t2289;
+  const double t2295 = -c_right_wrist_1*t2292 + s_right_wrist_1*t2289;
+  const double t2296 = c_right_elbow*t2294 - t2295*s_right_elbow;
+  const double t2297 = s_right_elbow*t2294 + t2295*c_right_elbow;
+  const double t2298 = -t1843;
+  const double t2299 = t2298 + t2179;
+  const double t2300 = t2233 + t2180;
+  const double t2301 = t2233 - t2180;
+  const double t2302 = t2299*s_right_wrist_3 + t2300*c_right_wrist_3;
+  const double t2303 = t2300*s_right_wrist_3 - t2299*c_right_wrist_3;
+  Y[1015] = -t2270 + 0.25*(-t2289 + t2302);  // (11, 80)
+  const double t2304 = t2226 + t2220;
+  const double t2305 = -t2220 + t2226;
+  Y[1100] = -t2159 + 0.25*(t2304 - t2290);  // (12, 80)
+  const double t2306 = t2304*s_right_wrist_2 - c_right_wrist_2*t2303;
+  const double t2307 = s_right_wrist_2*t2303 + c_right_wrist_2*t2304;
+  const double t2308 = s_right_wrist_1*t2302 - c_right_wrist_1*t2306;
+  const double t2309 = c_right_wrist_1*t2302 + s_right_wrist_1*t2306;
+  const double t2310 = -t2308*s_right_elbow + t2309*c_right_elbow;
+  const double t2311 = t2308*c_right_elbow + t2309*s_right_elbow;
+  const double t2312 = (t2310*s_right_shoulder_lift + c_right_shoulder_lift*t2311)*s_right_shoulder_pan
+      - t2307*c_right_shoulder_pan - ((t2296*s_right_shoulder_lift + c_right_shoulder_lift*t2297)*s_right_shoulder_pan
+                                      - t2293*c_right_shoulder_pan);
+  const double t2313 = s_right_shoulder_lift*t2278 - c_right_shoulder_lift*t2277
+      + 0.25*(s_right_shoulder_lift*t2311 - c_right_shoulder_lift*t2310
+              - (-c_right_shoulder_lift*t2296 + t2297*s_right_shoulder_lift));
+  Y[80] = (t2277*s_right_shoulder_lift + c_right_shoulder_lift*t2278)*s_right_shoulder_pan - c_right_shoulder_pan*t2282
+      + 0.25*t2312;  // (0, 80)
+  const double t2314 = 0.25*(-t2293 + t2307) + t2282;
+  Y[675] = t2313;  // (7, 80)
+  Y[760] = t2314;  // (8, 80)
+  Y[845] = t2314;  // (9, 80)
+  Y[930] = t2314;  // (10, 80)
+  const double t2315 = s_right_wrist_2*t2270;
+  const double t2316 = -t2315;
+  const double t2317 = t2160*c_right_wrist_2;
+  const double t2318 = -t2317;
+  const double t2319 = t2317 + t2316;
+  const double t2320 = t2316 + t2318;
+  const double t2321 = -t2198;
+  const double t2322 = t2284 + t2321;
+  const double t2323 = t2198 + t1866;
+  Y[1098] = 0.25*(t2179 + t2321);  // (12, 78)
+  const double t2324 = t1866 + t2321;
+  const double t2325 = t2322*s_right_wrist_3 - c_right_wrist_3*t2254;
+  const double t2326 = t2254*s_right_wrist_3 + t2322*c_right_wrist_3;
+  const double t2327 = s_right_wrist_2*t2248 - c_right_wrist_2*t2325;
+  const double t2328 = s_right_wrist_2*t2325 + c_right_wrist_2*t2248;
+  const double t2329 = -c_right_wrist_1*t2327 + t2326*s_right_wrist_1;
+  const double t2330 = t2326*c_right_wrist_1 + s_right_wrist_1*t2327;
+  const double t2331 = t2329*c_right_elbow + t2330*s_right_elbow;
+  const double t2332 = -s_right_elbow*t2329 + t2330*c_right_elbow;
+  const double t2333 = -t2179;
+  const double t2334 = t2298 + t2333;
+  const double t2335 = t1843 + t2333;
+  const double t2336 = t2179 + t1843;
+  const double t2337 = t2334*s_right_wrist_3 - t2232*c_right_wrist_3;
+  const double t2338 = t2232*s_right_wrist_3 + t2334*c_right_wrist_3;
+  Y[1016] = -t2265 + 0.25*(-t2326 + t2338);  // (11, 81)
+  const double t2339 = -c_right_wrist_2*t2337 + s_right_wrist_2*t2219;
+  const double t2340 = c_right_wrist_2*t2219 + s_right_wrist_2*t2337;
+  const double t2341 = s_right_wrist_1*t2339 + c_right_wrist_1*t2338;
+  const double t2342 = -c_right_wrist_1*t2339 + s_right_wrist_1*t2338;
+  const double t2343 = t2341*c_right_elbow - s_right_elbow*t2342;
+  const double t2344 = t2341*s_right_elbow + c_right_elbow*t2342;
+  const double t2345 = (t2343*s_right_shoulder_lift + c_right_shoulder_lift*t2344)*s_right_shoulder_pan
+      - t2340*c_right_shoulder_pan - ((c_right_shoulder_lift*t2331 + t2332*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - c_right_shoulder_pan*t2328);
+  const double t2346 = (-t2328 + t2340)*0.25 + t2320;
+  Y[761] = t2346;  // (8, 81)
+  Y[846] = t2346;  // (9, 81)
+  Y[931] = t2346;  // (10, 81)
+  const double t2347 = t2265*s_right_wrist_1;
+  const double t2348 = t2160*s_right_wrist_2;
+  const double t2349 = c_right_wrist_2*t2270;
+  const double t2350 = -t2348 + t2349;
+  const double t2351 = t2349 + t2348;
+  const double t2352 = -t2347 - c_right_wrist_1*t2350;
+  const double t2353 = t2347 + t2351*c_right_wrist_1;
+  const double t2354 = t2265*c_right_wrist_1;
+  const double t2355 = -t2354;
+  const double t2356 = t2355 + s_right_wrist_1*t2350;
+  const double t2357 = -s_right_elbow*t2352 + c_right_elbow*t2356;
+  const double t2358 = s_right_elbow*t2356 + c_right_elbow*t2352;
+  const double t2359 = t2358*s_right_shoulder_lift - t2357*c_right_shoulder_lift
+      + 0.25*(s_right_shoulder_lift*t2344 - t2343*c_right_shoulder_lift
+              - (s_right_shoulder_lift*t2331 - c_right_shoulder_lift*t2332));
+  Y[81] = s_right_shoulder_pan*(t2357*s_right_shoulder_lift + c_right_shoulder_lift*t2358) - c_right_shoulder_pan*t2320
+      + 0.25*t2345;  // (0, 81)
+  Y[676] = t2359;  // (7, 81)
+  const double t2360 = s_right_wrist_2*t1883;
+  const double t2361 = c_right_wrist_2*t1883;
+  const double t2362 = c_right_wrist_1*t2360;
+  const double t2363 = s_right_wrist_1*t2360;
+  const double t2364 = t2362*s_right_elbow + t2363*c_right_elbow;
+  const double t2365 = t2363*s_right_elbow - t2362*c_right_elbow;
+  const double t2366 = c_right_wrist_2*t1866 + t2243*s_right_wrist_2;
+  const double t2367 = s_right_wrist_2*t1866 - t2243*c_right_wrist_2;
+  const double t2368 = -c_right_wrist_1*t2367 + s_right_wrist_1*t2244;
+  const double t2369 = c_right_wrist_1*t2244 + t2367*s_right_wrist_1;
+  const double t2370 = -t2368*s_right_elbow + c_right_elbow*t2369;
+  const double t2371 = s_right_elbow*t2369 + t2368*c_right_elbow;
+  const double t2372 = c_right_wrist_2*t1843 + t2223*s_right_wrist_2;
+  const double t2373 = -t2223*c_right_wrist_2 + t1843*s_right_wrist_2;
+  const double t2374 = s_right_wrist_1*t2373 + c_right_wrist_1*t2224;
+  const double t2375 = s_right_wrist_1*t2224 - c_right_wrist_1*t2373;
+  const double t2376 = c_right_elbow*t2374 - t2375*s_right_elbow;
+  const double t2377 = t2375*c_right_elbow + s_right_elbow*t2374;
+  const double t2378 = s_right_shoulder_pan*(t2376*s_right_shoulder_lift + c_right_shoulder_lift*t2377)
+      - c_right_shoulder_pan*t2372 - (-c_right_shoulder_pan*t2366
+                                      + s_right_shoulder_pan*(s_right_shoulder_lift*t2370
+      + c_right_shoulder_lift*t2371));
+  const double t2379 = t2365*s_right_shoulder_lift - t2364*c_right_shoulder_lift
+      + 0.25*(s_right_shoulder_lift*t2377 - c_right_shoulder_lift*t2376
+              - (s_right_shoulder_lift*t2371 - c_right_shoulder_lift*t2370));
+  Y[82] = (t2364*s_right_shoulder_lift + t2365*c_right_shoulder_lift)*s_right_shoulder_pan - t2361*c_right_shoulder_pan
+      + 0.25*t2378;  // (0, 82)
+  const double t2380 = t2361 + 0.25*(-t2366 + t2372);
+  Y[677] = t2379;  // (7, 82)
+  Y[762] = t2380;  // (8, 82)
+  Y[847] = t2380;  // (9, 82)
+  Y[932] = t2380;  // (10, 82)
+  const double t2381 = t2230*c_right_wrist_3 + s_right_wrist_3*t2335;
+  const double t2382 = -t2230*s_right_wrist_3 + c_right_wrist_3*t2335;
+  const double t2383 = s_right_wrist_2*t2381;
+  const double t2384 = c_right_wrist_2*t2218;
+  const double t2385 = -t2383 + t2384;
+  const double t2386 = s_right_wrist_2*t2218 + c_right_wrist_2*t2381;
+  const double t2387 = t2386*s_right_wrist_1;
+  const double t2388 = c_right_wrist_1*t2382;
+  const double t2389 = -t2387 + t2388;
+  const double t2390 = c_right_wrist_1*t2386 + s_right_wrist_1*t2382;
+  const double t2391 = s_right_elbow*t2390 - c_right_elbow*t2389;
+  const double t2392 = c_right_shoulder_lift*(s_right_elbow*t2389 + t2390*c_right_elbow) - s_right_shoulder_lift*t2391;
+  const double t2393 = t2324*s_right_wrist_3 + t2252*c_right_wrist_3;
+  const double t2394 = -t2252*s_right_wrist_3 + t2324*c_right_wrist_3;
+  const double t2395 = s_right_wrist_2*t2247 + t2393*c_right_wrist_2;
+  const double t2396 = s_right_wrist_1*t2395;
+  const double t2397 = c_right_wrist_1*t2394;
+  const double t2398 = -t2396 + t2397;
+  const double t2399 = -(t2396 - t2397)*k13;
+  const double t2400 = s_right_wrist_1*t2394 + c_right_wrist_1*t2395;
+  const double t2401 = t2400*s_right_elbow - c_right_elbow*t2398;
+  const double t2402 = c_right_shoulder_lift*(s_right_elbow*t2398 + t2400*c_right_elbow) - s_right_shoulder_lift*t2401;
+  const double t2403 = -k12*t2401 + t2399;
+  const double t2404 = t2393*s_right_wrist_2;
+  const double t2405 = c_right_wrist_2*t2247;
+  const double t2406 = -t2404 + t2405;
+  const double t2407 = t2058*s_right_wrist_3;
+  const double t2408 = t2407 - k15*t2247;
+  const double t2409 = t2058*c_right_wrist_3;
+  const double t2410 = t2409 + t2395*k14;
+  const double t2411 = -t2063*s_right_wrist_3 + c_right_wrist_3*t2046;
+  const double t2412 = t2411 - k15*t2393;
+  const double t2413 = t2412*s_right_wrist_2 + (t2394*k14 - t2408*c_right_wrist_2);
+  const double t2414 = t2408*s_right_wrist_2 + c_right_wrist_2*t2412;
+  const double t2415 = t2413*s_right_wrist_1 + (c_right_wrist_1*t2410 - k13*(t2404 - t2405));
+  const double t2416 = s_right_wrist_1*t2410 - t2413*c_right_wrist_1;
+  const double t2417 = s_right_wrist_3*t2046;
+  const double t2418 = t2063*c_right_wrist_3;
+  const double t2419 = t2415*c_right_elbow + k12*t2406 - t2416*s_right_elbow;
+  const double t2420 = t2415*s_right_elbow + t2416*c_right_elbow;
+  const double t2421 = (k10*t2406 + t2420*c_right_shoulder_lift + s_right_shoulder_lift*t2419)*s_right_shoulder_pan
+      - (k8*(-t2402*c_right_shoulder_pan + t2406*s_right_shoulder_pan)
+         + c_right_shoulder_pan*(t2414 + t2403 + t2402*k10));
+  const double t2422 = c_right_wrist_3*t2089;
+  const double t2423 = t2422 + t2386*k14;
+  const double t2424 = s_right_wrist_3*t2089;
+  const double t2425 = -k15*t2218 + t2424;
+  const double t2426 = -t2424;
+  const double t2427 = -t2094*s_right_wrist_3 + t2075*c_right_wrist_3;
+  const double t2428 = -(t2094*c_right_wrist_3 + t2075*s_right_wrist_3);
+  const double t2429 = -k15*t2381 + t2427;
+  const double t2430 = t2382*k14 - c_right_wrist_2*t2425 + s_right_wrist_2*t2429;
+  const double t2431 = c_right_wrist_1*t2423 - (-t2384 + t2383)*k13 + t2430*s_right_wrist_1;
+  const double t2432 = -c_right_wrist_1*t2430 + s_right_wrist_1*t2423;
+  const double t2433 = c_right_wrist_2*t2429 + s_right_wrist_2*t2425;
+  const double t2434 = -(-t2388 + t2387)*k13 + t2433;
+  const double t2435 = -k12*t2391 + t2434;
+  const double t2436 = s_right_elbow*t2431 + c_right_elbow*t2432;
+  const double t2437 = t2385*k12 + c_right_elbow*t2431 - s_right_elbow*t2432;
+  const double t2438 = s_right_shoulder_pan*(t2436*c_right_shoulder_lift + k10*t2385 + t2437*s_right_shoulder_lift)
+      - (k8*(t2385*s_right_shoulder_pan - t2392*c_right_shoulder_pan) + c_right_shoulder_pan*(k10*t2392 + t2435))
+      - t2421;
+  const double t2439 = t2351*s_right_wrist_1;
+  const double t2440 = t2354 - t2439;
+  const double t2441 = -c_right_elbow*t2440 + s_right_elbow*t2353;
+  const double t2442 = c_right_shoulder_lift*(s_right_elbow*t2440 + c_right_elbow*t2353) - t2441*s_right_shoulder_lift;
+  const double t2443 = t2104*c_right_wrist_3;
+  const double t2444 = t2443 + t2351*k14;
+  const double t2445 = t2104*s_right_wrist_3;
+  const double t2446 = t2445 - k15*t2160;
+  const double t2447 = t2443 + k15*t2159;
+  Y[1018] = t2443 + 0.25*(-t2409 + t2422);  // (11, 83)
+  const double t2448 = -t2445;
+  const double t2449 = -k15*t2291 + t2409;
+  const double t2450 = t2422 - k15*t2305;
+  Y[1019] = t2448 + 0.25*(t2426 + t2407);  // (11, 84)
+  const double t2451 = t2448 + t2269*k14;
+  const double t2452 = s_right_wrist_1*t2269;
+  const double t2453 = -t2452 + t2275;
+  const double t2454 = t1790*c_right_wrist_3 - t2111*s_right_wrist_3;
+  Y[1103] = 0.25*(t2427 - t2411) + t2454;  // (12, 83)
+  const double t2455 = -(t2111*c_right_wrist_3 + t1790*s_right_wrist_3);
+  const double t2456 = -k15*t2270 + t2454;
+  Y[1104] = t2455 + 0.25*(t2417 + t2418 + t2428);  // (12, 84)
+  const double t2457 = t2455 - t2265*k15;
+  const double t2458 = t2265*k14 - c_right_wrist_2*t2446 + s_right_wrist_2*t2456;
+  const double t2459 = s_right_wrist_1*t2458 + (c_right_wrist_1*t2444 - k13*(t2318 + t2315));
+  const double t2460 = s_right_wrist_1*t2444 - c_right_wrist_1*t2458;
+  const double t2461 = t2446*s_right_wrist_2 + c_right_wrist_2*t2456;
+  const double t2462 = t2461 - k13*(t2355 + t2439);
+  Y[848] = t2462 + 0.25*(-(t2414 + t2399) + t2434);  // (9, 83)
+  Y[933] = t2461 + 0.25*(-t2414 + t2433);  // (10, 83)
+  const double t2463 = t2462 - t2441*k12;
+  Y[763] = t2463 + (t2435 - (t2414 + t2403))*0.25;  // (8, 83)
+  const double t2464 = s_right_wrist_2*t2457 - (c_right_wrist_2*t2447 + k14*t2270);
+  const double t2465 = c_right_wrist_2*t2457 + s_right_wrist_2*t2447;
+  const double t2466 = t2465 - (t2452 + t2274)*k13;
+  const double t2467 = c_right_wrist_1*t2451 - (t2279 + t2281)*k13 + s_right_wrist_1*t2464;
+  const double t2468 = -c_right_wrist_1*t2464 + s_right_wrist_1*t2451;
+  const double t2469 = k12*t2319 - s_right_elbow*t2460 + t2459*c_right_elbow;
+  const double t2470 = s_right_elbow*t2459 + t2460*c_right_elbow;
+  const double t2471 = 0.25*t2438 + ((s_right_shoulder_lift*t2469 + (k10*t2319 + t2470*c_right_shoulder_lift))*
+                                     s_right_shoulder_pan - (k8*(-c_right_shoulder_pan*t2442
+      + s_right_shoulder_pan*t2319) + c_right_shoulder_pan*(k10*t2442 + t2463)));
+  const double t2472 = t2470*s_right_shoulder_lift - c_right_shoulder_lift*t2469
+      + (t2436*s_right_shoulder_lift - c_right_shoulder_lift*t2437
+         - (t2420*s_right_shoulder_lift - c_right_shoulder_lift*t2419))*0.25;
+  Y[83] = t2471;  // (0, 83)
+  Y[678] = t2472;  // (7, 83)
+  const double t2473 = -t2453*c_right_elbow + s_right_elbow*t2273;
+  const double t2474 = -t2473*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t2273 + t2453*s_right_elbow);
+  const double t2475 = -t2473*k12 + t2466;
+  const double t2476 = k12*t2283 - s_right_elbow*t2468 + c_right_elbow*t2467;
+  const double t2477 = c_right_elbow*t2468 + s_right_elbow*t2467;
+  const double t2478 = t2287*s_right_wrist_3 + t2323*c_right_wrist_3;
+  const double t2479 = -t2323*s_right_wrist_3 + c_right_wrist_3*t2287;
+  const double t2480 = -(t2417 + t2418) - k15*t2478;
+  const double t2481 = c_right_wrist_2*t2478 + s_right_wrist_2*t2291;
+  const double t2482 = t2481*k14 - t2407;
+  const double t2483 = c_right_wrist_2*t2291;
+  const double t2484 = s_right_wrist_2*t2478;
+  const double t2485 = c_right_wrist_1*t2481 + s_right_wrist_1*t2479;
+  const double t2486 = t2481*s_right_wrist_1;
+  const double t2487 = c_right_wrist_1*t2479;
+  const double t2488 = t2479*k14 - t2449*c_right_wrist_2 + s_right_wrist_2*t2480;
+  const double t2489 = t2449*s_right_wrist_2;
+  const double t2490 = c_right_wrist_2*t2480;
+  const double t2491 = t2487 - t2486;
+  const double t2492 = t2489 - (t2486 - t2487)*k13;
+  const double t2493 = s_right_elbow*t2485 - t2491*c_right_elbow;
+  const double t2494 = -t2493*s_right_shoulder_lift + c_right_shoulder_lift*(s_right_elbow*t2491 + t2485*c_right_elbow);
+  const double t2495 = -t2493*k12 + t2490;
+  const double t2496 = t2488*s_right_wrist_1 + (c_right_wrist_1*t2482 - (-t2483 + t2484)*k13);
+  const double t2497 = s_right_wrist_1*t2482 - t2488*c_right_wrist_1;
+  const double t2498 = -t2484 + t2483;
+  const double t2499 = s_right_elbow*t2496 + c_right_elbow*t2497;
+  const double t2500 = t2498*k12 - s_right_elbow*t2497 + c_right_elbow*t2496;
+  const double t2501 = (c_right_shoulder_lift*t2499 + k10*t2498 + s_right_shoulder_lift*t2500)*s_right_shoulder_pan
+      - ((k10*t2494 + (t2492 + t2495))*c_right_shoulder_pan + k8*
+         (t2498*s_right_shoulder_pan - c_right_shoulder_pan*t2494));
+  const double t2502 = c_right_wrist_2*t2305;
+  const double t2503 = t2336*c_right_wrist_3 + t2301*s_right_wrist_3;
+  const double t2504 = t2301*c_right_wrist_3 - t2336*s_right_wrist_3;
+  const double t2505 = s_right_wrist_2*t2305 + c_right_wrist_2*t2503;
+  const double t2506 = t2426 + t2505*k14;
+  const double t2507 = t2428 - k15*t2503;
+  const double t2508 = t2503*s_right_wrist_2;
+  const double t2509 = t2502 - t2508;
+  const double t2510 = t2505*s_right_wrist_1;
+  const double t2511 = s_right_wrist_1*t2504 + c_right_wrist_1*t2505;
+  const double t2512 = c_right_wrist_1*t2504;
+  const double t2513 = t2504*k14 - c_right_wrist_2*t2450 + s_right_wrist_2*t2507;
+  const double t2514 = s_right_wrist_1*t2513 + (c_right_wrist_1*t2506 - k13*(t2508 - t2502));
+  const double t2515 = s_right_wrist_1*t2506 - c_right_wrist_1*t2513;
+  const double t2516 = t2450*s_right_wrist_2 + c_right_wrist_2*t2507;
+  Y[934] = t2465 + (-(t2490 + t2489) + t2516)*0.25;  // (10, 84)
+  const double t2517 = -k13*(-t2512 + t2510) + t2516;
+  Y[849] = 0.25*(-(t2492 + t2490) + t2517) + t2466;  // (9, 84)
+  const double t2518 = -t2510 + t2512;
+  const double t2519 = -c_right_elbow*t2518 + t2511*s_right_elbow;
+  const double t2520 = -t2519*s_right_shoulder_lift + c_right_shoulder_lift*(t2511*c_right_elbow + s_right_elbow*t2518);
+  const double t2521 = -t2519*k12 + t2517;
+  Y[764] = 0.25*(t2521 - (t2492 + t2495)) + t2475;  // (8, 84)
+  const double t2522 = k12*t2509 - t2515*s_right_elbow + c_right_elbow*t2514;
+  const double t2523 = t2515*c_right_elbow + s_right_elbow*t2514;
+  const double t2524 = (k10*t2509 + c_right_shoulder_lift*t2523 + t2522*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (k8*(t2509*s_right_shoulder_pan - c_right_shoulder_pan*t2520) + c_right_shoulder_pan*(k10*t2520 + t2521))
+      - t2501;
+  const double t2525 = (k10*t2283 + c_right_shoulder_lift*t2477 + t2476*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (c_right_shoulder_pan*(k10*t2474 + t2475) + (-c_right_shoulder_pan*t2474 + s_right_shoulder_pan*t2283)*k8)
+      + 0.25*t2524;
+  const double t2526 = 0.25*(s_right_shoulder_lift*t2523 - t2522*c_right_shoulder_lift
+                             - (t2499*s_right_shoulder_lift - c_right_shoulder_lift*t2500))
+      + (s_right_shoulder_lift*t2477 - c_right_shoulder_lift*t2476);
+  Y[84] = t2525;  // (0, 84)
+  Y[679] = t2526;  // (7, 84)
+  Y[0] = qdd_r[0];  // (0, 0)
   Y[85] = 0.0;  // (1, 0)
-  Y[86] = (t33 - t35)*0.25;  // (1, 1)
-  Y[87] = 0.25*(t36 - t22 - (-t23 + t34));  // (1, 2)
-  Y[88] = -t16;  // (1, 3)
-  Y[89] = -t17;  // (1, 4)
   Y[90] = qdd_r[1];  // (1, 5)
-  Y[91] = t109 + t16*k0;  // (1, 6)
-  Y[92] = k0*t17 + t98;  // (1, 7)
-  Y[93] = 0.25*(t40*s_left_shoulder_lift - t2431 - (-t2430 + s_left_shoulder_lift*t50)) + t57;  // (1, 8)
-  Y[94] = t2432;  // (1, 9)
-  Y[95] = t89 + 0.25*(t83*s_left_shoulder_lift + t85*c_left_shoulder_lift
-                      - (t81*s_left_shoulder_lift + c_left_shoulder_lift*t78));  // (1, 10)
-  Y[96] = (s_left_shoulder_lift*t94 + t135 - (t130 + t90*s_left_shoulder_lift))*0.25 + t74;  // (1, 11)
-  Y[97] = 0.25*(t58*s_left_shoulder_lift + t2431 - (s_left_shoulder_lift*t67 + t2430));  // (1, 12)
-  Y[98] = t125;  // (1, 13)
-  Y[99] = t122;  // (1, 14)
-  Y[100] = t2433;  // (1, 15)
-  Y[101] = t2434;  // (1, 16)
-  Y[102] = 0.25*(c_left_shoulder_lift*t208 + s_left_shoulder_lift*t207
-                 - (c_left_shoulder_lift*t202 + t203*s_left_shoulder_lift)) + (t213 + t212);  // (1, 17)
-  Y[103] = t192 + t194 + 0.25*(c_left_shoulder_lift*t221 + t219*s_left_shoulder_lift
-                               - (c_left_shoulder_lift*t227 + t225*s_left_shoulder_lift));  // (1, 18)
-  Y[104] = 0.25*(t233*c_left_shoulder_lift + t232*s_left_shoulder_lift
-                 - (c_left_shoulder_lift*t231 + t230*s_left_shoulder_lift));  // (1, 19)
-  Y[105] = t2435;  // (1, 20)
-  Y[106] = t2436;  // (1, 21)
-  Y[107] = t2437;  // (1, 22)
-  Y[108] = t2438;  // (1, 23)
-  Y[109] = 0.25*(t385*c_left_shoulder_lift + t386*s_left_shoulder_lift
-                 - (s_left_shoulder_lift*t395 + c_left_shoulder_lift*t396)) + (t447 + t429);  // (1, 24)
-  Y[110] = t2439;  // (1, 25)
-  Y[111] = 0.25*(s_left_shoulder_lift*t433 + t432*c_left_shoulder_lift
-                 - (s_left_shoulder_lift*t437 + t436*c_left_shoulder_lift));  // (1, 26)
-  Y[112] = t2440;  // (1, 27)
-  Y[113] = t2441;  // (1, 28)
-  Y[114] = t2442;  // (1, 29)
-  Y[115] = t2443;  // (1, 30)
-  Y[116] = t2444;  // (1, 31)
-  Y[117] = t2445;  // (1, 32)
-  Y[118] = t2446;  // (1, 33)
-  Y[119] = t2447;  // (1, 34)
-  Y[120] = t2448;  // (1, 35)
-  Y[121] = t2449;  // (1, 36)
-  Y[122] = t2450;  // (1, 37)
-  Y[123] = t2451;  // (1, 38)
-  Y[124] = t2452;  // (1, 39)
-  Y[125] = t2453;  // (1, 40)
-  Y[126] = t2454;  // (1, 41)
-  Y[127] = t2455;  // (1, 42)
   for (int i = 128; i <= 135; ++i) Y[i] = 0.0;  // (1, 43) to (1, 50): zero
   for (int i = 136; i <= 143; ++i) Y[i] = 0.0;  // (1, 51) to (1, 58): zero
   for (int i = 144; i <= 151; ++i) Y[i] = 0.0;  // (1, 59) to (1, 66): zero
@@ -4592,41 +4848,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 168; i <= 175; ++i) Y[i] = 0.0;  // (1, 83) to (2, 5): zero
   Y[176] = 0.0;  // (2, 6)
   Y[177] = 0.0;  // (2, 7)
-  Y[178] = 0.25*(t80 + t45);  // (2, 8)
-  Y[179] = 0.25*(t64 - t71);  // (2, 9)
-  Y[180] = 0.25*(-t76 + t87) + t55;  // (2, 10)
-  Y[181] = t56 + 0.25*(-t92 + t95);  // (2, 11)
-  Y[182] = t73 + t2456;  // (2, 12)
-  Y[183] = 0.25*(t115 - t108) + t100;  // (2, 13)
-  Y[184] = t124 + 0.25*(-t128 + t138);  // (2, 14)
-  Y[185] = t2457;  // (2, 15)
-  Y[186] = t2458;  // (2, 16)
-  Y[187] = t2459;  // (2, 17)
-  Y[188] = t2460;  // (2, 18)
-  Y[189] = t2461;  // (2, 19)
-  Y[190] = 0.25*(-(t255 + t256) + t244) + t273;  // (2, 20)
-  Y[191] = 0.25*(-(t288 + t291) + t300) + t281;  // (2, 21)
-  Y[192] = t2462;  // (2, 22)
-  Y[193] = t2463;  // (2, 23)
-  Y[194] = t2464;  // (2, 24)
-  Y[195] = t2465;  // (2, 25)
-  Y[196] = t2466;  // (2, 26)
-  Y[197] = (-(t494 + t495) + t467)*0.25 + t453;  // (2, 27)
-  Y[198] = t506 + 0.25*(t519 - (t528 + t531));  // (2, 28)
-  Y[199] = t2467;  // (2, 29)
-  Y[200] = t2468;  // (2, 30)
-  Y[201] = t2469;  // (2, 31)
-  Y[202] = t2470;  // (2, 32)
-  Y[203] = t2471;  // (2, 33)
-  Y[204] = 0.25*(t779 - (t774 + t775)) + t783;  // (2, 34)
-  Y[205] = 0.25*(-(t823 + t824) + t813) + t843;  // (2, 35)
-  Y[206] = t2472;  // (2, 36)
-  Y[207] = t2473;  // (2, 37)
-  Y[208] = t2474;  // (2, 38)
-  Y[209] = t2475;  // (2, 39)
-  Y[210] = t2476;  // (2, 40)
-  Y[211] = t1126 + 0.25*(t1119 - (t1077 + t1082));  // (2, 41)
-  Y[212] = 0.25*(t1170 - (t1198 + t1199)) + t1141;  // (2, 42)
   for (int i = 213; i <= 220; ++i) Y[i] = 0.0;  // (2, 43) to (2, 50): zero
   for (int i = 221; i <= 228; ++i) Y[i] = 0.0;  // (2, 51) to (2, 58): zero
   for (int i = 229; i <= 236; ++i) Y[i] = 0.0;  // (2, 59) to (2, 66): zero
@@ -4635,34 +4856,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 253; i <= 260; ++i) Y[i] = 0.0;  // (2, 83) to (3, 5): zero
   for (int i = 261; i <= 268; ++i) Y[i] = 0.0;  // (3, 6) to (3, 13): zero
   Y[269] = 0.0;  // (3, 14)
-  Y[270] = t2457;  // (3, 15)
-  Y[271] = t2458;  // (3, 16)
-  Y[272] = t2459;  // (3, 17)
-  Y[273] = t2460;  // (3, 18)
-  Y[274] = t2461;  // (3, 19)
-  Y[275] = t272 + (t254 + t243)*0.25;  // (3, 20)
-  Y[276] = t280 + 0.25*(-t291 + t299);  // (3, 21)
-  Y[277] = t2462;  // (3, 22)
-  Y[278] = t2463;  // (3, 23)
-  Y[279] = t2464;  // (3, 24)
-  Y[280] = t2465;  // (3, 25)
-  Y[281] = t2466;  // (3, 26)
-  Y[282] = t452 + (-t494 + t466)*0.25;  // (3, 27)
-  Y[283] = t505 + 0.25*(t518 - t528);  // (3, 28)
-  Y[284] = t2467;  // (3, 29)
-  Y[285] = t2468;  // (3, 30)
-  Y[286] = t2469;  // (3, 31)
-  Y[287] = t2470;  // (3, 32)
-  Y[288] = t2471;  // (3, 33)
-  Y[289] = t782 + 0.25*(t778 - (t773 + t775));  // (3, 34)
-  Y[290] = 0.25*(-(t822 + t824) + t812) + t842;  // (3, 35)
-  Y[291] = t2472;  // (3, 36)
-  Y[292] = t2473;  // (3, 37)
-  Y[293] = t2474;  // (3, 38)
-  Y[294] = t2475;  // (3, 39)
-  Y[295] = t2476;  // (3, 40)
-  Y[296] = t1125 + 0.25*(t1118 - t1077);  // (3, 41)
-  Y[297] = 0.25*(t1167 - (t1197 + t1199)) + t1140;  // (3, 42)
   for (int i = 298; i <= 305; ++i) Y[i] = 0.0;  // (3, 43) to (3, 50): zero
   for (int i = 306; i <= 313; ++i) Y[i] = 0.0;  // (3, 51) to (3, 58): zero
   for (int i = 314; i <= 321; ++i) Y[i] = 0.0;  // (3, 59) to (3, 66): zero
@@ -4671,27 +4864,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 338; i <= 345; ++i) Y[i] = 0.0;  // (3, 83) to (4, 5): zero
   for (int i = 346; i <= 353; ++i) Y[i] = 0.0;  // (4, 6) to (4, 13): zero
   for (int i = 354; i <= 361; ++i) Y[i] = 0.0;  // (4, 14) to (4, 21): zero
-  Y[362] = t2462;  // (4, 22)
-  Y[363] = t2463;  // (4, 23)
-  Y[364] = t2464;  // (4, 24)
-  Y[365] = t2465;  // (4, 25)
-  Y[366] = t2466;  // (4, 26)
-  Y[367] = t451 + 0.25*(t490 + t493 + t465);  // (4, 27)
-  Y[368] = 0.25*(t517 - t524) + t504;  // (4, 28)
-  Y[369] = t2467;  // (4, 29)
-  Y[370] = t2468;  // (4, 30)
-  Y[371] = t2469;  // (4, 31)
-  Y[372] = t2470;  // (4, 32)
-  Y[373] = t2471;  // (4, 33)
-  Y[374] = 0.25*(t777 - t773) + t781;  // (4, 34)
-  Y[375] = 0.25*(t751 + t811) + t841;  // (4, 35)
-  Y[376] = t2472;  // (4, 36)
-  Y[377] = t2473;  // (4, 37)
-  Y[378] = t2474;  // (4, 38)
-  Y[379] = t2475;  // (4, 39)
-  Y[380] = t2476;  // (4, 40)
-  Y[381] = t1124 + 0.25*(t1117 - (t1072 + t1065));  // (4, 41)
-  Y[382] = t1139 + 0.25*(t1165 - (t1196 + t1199));  // (4, 42)
   for (int i = 383; i <= 390; ++i) Y[i] = 0.0;  // (4, 43) to (4, 50): zero
   for (int i = 391; i <= 398; ++i) Y[i] = 0.0;  // (4, 51) to (4, 58): zero
   for (int i = 399; i <= 406; ++i) Y[i] = 0.0;  // (4, 59) to (4, 66): zero
@@ -4701,20 +4873,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 431; i <= 438; ++i) Y[i] = 0.0;  // (5, 6) to (5, 13): zero
   for (int i = 439; i <= 446; ++i) Y[i] = 0.0;  // (5, 14) to (5, 21): zero
   for (int i = 447; i <= 453; ++i) Y[i] = 0.0;  // (5, 22) to (5, 28): zero
-  Y[454] = 0.25*(t753 + t552);  // (5, 29)
-  Y[455] = 0.25*(t613 - t603);  // (5, 30)
-  Y[456] = t540 + 0.25*(-t631 + t642);  // (5, 31)
-  Y[457] = -t584 + 0.25*(-t678 + t673);  // (5, 32)
-  Y[458] = t624 + 0.25*(t365 + t413);  // (5, 33)
-  Y[459] = 0.25*(t737 - t761) + t710;  // (5, 34)
-  Y[460] = 0.25*(-t828 + t799) + t787;  // (5, 35)
-  Y[461] = -t886 + 0.25*(-t873 + t857);  // (5, 36)
-  Y[462] = 0.25*(-t897 + t922) + t931;  // (5, 37)
-  Y[463] = t974 + (t963 - t955)*0.25;  // (5, 38)
-  Y[464] = t971 + 0.25*(t1003 - t1016);  // (5, 39)
-  Y[465] = 0.25*(t1028 - t1036);  // (5, 40)
-  Y[466] = t1054 + 0.25*(t1105 + t1180);  // (5, 41)
-  Y[467] = 0.25*(t1062 + t1099) + t1051;  // (5, 42)
   for (int i = 468; i <= 475; ++i) Y[i] = 0.0;  // (5, 43) to (5, 50): zero
   for (int i = 476; i <= 483; ++i) Y[i] = 0.0;  // (5, 51) to (5, 58): zero
   for (int i = 484; i <= 491; ++i) Y[i] = 0.0;  // (5, 59) to (5, 66): zero
@@ -4725,13 +4883,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 524; i <= 531; ++i) Y[i] = 0.0;  // (6, 14) to (6, 21): zero
   for (int i = 532; i <= 539; ++i) Y[i] = 0.0;  // (6, 22) to (6, 29): zero
   for (int i = 540; i <= 545; ++i) Y[i] = 0.0;  // (6, 30) to (6, 35): zero
-  Y[546] = 0.25*(t864 + t937);  // (6, 36)
-  Y[547] = 0.25*(t900 - t899 - (-t909 + t910));  // (6, 37)
-  Y[548] = t880 + t881 + 0.25*(t892 + t891 - (t915 + t913));  // (6, 38)
-  Y[549] = -t928 + 0.25*(t895 - t868 - (t917 - t850));  // (6, 39)
-  Y[550] = 0.25*(t592 + t593 + t672) - t970;  // (6, 40)
-  Y[551] = t1048 + 0.25*(t1094 - t1070);  // (6, 41)
-  Y[552] = t1136 + 0.25*(t1157 + (t1182 + t1183));  // (6, 42)
   for (int i = 553; i <= 560; ++i) Y[i] = 0.0;  // (6, 43) to (6, 50): zero
   for (int i = 561; i <= 568; ++i) Y[i] = 0.0;  // (6, 51) to (6, 58): zero
   for (int i = 569; i <= 576; ++i) Y[i] = 0.0;  // (6, 59) to (6, 66): zero
@@ -4747,52 +4898,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[635] = 0.0;  // (7, 40)
   Y[636] = 0.0;  // (7, 41)
   Y[637] = 0.0;  // (7, 42)
-  Y[638] = 0.25*(t1237 - t1238);  // (7, 43)
-  Y[639] = 0.25*(t1224 - t1231 - (-t1232 + t1227));  // (7, 44)
-  Y[640] = t1217;  // (7, 45)
-  Y[641] = t1223;  // (7, 46)
   Y[642] = qdd_r[7];  // (7, 47)
-  Y[643] = -(t1301 - k8*t1217);  // (7, 48)
-  Y[644] = k8*t1223 + t1311;  // (7, 49)
-  Y[645] = 0.25*(t1251*s_right_shoulder_lift - t2477 - (s_right_shoulder_lift*t1248 - t2478)) + t1258;  // (7, 50)
-  Y[646] = t2479;  // (7, 51)
-  Y[647] = t1299 + (t1283*s_right_shoulder_lift - c_right_shoulder_lift*t1282
-                    - (-t1288*c_right_shoulder_lift + t1285*s_right_shoulder_lift))*0.25;  // (7, 52)
-  Y[648] = t1278 + (t1290*s_right_shoulder_lift - c_right_shoulder_lift*t1291
-                    - (-c_right_shoulder_lift*t1297 + s_right_shoulder_lift*t1296))*0.25;  // (7, 53)
-  Y[649] = 0.25*(t2477 - s_right_shoulder_lift*t1263 - (-t1274*s_right_shoulder_lift + t2478));  // (7, 54)
-  Y[650] = -t1324;  // (7, 55)
-  Y[651] = t1303;  // (7, 56)
-  Y[652] = t2480;  // (7, 57)
-  Y[653] = t2481;  // (7, 58)
-  Y[654] = t2482;  // (7, 59)
-  Y[655] = t2483;  // (7, 60)
-  Y[656] = (t1433*s_right_shoulder_lift - c_right_shoulder_lift*t1434
-            - (-c_right_shoulder_lift*t1435 + t1436*s_right_shoulder_lift))*0.25;  // (7, 61)
-  Y[657] = t2484;  // (7, 62)
-  Y[658] = t2485;  // (7, 63)
-  Y[659] = t2486;  // (7, 64)
-  Y[660] = t2487;  // (7, 65)
-  Y[661] = t2488;  // (7, 66)
-  Y[662] = t2489;  // (7, 67)
-  Y[663] = 0.25*(t1638*s_right_shoulder_lift - c_right_shoulder_lift*t1639
-                 - (-c_right_shoulder_lift*t1634 + t1635*s_right_shoulder_lift));  // (7, 68)
-  Y[664] = t2490;  // (7, 69)
-  Y[665] = t2491;  // (7, 70)
-  Y[666] = t2492;  // (7, 71)
-  Y[667] = t2493;  // (7, 72)
-  Y[668] = t2494;  // (7, 73)
-  Y[669] = t2495;  // (7, 74)
-  Y[670] = t2496;  // (7, 75)
-  Y[671] = t2497;  // (7, 76)
-  Y[672] = t2498;  // (7, 77)
-  Y[673] = t2499;  // (7, 78)
-  Y[674] = t2500;  // (7, 79)
-  Y[675] = t2501;  // (7, 80)
-  Y[676] = t2502;  // (7, 81)
-  Y[677] = t2503;  // (7, 82)
-  Y[678] = t2504;  // (7, 83)
-  Y[679] = t2505;  // (7, 84)
   for (int i = 680; i <= 687; ++i) Y[i] = 0.0;  // (8, 0) to (8, 7): zero
   for (int i = 688; i <= 695; ++i) Y[i] = 0.0;  // (8, 8) to (8, 15): zero
   for (int i = 696; i <= 703; ++i) Y[i] = 0.0;  // (8, 16) to (8, 23): zero
@@ -4801,41 +4907,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 720; i <= 727; ++i) Y[i] = 0.0;  // (8, 40) to (8, 47): zero
   Y[728] = 0.0;  // (8, 48)
   Y[729] = 0.0;  // (8, 49)
-  Y[730] = (t1243 + t1304)*0.25;  // (8, 50)
-  Y[731] = (t1267 - t1270)*0.25;  // (8, 51)
-  Y[732] = 0.25*(-t1284 + t1279) + t1240;  // (8, 52)
-  Y[733] = 0.25*(t1293 - t1295) - t1259;  // (8, 53)
-  Y[734] = t1277 + t2506;  // (8, 54)
-  Y[735] = t1322 + 0.25*(t1313 + t1315 + t1319);  // (8, 55)
-  Y[736] = 0.25*(t1329 - t1332) + t1337;  // (8, 56)
-  Y[737] = t2507;  // (8, 57)
-  Y[738] = t2508;  // (8, 58)
-  Y[739] = t2509;  // (8, 59)
-  Y[740] = t2510;  // (8, 60)
-  Y[741] = t2511;  // (8, 61)
-  Y[742] = t1476 + 0.25*(-(t1446 + t1451) + t1465);  // (8, 62)
-  Y[743] = 0.25*(-(t1496 + t1500) + t1491) + t1508;  // (8, 63)
-  Y[744] = t2512;  // (8, 64)
-  Y[745] = t2513;  // (8, 65)
-  Y[746] = t2514;  // (8, 66)
-  Y[747] = t2515;  // (8, 67)
-  Y[748] = t2516;  // (8, 68)
-  Y[749] = t1700 + 0.25*(t1654 - (t1674 + t1684));  // (8, 69)
-  Y[750] = 0.25*(t1746 - (t1735 + t1737)) + t1710;  // (8, 70)
-  Y[751] = t2517;  // (8, 71)
-  Y[752] = t2518;  // (8, 72)
-  Y[753] = t2519;  // (8, 73)
-  Y[754] = t2520;  // (8, 74)
-  Y[755] = t2521;  // (8, 75)
-  Y[756] = t1927 + 0.25*(t1971 - (t1933 + t1941));  // (8, 76)
-  Y[757] = 0.25*(t2053 - (t2032 + t2039)) + t2006;  // (8, 77)
-  Y[758] = t2522;  // (8, 78)
-  Y[759] = t2523;  // (8, 79)
-  Y[760] = t2524;  // (8, 80)
-  Y[761] = t2525;  // (8, 81)
-  Y[762] = t2526;  // (8, 82)
-  Y[763] = t2348 + (t2324 - (t2297 + t2299))*0.25;  // (8, 83)
-  Y[764] = 0.25*(t2427 - (t2384 + t2389)) + t2361;  // (8, 84)
   for (int i = 765; i <= 772; ++i) Y[i] = 0.0;  // (9, 0) to (9, 7): zero
   for (int i = 773; i <= 780; ++i) Y[i] = 0.0;  // (9, 8) to (9, 15): zero
   for (int i = 781; i <= 788; ++i) Y[i] = 0.0;  // (9, 16) to (9, 23): zero
@@ -4844,34 +4915,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 805; i <= 812; ++i) Y[i] = 0.0;  // (9, 40) to (9, 47): zero
   for (int i = 813; i <= 820; ++i) Y[i] = 0.0;  // (9, 48) to (9, 55): zero
   Y[821] = 0.0;  // (9, 56)
-  Y[822] = t2507;  // (9, 57)
-  Y[823] = t2508;  // (9, 58)
-  Y[824] = t2509;  // (9, 59)
-  Y[825] = t2510;  // (9, 60)
-  Y[826] = t2511;  // (9, 61)
-  Y[827] = t1475 + 0.25*(t1464 - t1451);  // (9, 62)
-  Y[828] = t1507 + 0.25*(-t1496 + t1490);  // (9, 63)
-  Y[829] = t2512;  // (9, 64)
-  Y[830] = t2513;  // (9, 65)
-  Y[831] = t2514;  // (9, 66)
-  Y[832] = t2515;  // (9, 67)
-  Y[833] = t2516;  // (9, 68)
-  Y[834] = 0.25*(t1650 - (t1674 + t1683)) + t1699;  // (9, 69)
-  Y[835] = 0.25*(t1745 - (t1736 + t1735)) + t1709;  // (9, 70)
-  Y[836] = t2517;  // (9, 71)
-  Y[837] = t2518;  // (9, 72)
-  Y[838] = t2519;  // (9, 73)
-  Y[839] = t2520;  // (9, 74)
-  Y[840] = t2521;  // (9, 75)
-  Y[841] = t1923 + 0.25*(-(t1937 + t1933) + t1970);  // (9, 76)
-  Y[842] = t2005 + 0.25*(-(t2032 + t2038) + t2052);  // (9, 77)
-  Y[843] = t2522;  // (9, 78)
-  Y[844] = t2523;  // (9, 79)
-  Y[845] = t2524;  // (9, 80)
-  Y[846] = t2525;  // (9, 81)
-  Y[847] = t2526;  // (9, 82)
-  Y[848] = t2347 + 0.25*(-(t2297 + t2298) + t2323);  // (9, 83)
-  Y[849] = 0.25*(-(t2384 + t2388) + t2426) + t2360;  // (9, 84)
   for (int i = 850; i <= 857; ++i) Y[i] = 0.0;  // (10, 0) to (10, 7): zero
   for (int i = 858; i <= 865; ++i) Y[i] = 0.0;  // (10, 8) to (10, 15): zero
   for (int i = 866; i <= 873; ++i) Y[i] = 0.0;  // (10, 16) to (10, 23): zero
@@ -4880,27 +4923,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 890; i <= 897; ++i) Y[i] = 0.0;  // (10, 40) to (10, 47): zero
   for (int i = 898; i <= 905; ++i) Y[i] = 0.0;  // (10, 48) to (10, 55): zero
   for (int i = 906; i <= 913; ++i) Y[i] = 0.0;  // (10, 56) to (10, 63): zero
-  Y[914] = t2512;  // (10, 64)
-  Y[915] = t2513;  // (10, 65)
-  Y[916] = t2514;  // (10, 66)
-  Y[917] = t2515;  // (10, 67)
-  Y[918] = t2516;  // (10, 68)
-  Y[919] = 0.25*(t1645 - t1674) + t1698;  // (10, 69)
-  Y[920] = (t1744 + (t1732 + t1734))*0.25 + t1708;  // (10, 70)
-  Y[921] = t2517;  // (10, 71)
-  Y[922] = t2518;  // (10, 72)
-  Y[923] = t2519;  // (10, 73)
-  Y[924] = t2520;  // (10, 74)
-  Y[925] = t2521;  // (10, 75)
-  Y[926] = t1922 + 0.25*(-t1937 + t1969);  // (10, 76)
-  Y[927] = t2004 + 0.25*(t1951 + t2051);  // (10, 77)
-  Y[928] = t2522;  // (10, 78)
-  Y[929] = t2523;  // (10, 79)
-  Y[930] = t2524;  // (10, 80)
-  Y[931] = t2525;  // (10, 81)
-  Y[932] = t2526;  // (10, 82)
-  Y[933] = t2346 + 0.25*(-t2297 + t2322);  // (10, 83)
-  Y[934] = t2359 + (-(t2388 + t2383) + t2425)*0.25;  // (10, 84)
   for (int i = 935; i <= 942; ++i) Y[i] = 0.0;  // (11, 0) to (11, 7): zero
   for (int i = 943; i <= 950; ++i) Y[i] = 0.0;  // (11, 8) to (11, 15): zero
   for (int i = 951; i <= 958; ++i) Y[i] = 0.0;  // (11, 16) to (11, 23): zero
@@ -4910,20 +4932,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 983; i <= 990; ++i) Y[i] = 0.0;  // (11, 48) to (11, 55): zero
   for (int i = 991; i <= 998; ++i) Y[i] = 0.0;  // (11, 56) to (11, 63): zero
   for (int i = 999; i <= 1005; ++i) Y[i] = 0.0;  // (11, 64) to (11, 70): zero
-  Y[1006] = 0.25*(t1772 + t1878);  // (11, 71)
-  Y[1007] = (-t1806 + t1814)*0.25;  // (11, 72)
-  Y[1008] = 0.25*(-t1846 + t1862) + t1749;  // (11, 73)
-  Y[1009] = t1793 + 0.25*(t1896 - t1889);  // (11, 74)
-  Y[1010] = 0.25*(t1548 + t1620) + t1828;  // (11, 75)
-  Y[1011] = t1991 + 0.25*(t1979 - t1949);  // (11, 76)
-  Y[1012] = t2057 + 0.25*(-t2023 + t2045);  // (11, 77)
-  Y[1013] = 0.25*(-t2102 + t2085) + t2068;  // (11, 78)
-  Y[1014] = 0.25*(t2122 - t2138) + t2112;  // (11, 79)
-  Y[1015] = -t2156 + 0.25*(-t2177 + t2188);  // (11, 80)
-  Y[1016] = -t2152 + 0.25*(-t2210 + t2222);  // (11, 81)
-  Y[1017] = 0.25*(-t2248 + t2256);  // (11, 82)
-  Y[1018] = t2334 + 0.25*(-t2301 + t2309);  // (11, 83)
-  Y[1019] = t2364 + 0.25*(t2415 + t2291);  // (11, 84)
   for (int i = 1020; i <= 1027; ++i) Y[i] = 0.0;  // (12, 0) to (12, 7): zero
   for (int i = 1028; i <= 1035; ++i) Y[i] = 0.0;  // (12, 8) to (12, 15): zero
   for (int i = 1036; i <= 1043; ++i) Y[i] = 0.0;  // (12, 16) to (12, 23): zero
@@ -4934,13 +4942,6 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   for (int i = 1076; i <= 1083; ++i) Y[i] = 0.0;  // (12, 56) to (12, 63): zero
   for (int i = 1084; i <= 1091; ++i) Y[i] = 0.0;  // (12, 64) to (12, 71): zero
   for (int i = 1092; i <= 1097; ++i) Y[i] = 0.0;  // (12, 72) to (12, 77): zero
-  Y[1098] = 0.25*(t2082 + t2205);  // (12, 78)
-  Y[1099] = 0.25*(t2126 - t2143);  // (12, 79)
-  Y[1100] = -t2065 + 0.25*(t2190 - t2175);  // (12, 80)
-  Y[1101] = -t2109 + 0.25*(-t2204 + t2220);  // (12, 81)
-  Y[1102] = t2151 + 0.25*(t1817 + t2168);  // (12, 82)
-  Y[1103] = 0.25*(t2315 - t2295) + t2339;  // (12, 83)
-  Y[1104] = t2356 + 0.25*(t2385 + t2386 + t2418);  // (12, 84)
 }
 
 }  // namespace dual_ur3

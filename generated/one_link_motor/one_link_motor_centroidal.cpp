@@ -12,12 +12,12 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k_rc = 0.10000000000000001;  // rc
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_rc*c_theta;
-  const double t1 = k_rc*s_theta;
   com[0] = t0;  // x
-  com[1] = t1;  // y
-  com[2] = 0.0;  // z
-  J[0] = -t1;  // (0, 0)
   J[1] = t0;  // (1, 0)
+  const double t1 = k_rc*s_theta;
+  com[1] = t1;  // y
+  J[0] = -t1;  // (0, 0)
+  com[2] = 0.0;  // z
   J[2] = 0.0;  // (2, 0)
 }
 
@@ -32,17 +32,17 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t0 = qd[0]*qd[0];
   const double t1 = k0*t0;
   const double t2 = -t0*k_IXZ;
+  Adqd[0] = -t1*c_theta;  // p_x
+  Adqd[1] = -t1*s_theta;  // p_y
+  Adqd[3] = -t2*s_theta;  // L_x
+  Adqd[4] = c_theta*t2;  // L_y
   A[0] = -k0*s_theta;  // (0, 0)
   A[1] = k0*c_theta;  // (1, 0)
   A[2] = 0.0;  // (2, 0)
   A[3] = -k_IXZ*c_theta;  // (3, 0)
   A[4] = -k_IXZ*s_theta;  // (4, 0)
   A[5] = 0.00054805834808001287;  // (5, 0)
-  Adqd[0] = -t1*c_theta;  // p_x
-  Adqd[1] = -t1*s_theta;  // p_y
   Adqd[2] = 0.0;  // p_z
-  Adqd[3] = -t2*s_theta;  // L_x
-  Adqd[4] = c_theta*t2;  // L_y
   Adqd[5] = 0.0;  // L_z
 }
 

@@ -22,11 +22,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k3 = 0.016200000000000003;  // rc*M1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_f*qd[0];
+  F[0] = f_ext[1]*k_L1 + m_ext[2] + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0))
+      - (base_acc[0]*s_theta - base_acc[1]*c_theta)*k3;  // theta
   M[0] = k0;  // (0, 0)
   V[0] = 0.0;  // theta
   G[0] = 0.0;  // theta
-  F[0] = f_ext[1]*k_L1 + m_ext[2] + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0))
-      - (base_acc[0]*s_theta - base_acc[1]*c_theta)*k3;  // theta
 }
 
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric

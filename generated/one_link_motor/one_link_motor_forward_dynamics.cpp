@@ -28,8 +28,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t0 = k_f*qd[0];
   const double t1 = -qd[0];
   qdd[0] = k0*(tau[0] - (qd[0] > 0.0 ? t0 : (t1 > 0.0 ? t0 : 0.0)));  // theta
-  dqdd_dq[0] = 0.0;  // (0, 0)
   dqdd_dqd[0] = -(qd[0] > 0.0 ? k_f : (t1 > 0.0 ? k_f : 0.0))*k0;  // (0, 0)
+  dqdd_dq[0] = 0.0;  // (0, 0)
   Minv[0] = k0;  // (0, 0)
 }
 

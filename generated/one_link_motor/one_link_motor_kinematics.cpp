@@ -58,14 +58,14 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_L1*s_theta;
   const double t1 = c_theta*k_L1;
+  J[6] = -t0*c_theta + t1*s_theta;  // tool (0, 0)
+  J[7] = t1*c_theta + t0*s_theta;  // tool (1, 0)
   J[0] = 0.0;  // load (0, 0)
   J[1] = 0.0;  // load (1, 0)
   J[2] = 0.0;  // load (2, 0)
   J[3] = 0.0;  // load (3, 0)
   J[4] = 0.0;  // load (4, 0)
   J[5] = 1.0;  // load (5, 0)
-  J[6] = -t0*c_theta + t1*s_theta;  // tool (0, 0)
-  J[7] = t1*c_theta + t0*s_theta;  // tool (1, 0)
   J[8] = 0.0;  // tool (2, 0)
   J[9] = 0.0;  // tool (3, 0)
   J[10] = 0.0;  // tool (4, 0)
@@ -80,13 +80,13 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t1 = t0*c_theta;
   const double t2 = t0*s_theta;
   Jd[0] = -t1;  // (0, 0)
+  Jdqd[0] = -t1*qd[0];  // v_x
   Jd[1] = -t2;  // (1, 0)
+  Jdqd[1] = -t2*qd[0];  // v_y
   Jd[2] = 0.0;  // (2, 0)
   Jd[3] = 0.0;  // (3, 0)
   Jd[4] = 0.0;  // (4, 0)
   Jd[5] = 0.0;  // (5, 0)
-  Jdqd[0] = -t1*qd[0];  // v_x
-  Jdqd[1] = -t2*qd[0];  // v_y
   Jdqd[2] = 0.0;  // v_z
   Jdqd[3] = 0.0;  // w_x
   Jdqd[4] = 0.0;  // w_y
@@ -100,9 +100,9 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = qd[0]*qd[0]*k_L1;
-  for (int i = 0; i <= 5; ++i) Jdqd[i] = 0.0;  // load v_x to load w_z: zero
   Jdqd[6] = -t0*c_theta;  // tool v_x
   Jdqd[7] = -t0*s_theta;  // tool v_y
+  for (int i = 0; i <= 5; ++i) Jdqd[i] = 0.0;  // load v_x to load w_z: zero
   Jdqd[8] = 0.0;  // tool v_z
   Jdqd[9] = 0.0;  // tool w_x
   Jdqd[10] = 0.0;  // tool w_y

@@ -13,11 +13,11 @@ namespace one_link_motor {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept {
   (void)q;
   const double t0 = -qd[0];
+  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));  // (0, 2)
+  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));  // (0, 4)
   Y[0] = qdd[0];  // (0, 0)
   Y[1] = (qd[0] > 0.0 ? qd[0] : 0.0);  // (0, 1)
-  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));  // (0, 2)
   Y[3] = (qd[0] > 0.0 ? 1.0 : 0.0);  // (0, 3)
-  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));  // (0, 4)
 }
 
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
@@ -27,11 +27,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   (void)q;
   (void)qd_r;
   const double t0 = -qd[0];
+  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));  // (0, 2)
+  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));  // (0, 4)
   Y[0] = qdd_r[0];  // (0, 0)
   Y[1] = (qd[0] > 0.0 ? qd[0] : 0.0);  // (0, 1)
-  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));  // (0, 2)
   Y[3] = (qd[0] > 0.0 ? 1.0 : 0.0);  // (0, 3)
-  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));  // (0, 4)
 }
 
 }  // namespace one_link_motor

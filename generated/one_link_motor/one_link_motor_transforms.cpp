@@ -12,8 +12,9 @@ void transforms(const double* q, double* T) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = -s_theta;
-  T[0] = c_theta;  // load (0, 0)
   T[1] = t0;  // load (0, 1)
+  T[17] = t0;  // tool (0, 1)
+  T[0] = c_theta;  // load (0, 0)
   T[2] = 0.0;  // load (0, 2)
   T[3] = 0.0;  // load (0, 3)
   T[4] = s_theta;  // load (1, 0)
@@ -29,7 +30,6 @@ void transforms(const double* q, double* T) noexcept {
   T[14] = 0.0;  // load (3, 2)
   T[15] = 1.0;  // load (3, 3)
   T[16] = c_theta;  // tool (0, 0)
-  T[17] = t0;  // tool (0, 1)
   T[18] = 0.0;  // tool (0, 2)
   T[19] = c_theta*k_L1;  // tool (0, 3)
   T[20] = s_theta;  // tool (1, 0)

@@ -21,24 +21,24 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t1 = c_q3*k1 + k2;
   const double t2 = s_q3*k1;
   const double t3 = -c_q2*t1 + s_q2*t2;
-  const double t4 = t0*t3;
-  const double t5 = k0*c_q1;
-  const double t6 = t5*t3;
-  const double t7 = s_q2*t1;
-  const double t8 = c_q2*t2;
+  const double t4 = s_q2*t1;
+  const double t5 = c_q2*t2;
+  com[2] = (k3 + t5 + t4)*k0;  // z
+  J[1] = -(-t4 - c_q2*k1*s_q3)*t0;  // (0, 1)
+  const double t6 = t0*t3;
+  com[0] = t6;  // x
+  J[3] = t6;  // (1, 0)
+  J[7] = -k0*t3;  // (2, 1)
+  const double t7 = k0*c_q1;
+  J[4] = -(t4 + t5)*t7;  // (1, 1)
+  const double t8 = t7*t3;
+  com[1] = -t8;  // y
+  J[0] = t8;  // (0, 0)
   const double t9 = c_q2*s_q3;
   const double t10 = s_q2*c_q3;
-  com[0] = t4;  // x
-  com[1] = -t6;  // y
-  com[2] = (k3 + t8 + t7)*k0;  // z
-  J[0] = t6;  // (0, 0)
-  J[1] = -(-t7 - c_q2*k1*s_q3)*t0;  // (0, 1)
   J[2] = -k4*s_q1*(-t9 - t10);  // (0, 2)
-  J[3] = t4;  // (1, 0)
-  J[4] = -(t7 + t8)*t5;  // (1, 1)
   J[5] = -k4*c_q1*(t9 + t10);  // (1, 2)
   J[6] = 0.0;  // (2, 0)
-  J[7] = -k0*t3;  // (2, 1)
   J[8] = k4*(c_q2*c_q3 - s_q2*s_q3);  // (2, 2)
 }
 
@@ -66,46 +66,63 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t2 = s_q3*k0;
   const double t3 = s_q2*t2;
   const double t4 = t1 + t3;
+  A[0] = c_q1*t4;  // (0, 0)
+  A[3] = s_q1*t4;  // (1, 0)
+  A[7] = -t4;  // (2, 1)
   const double t5 = s_q2*t0;
   const double t6 = -t5*s_q1;
   const double t7 = -s_q3*k0;
   const double t8 = c_q2*t7;
   const double t9 = t8*s_q1;
   const double t10 = t6 + t9;
+  A[1] = -t10;  // (0, 1)
   const double t11 = c_q2*s_q3;
   const double t12 = s_q2*c_q3;
   const double t13 = -t11 - t12;
-  const double t14 = t13*s_q1;
-  const double t15 = c_q1*t5;
-  const double t16 = c_q2*c_q1;
-  const double t17 = t2*t16;
-  const double t18 = t15 + t17;
-  const double t19 = (t11 + t12)*c_q1;
+  const double t14 = (t11 + t12)*c_q1;
+  A[5] = -t14*k0;  // (1, 2)
+  const double t15 = t13*s_q1;
+  A[2] = -t15*k0;  // (0, 2)
+  const double t16 = c_q1*t5;
+  const double t17 = c_q2*c_q1;
+  const double t18 = t2*t17;
+  const double t19 = t16 + t18;
+  A[4] = -t19;  // (1, 1)
   const double t20 = c_q2*c_q3 - s_q2*s_q3;
+  A[8] = t20*k0;  // (2, 2)
   const double t21 = 1.25 + 0.25*(c_q3*c_q3);
   const double t22 = (k0 + 0.25*c_q3)*s_q3;
   const double t23 = s_q2*t22;
   const double t24 = -c_q2*t21 + t23;
   const double t25 = 0.25*(s_q3*s_q3) - c_q3;
-  const double t26 = c_q2*t22;
-  const double t27 = -s_q2*t25 + t26;
-  const double t28 = s_q2*t24 + (t1 + t3) - c_q2*t27;
-  const double t29 = -t28;
-  const double t30 = k2 + c_q2*t2 + t5;
-  const double t31 = t30*t4;
-  const double t32 = t4*t4;
-  const double t33 = c_q3 + 1.5;
-  const double t34 = s_q2 + k_l1;
-  const double t35 = -t30*k4 + t34*k0;
-  const double t36 = t29 + k3*t31;
-  const double t37 = -k3*t10;
-  const double t38 = -t33;
-  const double t39 = k3*t32 + t38;
-  const double t40 = -k4*t4 - c_q2*k0;
-  const double t41 = s_q2*t21 + t26;
-  const double t42 = c_q2*t25 + t23;
+  const double t26 = c_q2*t25 + t23;
+  const double t27 = c_q2*t22;
+  const double t28 = -s_q2*t25 + t27;
+  const double t29 = s_q2*t24 + (t1 + t3) - c_q2*t28;
+  const double t30 = s_q2*t21 + t27;
+  A[15] = -(s_q2*t30 - 1.5 + (c_q2*t26 + k3*t4*t4));  // (5, 0)
+  const double t31 = -t29;
+  const double t32 = k2 + c_q2*t2 + t5;
+  const double t33 = t32*t4;
+  A[9] = s_q1*(t31 + t33*k3);  // (3, 0)
+  const double t34 = t31 + k3*t33;
+  A[12] = -t34*c_q1;  // (4, 0)
+  const double t35 = t4*t4;
+  const double t36 = c_q3 + 1.5;
+  A[10] = t16 + (t18 + t36*c_q1) - k3*(t32*t19 + c_q1*t35);  // (3, 1)
+  const double t37 = -t36;
+  const double t38 = s_q2 + k_l1;
+  const double t39 = -t32*k4 + t38*k0;
+  A[11] = t14*t39 + c_q1*(0.25 + t20*(c_q2*k0 + k4*t4));  // (3, 2)
+  const double t40 = -k3*t10;
+  const double t41 = k3*t35 + t37;
+  A[13] = -(t32*t40 + (t6 + t9) + t41*s_q1);  // (4, 1)
+  const double t42 = -k4*t4 - c_q2*k0;
+  A[14] = -((-0.25 + t20*t42)*s_q1 + t15*t39);  // (4, 2)
+  A[17] = -(t14*s_q1*t42 + t15*c_q1*t42);  // (5, 2)
   const double t43 = k3*s_q1;
-  const double t44 = k3*c_q1*t10 + t43*t18;
+  const double t44 = k3*c_q1*t10 + t43*t19;
+  A[16] = t4*t44;  // (5, 1)
   const double t45 = -qd[2]*k0;
   const double t46 = c_q1*qd[0];
   const double t47 = c_q2*qd[1];
@@ -118,73 +135,56 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t54 = s_q2*t53;
   const double t55 = t13*t46 + (t50 - t48 + (t54 - t52))*s_q1;
   const double t56 = qd[2]*t2;
-  const double t57 = s_q2*t56;
-  const double t58 = k0*(t49*s_q1);
-  const double t59 = -t5*t46 + (((-t52*(k0*s_q1) + t8*t46) + t57*s_q1) + t58*s_q3);
-  const double t60 = t47*t0;
-  const double t61 = -t60*s_q1;
-  const double t62 = t59 + t61;
-  const double t63 = s_q2*k0*t51 + (t47*t2 + c_q2*t56);
-  const double t64 = t0*t49;
-  const double t65 = t63 + t64;
+  const double t57 = s_q2*k0*t51 + (t47*t2 + c_q2*t56);
+  const double t58 = s_q2*t56;
+  const double t59 = k0*(t49*s_q1);
+  const double t60 = -t5*t46 + (((-t52*(k0*s_q1) + t8*t46) + t58*s_q1) + t59*s_q3);
+  const double t61 = t47*t0;
+  const double t62 = t0*t49;
+  const double t63 = -t61*s_q1;
+  const double t64 = t60 + t63;
+  const double t65 = t57 + t62;
   const double t66 = s_q1*qd[0];
   const double t67 = (t48 - t50 + (t52 - t54))*c_q1 + t66*t13;
-  const double t68 = t4*t46 + t65*s_q1;
-  const double t69 = t7*c_q1*t49 + (t60*c_q1 - t66*t5);
-  const double t70 = c_q1*k0;
-  const double t71 = (t52*t70 - t57*c_q1) + t66*t8;
-  const double t72 = t69 + t71;
-  const double t73 = -(s_q2*t51 + t47*s_q3 + (c_q2*t53 + c_q3*t49));
-  const double t74 = t7*t49 - t57 + (t60 + t52*k0);
+  const double t68 = t7*c_q1*t49 + (t61*c_q1 - t66*t5);
+  const double t69 = t7*t49 - t58 + (t61 + t52*k0);
+  Adqd[0] = t45*t55 - qd[1]*t64 + qd[0]*(c_q1*t65 - t66*t4);  // p_x
+  const double t70 = t4*t46 + t65*s_q1;
+  const double t71 = c_q1*k0;
+  const double t72 = (t52*t71 - t58*c_q1) + t66*t8;
+  const double t73 = t68 + t72;
+  Adqd[1] = t67*t45 - qd[1]*t73 + t70*qd[0];  // p_y
+  const double t74 = -(s_q2*t51 + t47*s_q3 + (c_q2*t53 + c_q3*t49));
+  Adqd[2] = t74*(qd[2]*k0) - qd[1]*t65;  // p_z
   const double t75 = t65*(2.0*t4);
   const double t76 = -0.25*qd[0];
-  const double t77 = t73*t4;
-  const double t78 = t74*t4 + t30*t65;
+  const double t77 = t74*t4;
+  const double t78 = t69*t4 + t32*t65;
   const double t79 = t51*(s_q3*0.5) + t53;
   const double t80 = -0.25*s_q3*t53 + c_q3*(0.25*t51 + qd[2]*k0);
   const double t81 = -t22*t49 + c_q2*t80;
   const double t82 = t47*t22 + s_q2*t80;
   const double t83 = c_q3*0.5*t53;
-  const double t84 = -(t47*t24 + (t63 + t64) + t27*t49 - c_q2*(t81 - (s_q2*t79 + t47*t25))
+  const double t84 = -(t47*t24 + (t57 + t62) + t28*t49 - c_q2*(t81 - (s_q2*t79 + t47*t25))
                        + s_q2*(t21*t49 + c_q2*t83 + t82));
-  const double t85 = qd[1]*(t69 - c_q1*t53 + t71 + t39*t66 - k3*(t74*t18 + t75*c_q1 + t30*t72))
-      + qd[2]*(((k4*t65 - t49*k0)*c_q1 + t66*t40)*t20 + (s_q1*t76 + k4*c_q1*t77 - k4*(t30*t67 + t74*t19)
-                                                         + k0*(t67*t34 + (t47*t19 + t73*t16))))
-      + (t36*t46 + s_q1*(t78*k3 + t84))*qd[0];
-  const double t86 = -(qd[1]*(t59 + t61 + (t38 + k3*t32)*t46 + (t53 + t75*k3)*s_q1 - k3*(t74*t10 + t30*t62))
-                       + qd[2]*((t14*t47 + t34*t55)*k0 + (c_q1*t76 + t58*t20 - (t73*s_q1 + t20*t46)*(c_q2*k0))
-                                - k4*(s_q1*t77 + t14*t74 + t30*t55 + t68*t20))
-                       + (t66*(t28 - k3*t31) + c_q1*(t84 + k3*t78))*qd[0]);
-  const double t87 = (k3*t75 + (t47*t41 + (-s_q1*k6*t46 - t66*(c_q1*k7))*t32 - t42*t49)
+  const double t85 = (k3*t75 + (t47*t30 + (-s_q1*k6*t46 - t66*(c_q1*k7))*t35 - t26*t49)
                       + c_q2*(c_q2*t79 - t25*t49 + t82) + (t47*t21 - s_q2*t83 + t81)*s_q2)*qd[0];
-  const double t88 = c_q1*t55 + t19*t46 + t67*s_q1;
-  const double t89 = qd[1]*(t65*t44 + (k3*(c_q1*t62 + t18*t46) + (t66*t37 + t43*t72))*t4) - t87
-      - qd[2]*(c_q2*(-k0*t88 + t14*(k0*t66)) + (t14*(t66*k4*t4 + t49*t70) + t19*t58)
-               - ((t19*s_q1 + t14*c_q1)*t65 + t4*t88)*k4);
-  A[0] = c_q1*t4;  // (0, 0)
-  A[1] = -t10;  // (0, 1)
-  A[2] = -t14*k0;  // (0, 2)
-  A[3] = s_q1*t4;  // (1, 0)
-  A[4] = -t18;  // (1, 1)
-  A[5] = -t19*k0;  // (1, 2)
-  A[6] = 0.0;  // (2, 0)
-  A[7] = -t4;  // (2, 1)
-  A[8] = t20*k0;  // (2, 2)
-  A[9] = s_q1*(t29 + t31*k3);  // (3, 0)
-  A[10] = t15 + (t17 + t33*c_q1) - k3*(t30*t18 + c_q1*t32);  // (3, 1)
-  A[11] = t19*t35 + c_q1*(0.25 + t20*(c_q2*k0 + k4*t4));  // (3, 2)
-  A[12] = -t36*c_q1;  // (4, 0)
-  A[13] = -(t30*t37 + (t6 + t9) + t39*s_q1);  // (4, 1)
-  A[14] = -((-0.25 + t20*t40)*s_q1 + t14*t35);  // (4, 2)
-  A[15] = -(s_q2*t41 - 1.5 + (c_q2*t42 + k3*t4*t4));  // (5, 0)
-  A[16] = t4*t44;  // (5, 1)
-  A[17] = -(t19*s_q1*t40 + t14*c_q1*t40);  // (5, 2)
-  Adqd[0] = t45*t55 - qd[1]*t62 + qd[0]*(c_q1*t65 - t66*t4);  // p_x
-  Adqd[1] = t67*t45 - qd[1]*t72 + t68*qd[0];  // p_y
-  Adqd[2] = t73*(qd[2]*k0) - qd[1]*t65;  // p_z
-  Adqd[3] = t85;  // L_x
+  const double t86 = -(qd[1]*(t60 + t63 + (t37 + k3*t35)*t46 + (t53 + t75*k3)*s_q1 - k3*(t69*t10 + t32*t64))
+                       + qd[2]*((t15*t47 + t38*t55)*k0 + (c_q1*t76 + t59*t20 - (t74*s_q1 + t20*t46)*(c_q2*k0))
+                                - k4*(s_q1*t77 + t15*t69 + t32*t55 + t70*t20))
+                       + (t66*(t29 - k3*t33) + c_q1*(t84 + k3*t78))*qd[0]);
+  const double t87 = qd[1]*(t68 - c_q1*t53 + t72 + t41*t66 - k3*(t69*t19 + t75*c_q1 + t32*t73))
+      + qd[2]*(((k4*t65 - t49*k0)*c_q1 + t66*t42)*t20 + (s_q1*t76 + k4*c_q1*t77 - k4*(t32*t67 + t69*t14)
+                                                         + k0*(t67*t38 + (t47*t14 + t74*t17))))
+      + (t34*t46 + s_q1*(t78*k3 + t84))*qd[0];
+  const double t88 = c_q1*t55 + t14*t46 + t67*s_q1;
+  const double t89 = qd[1]*(t65*t44 + (k3*(c_q1*t64 + t19*t46) + (t66*t40 + t43*t73))*t4) - t85
+      - qd[2]*(c_q2*(-k0*t88 + t15*(k0*t66)) + (t15*(t66*k4*t4 + t49*t71) + t14*t59)
+               - ((t14*s_q1 + t15*c_q1)*t65 + t4*t88)*k4);
+  Adqd[3] = t87;  // L_x
   Adqd[4] = t86;  // L_y
   Adqd[5] = t89;  // L_z
+  A[6] = 0.0;  // (2, 0)
 }
 
 }  // namespace puma3_simplified

@@ -30,45 +30,45 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
   const double t0 = (k1 + 0.25*c_q3)*s_q3;
+  M[0] = k0 - c_q2*(c_q2*(0.25*(s_q3*s_q3) - c_q3) + s_q2*t0)
+      - s_q2*(s_q2*(1.25 + 0.25*(c_q3*c_q3)) + c_q2*t0);  // (0, 0)
   const double t1 = c_q3*k1;
   const double t2 = 0.25 + t1;
+  M[5] = t2;  // (1, 2)
+  M[7] = t2;  // (2, 1)
   const double t3 = s_q2*s_q3;
   const double t4 = qd[1]*s_q2*qd[0];
   const double t5 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t6 = qd[1] + qd[2];
   const double t7 = 2.0*(k1*t4 + t5*(0.25*t6));
+  V[0] = t3*t7 - c_q2*(t5*t6 + 2.5*t4 + c_q3*t7);  // q1
   const double t8 = qd[0]*qd[0];
   const double t9 = c_q2*s_q2*t8;
   const double t10 = (t9*c_q3 + s_q3*(qd[1]*qd[1] + c_q2*c_q2*t8))*k1;
   const double t11 = (t3 - c_q2*c_q3)*qd[0];
   const double t12 = t5*t11;
   const double t13 = -t12*0.25;
+  V[1] = t10 + (t9*1.25 + t13) - (t12*(c_q3*k1) + s_q3*k1*(t11*t11 + t6*t6));  // q2
+  V[2] = t10 + t13;  // q3
   const double t14 = (-t3*k_g + c_q2*k_g*c_q3)*k1;
+  G[1] = t14 + k5*c_q2;  // q2
+  G[2] = t14;  // q3
   const double t15 = f_ext[2] - m_ext[1];
   const double t16 = base_acc[1]*s_q1 + c_q1*base_acc[0];
+  F[0] = s_q2*(t15*s_q3 + c_q3*m_ext[0]) - c_q2*(f_ext[2] - s_q3*m_ext[0] + t15*c_q3)
+      - (-t3*k1*t16 + c_q2*t16*(t1 + k6));  // q1
   const double t17 = -base_acc[0]*s_q1 + base_acc[1]*c_q1;
   const double t18 = base_acc[2]*c_q2 - s_q2*t17;
   const double t19 = (-(base_acc[2]*s_q2 + c_q2*t17)*s_q3 + t18*c_q3)*k1 + m_ext[2];
-  M[0] = k0 - c_q2*(c_q2*(0.25*(s_q3*s_q3) - c_q3) + s_q2*t0)
-      - s_q2*(s_q2*(1.25 + 0.25*(c_q3*c_q3)) + c_q2*t0);  // (0, 0)
+  F[1] = (c_q3 + 1.0)*f_ext[1] + f_ext[0]*s_q3 + t18*k6 + t19;  // q2
+  F[2] = t19 + f_ext[1];  // q3
   M[1] = 0.0;  // (0, 1)
   M[2] = 0.0;  // (0, 2)
   M[3] = 0.0;  // (1, 0)
   M[4] = c_q3 + k2;  // (1, 1)
-  M[5] = t2;  // (1, 2)
   M[6] = 0.0;  // (2, 0)
-  M[7] = t2;  // (2, 1)
   M[8] = k3;  // (2, 2)
-  V[0] = t3*t7 - c_q2*(t5*t6 + 2.5*t4 + c_q3*t7);  // q1
-  V[1] = t10 + (t9*1.25 + t13) - (t12*(c_q3*k1) + s_q3*k1*(t11*t11 + t6*t6));  // q2
-  V[2] = t10 + t13;  // q3
   G[0] = 0.0;  // q1
-  G[1] = t14 + k5*c_q2;  // q2
-  G[2] = t14;  // q3
-  F[0] = s_q2*(t15*s_q3 + c_q3*m_ext[0]) - c_q2*(f_ext[2] - s_q3*m_ext[0] + t15*c_q3)
-      - (-t3*k1*t16 + c_q2*t16*(t1 + k6));  // q1
-  F[1] = (c_q3 + 1.0)*f_ext[1] + f_ext[0]*s_q3 + t18*k6 + t19;  // q2
-  F[2] = t19 + f_ext[1];  // q3
 }
 
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
@@ -82,16 +82,16 @@ void mass_matrix(const double* q, double* M) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = (k0 + 0.25*c_q3)*s_q3;
-  const double t1 = 0.25 + c_q3*k0;
   M[0] = k_I1 - s_q2*(-s_q2*0.25*(s_q3*s_q3) + c_q2*t0)
       + c_q2*(-s_q2*t0 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3)));  // (0, 0)
+  const double t1 = 0.25 + c_q3*k0;
+  M[5] = t1;  // (1, 2)
+  M[7] = t1;  // (2, 1)
   M[1] = 0.0;  // (0, 1)
   M[2] = 0.0;  // (0, 2)
   M[3] = 0.0;  // (1, 0)
   M[4] = c_q3 + k2;  // (1, 1)
-  M[5] = t1;  // (1, 2)
   M[6] = 0.0;  // (2, 0)
-  M[7] = t1;  // (2, 1)
   M[8] = k3;  // (2, 2)
 }
 
@@ -107,9 +107,9 @@ void gravity(const double* q, double* G) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = (-s_q2*k_g*s_q3 + c_q2*k_g*c_q3)*k2;
-  G[0] = 0.0;  // q1
   G[1] = k0*c_q2 + t0;  // q2
   G[2] = t0;  // q3
+  G[0] = 0.0;  // q1
 }
 
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
@@ -123,22 +123,22 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t1 = k0 + 0.25*c_q3;
   const double t2 = -0.25*s_q3*s_q3 + t1*c_q3;
   const double t3 = -(s_q2*c_q3*t0 + c_q2*t2)*s_q2 + (-s_q2*t2 + (-1.0 - c_q3*0.5)*(c_q2*s_q3))*c_q2;
-  const double t4 = 1.25 + c_q3 + 0.25*(c_q3*c_q3);
-  const double t5 = -s_q3*s_q3*0.25;
-  const double t6 = t1*s_q3;
-  const double t7 = c_q2*t6;
-  const double t8 = -s_q2*t6;
-  const double t9 = -c_q2*(s_q2*t4 + t7 + (t5*s_q2 + t7)) + s_q2*(-(t8 + c_q2*t5) - (t8 + c_q2*t4));
-  const double t10 = 0.5*qd[0];
-  const double t11 = -0.5*qd[0];
-  const double t12 = qd[2]*t0;
+  const double t4 = t1*s_q3;
+  const double t5 = 1.25 + c_q3 + 0.25*(c_q3*c_q3);
+  const double t6 = -s_q3*s_q3*0.25;
+  const double t7 = c_q2*t4;
+  const double t8 = -s_q2*t4;
+  const double t9 = -c_q2*(s_q2*t5 + t7 + (t6*s_q2 + t7)) + s_q2*(-(t8 + c_q2*t6) - (t8 + c_q2*t5));
   C[0] = (qd[2]*t3 + qd[1]*t9)*0.5;  // (0, 0)
+  const double t10 = 0.5*qd[0];
   C[1] = t9*t10;  // (0, 1)
   C[2] = t10*t3;  // (0, 2)
+  const double t11 = -0.5*qd[0];
   C[3] = t9*t11;  // (1, 0)
-  C[4] = t12;  // (1, 1)
-  C[5] = qd[1]*t0 + t12;  // (1, 2)
   C[6] = t11*t3;  // (2, 0)
+  const double t12 = qd[2]*t0;
+  C[5] = qd[1]*t0 + t12;  // (1, 2)
+  C[4] = t12;  // (1, 1)
   C[7] = qd[1]*0.5*s_q3;  // (2, 1)
   C[8] = 0.0;  // (2, 2)
 }

@@ -20,24 +20,24 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k0 + k_M3*(q[2] + k_C3);
   const double t1 = c_T2*t0 - k3*s_T2;
-  const double t2 = c_T1*k4;
-  const double t3 = t1*t2;
-  const double t4 = k4*s_T1;
-  const double t5 = t1*t4;
-  const double t6 = s_T2*t0;
+  const double t2 = s_T2*t0;
+  J[7] = t1*k4;  // (2, 1)
+  const double t3 = c_T1*k4;
+  J[1] = (-k3*c_T2 - t2)*t3;  // (0, 1)
+  const double t4 = t1*t3;
+  com[0] = t4;  // x
+  J[3] = t4;  // (1, 0)
+  const double t5 = k4*s_T1;
+  const double t6 = t1*t5;
+  com[1] = t6;  // y
+  J[0] = -t6;  // (0, 0)
   const double t7 = c_T2*k3;
+  J[4] = -(t2 + t7)*t5;  // (1, 1)
+  com[2] = (t2 - k5 + t7)*k4;  // z
   const double t8 = c_T2*k6;
-  com[0] = t3;  // x
-  com[1] = t5;  // y
-  com[2] = (t6 - k5 + t7)*k4;  // z
-  J[0] = -t5;  // (0, 0)
-  J[1] = (-k3*c_T2 - t6)*t2;  // (0, 1)
   J[2] = t8*c_T1;  // (0, 2)
-  J[3] = t3;  // (1, 0)
-  J[4] = -(t6 + t7)*t4;  // (1, 1)
   J[5] = t8*s_T1;  // (1, 2)
   J[6] = 0.0;  // (2, 0)
-  J[7] = t1*k4;  // (2, 1)
   J[8] = k6*s_T2;  // (2, 2)
 }
 
@@ -70,112 +70,112 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t0 = q[2] + k_C3;
   const double t1 = k0 + k_M3*t0;
   const double t2 = c_T2*t1 - k3*s_T2;
+  A[0] = -t2*s_T1;  // (0, 0)
+  A[3] = t2*c_T1;  // (1, 0)
+  A[7] = t2;  // (2, 1)
   const double t3 = s_T2*t1;
   const double t4 = c_T1*(-k3*c_T2 - t3);
+  A[1] = t4;  // (0, 1)
   const double t5 = c_T2*k_M3;
+  A[2] = c_T1*t5;  // (0, 2)
+  A[5] = t5*s_T1;  // (1, 2)
   const double t6 = c_T2*k3;
   const double t7 = t3 + t6;
-  const double t8 = t7*s_T1;
-  const double t9 = s_T2*k_M3;
-  const double t10 = t3 - k4 + t6;
-  const double t11 = t10*k5;
+  const double t8 = t3 - k4 + t6;
+  const double t9 = t7*s_T1;
+  A[4] = -t9;  // (1, 1)
+  const double t10 = s_T2*k_M3;
+  A[8] = t10;  // (2, 2)
+  const double t11 = t8*k5;
   const double t12 = k6 + k7*t0;
   const double t13 = c_T2*t12;
   const double t14 = t0*t0;
   const double t15 = t0*k9;
   const double t16 = k8 + t15 + t14*k_M3;
-  const double t17 = -t13 - t16*s_T2;
-  const double t18 = t12*s_T2;
-  const double t19 = t18 + c_T2*k10;
-  const double t20 = -c_T2*t17 - s_T2*t19;
-  const double t21 = c_T2*k11;
-  const double t22 = -k12*s_T2;
-  const double t23 = t21 + t22;
-  const double t24 = s_T2*k11 + c_T2*k12;
-  const double t25 = k_M3*(t14 + 0.0625) + (t15 + k13);
-  const double t26 = t2*t2;
-  const double t27 = c_T2*t0;
-  const double t28 = -k_A2*s_T2 + t27;
-  const double t29 = t28*s_T1;
-  const double t30 = -k_A2*c_T2 - s_T2*t0;
-  const double t31 = t2*s_T2;
-  const double t32 = -t31*k15;
-  const double t33 = c_T2*(t30*k_M3 + t10*k15) + t32;
-  const double t34 = -t2*k5;
-  const double t35 = t20 + t10*t34;
-  const double t36 = t28*c_T1;
-  const double t37 = -s_T2*k10 + t13;
-  const double t38 = t16*c_T2 - t18;
-  const double t39 = t4*s_T1 + t8*c_T1;
+  const double t17 = k_M3*(t14 + 0.0625) + (t15 + k13);
+  const double t18 = -t13 - t16*s_T2;
+  const double t19 = -s_T2*k10 + t13;
+  const double t20 = t12*s_T2;
+  const double t21 = t20 + c_T2*k10;
+  const double t22 = t16*c_T2 - t20;
+  const double t23 = -c_T2*t18 - s_T2*t21;
+  const double t24 = c_T2*k11;
+  const double t25 = -k12*s_T2;
+  const double t26 = t24 + t25;
+  A[9] = c_T1*(t2*t11 - t23) + t26*s_T1;  // (3, 0)
+  const double t27 = s_T2*k11 + c_T2*k12;
+  const double t28 = t2*t2;
+  A[13] = -(t4*t11 + s_T1*t27 + c_T1*(-t28*k5 + t17));  // (4, 1)
+  A[10] = -(c_T1*t27 - s_T1*t17 + k5*(t28*s_T1 + t8*t9));  // (3, 1)
+  const double t29 = c_T2*t0;
+  const double t30 = -k_A2*s_T2 + t29;
+  const double t31 = t30*s_T1;
+  const double t32 = -k_A2*c_T2 - s_T2*t0;
+  const double t33 = t2*s_T2;
+  const double t34 = -t33*k15;
+  const double t35 = c_T2*(t32*k_M3 + t8*k15) + t34;
+  A[11] = t31*t10 + t35*s_T1;  // (3, 2)
+  const double t36 = -t2*k5;
+  A[15] = k_IZZ - t19*s_T2 + c_T2*t22 + t2*t36;  // (5, 0)
+  const double t37 = t23 + t8*t36;
+  A[12] = -(t26*c_T1 + t37*s_T1);  // (4, 0)
+  const double t38 = t30*c_T1;
+  A[14] = -(t35*c_T1 + t38*t10);  // (4, 2)
+  const double t39 = t4*s_T1 + t9*c_T1;
+  A[16] = t2*k5*t39 + (t24 + t25);  // (5, 1)
   const double t40 = -k_M3*s_T1;
-  const double t41 = c_T1*t29;
+  const double t41 = c_T1*t31;
+  A[17] = -c_T2*(t40*t38 + k_M3*t41);  // (5, 2)
   const double t42 = qd[1]*s_T2;
   const double t43 = qd[2]*k_M3;
   const double t44 = t43 - k3*qd[1];
-  const double t45 = -t42*t1 + c_T2*t44;
-  const double t46 = c_T1*qd[0];
-  const double t47 = s_T1*qd[0];
-  const double t48 = c_T2*t47 + c_T1*t42;
-  const double t49 = c_T2*qd[1];
-  const double t50 = t49*t1;
-  const double t51 = s_T2*t43;
-  const double t52 = c_T1*(t42*k3 - t51 - t50) + t47*t7;
-  const double t53 = s_T1*(t50 + t51 - k3*t42) + t7*t46;
-  const double t54 = c_T2*qd[2] - t42*t0 - k_A2*t49;
-  const double t55 = t54*s_T1 + t28*t46;
-  const double t56 = t50 + s_T2*t44;
-  const double t57 = c_T2*(k15*t56 + (-t49*t0 + (-qd[2] + qd[1]*k_A2)*s_T2)*k_M3) - t30*(k_M3*t42)
-      - (s_T2*t45 + t2*t49 + t10*t42)*k15;
-  const double t58 = -k12*t49;
-  const double t59 = -k11*t42;
-  const double t60 = t58 + t59;
-  const double t61 = t49*t12;
-  const double t62 = k7*qd[2];
-  const double t63 = s_T2*t62;
+  const double t45 = s_T2*t43;
+  const double t46 = -t42*t1 + c_T2*t44;
+  Adqd[2] = qd[1]*(t46 + qd[2]*t5);  // p_z
+  const double t47 = c_T1*qd[0];
+  const double t48 = s_T1*qd[0];
+  const double t49 = c_T2*t48 + c_T1*t42;
+  const double t50 = c_T2*qd[1];
+  const double t51 = t50*t1;
+  const double t52 = t51 + s_T2*t44;
+  const double t53 = c_T1*(t42*k3 - t45 - t51) + t48*t7;
+  const double t54 = s_T1*(t51 + t45 - k3*t42) + t7*t47;
+  Adqd[1] = (c_T1*t46 - t2*t48)*qd[0] + qd[2]*(t40*t42 + t5*t47) - qd[1]*t54;  // p_y
+  Adqd[0] = (-t46*s_T1 - t2*t47)*qd[0] - qd[2]*k_M3*t49 + qd[1]*t53;  // p_x
+  const double t55 = c_T2*qd[2] - t42*t0 - k_A2*t50;
+  const double t56 = t55*s_T1 + t30*t47;
+  const double t57 = (s_T2*k_A2 - t29)*t48 + t55*c_T1;
+  const double t58 = c_T2*(k15*t52 + (-t50*t0 + (-qd[2] + qd[1]*k_A2)*s_T2)*k_M3) - t32*(k_M3*t42)
+      - (s_T2*t46 + t2*t50 + t8*t42)*k15;
+  const double t59 = (k17*t0 + k9)*qd[2];
+  const double t60 = -k12*t50;
+  const double t61 = -k11*t42;
+  const double t62 = t60 + t61;
+  const double t63 = t50*t12;
   const double t64 = t12*t42;
-  const double t65 = (k17*t0 + k9)*qd[2];
-  const double t66 = c_T2*t62;
-  const double t67 = t42*t17 - t49*t19 - s_T2*(t61 + t63 - t42*k10) - c_T2*(t64 - t16*t49 - (s_T2*t65 + t66));
-  const double t68 = t2*2.0*t45;
-  const double t69 = qd[2]*(t46*(c_T2*k15*t10 + t32) + k_M3*(s_T2*t55 + (t49*t29 + t30*(c_T2*t46))) + s_T1*t57)
-      + (qd[0]*(t47*t35 + (t23*t46 + s_T1*t60) + (-t67 + k5*(t2*t56 + t10*t45))*c_T1)
-         - ((t10*t53 + (s_T1*t68 + (t26*t46 + t56*t8)))*k5 + (k11*c_T1*t49 - t65*s_T1 - (t25*t46 + k11*s_T2*t47)
-      - k12*t48))*qd[1]);
-  const double t70 = -k5*t68;
-  const double t71 = (s_T2*k_A2 - t27)*t47 + t54*c_T1;
-  const double t72 = -((c_T1*t60 - t23*t47 + t20*t46 + s_T1*t67 - (t10*s_T1*t45 + t2*(t56*s_T1 + t10*t46))*k5)*qd[0]
-                       + qd[1]*((t47*t26 + t56*t4 + t10*t52)*k5 + ((t65 + t70)*c_T1
-      + (s_T1*(k11*t49 - k12*t42) + (t24*t46 - t47*t25)))) + qd[2]*
-                       ((t31*k15 + c_T2*(-t30*k_M3 - t10*k15))*t47 + c_T1*t57 + (s_T2*t71 + t49*t36)*k_M3));
-  const double t73 = (t26*(-k18*s_T1*t46 + t47*(c_T1*k18)) - (t38*t42 + t49*t37) - s_T2*(t66 - t49*k10 - t64)
-                      + (t70 + c_T2*(c_T2*t65 - t63 - (t16*t42 + t61))))*qd[0];
-  const double t74 = t73 - qd[2]*((t36*(k_M3*s_T1) - k_M3*t41)*t42
-                                  + c_T2*(c_T1*k_M3*t55 - (t36*t46 + t47*t29 + s_T1*t71)*k_M3))
-      + qd[1]*(t58 + t59 + t34*t47*t8 + (t2*(t4*t46 + s_T1*t52 + c_T1*t53) + t45*t39)*k5);
-  A[0] = -t2*s_T1;  // (0, 0)
-  A[1] = t4;  // (0, 1)
-  A[2] = c_T1*t5;  // (0, 2)
-  A[3] = t2*c_T1;  // (1, 0)
-  A[4] = -t8;  // (1, 1)
-  A[5] = t5*s_T1;  // (1, 2)
-  A[6] = 0.0;  // (2, 0)
-  A[7] = t2;  // (2, 1)
-  A[8] = t9;  // (2, 2)
-  A[9] = c_T1*(t2*t11 - t20) + t23*s_T1;  // (3, 0)
-  A[10] = -(c_T1*t24 - s_T1*t25 + k5*(t26*s_T1 + t10*t8));  // (3, 1)
-  A[11] = t29*t9 + t33*s_T1;  // (3, 2)
-  A[12] = -(t23*c_T1 + t35*s_T1);  // (4, 0)
-  A[13] = -(t4*t11 + s_T1*t24 + c_T1*(-t26*k5 + t25));  // (4, 1)
-  A[14] = -(t33*c_T1 + t36*t9);  // (4, 2)
-  A[15] = k_IZZ - t37*s_T2 + c_T2*t38 + t2*t34;  // (5, 0)
-  A[16] = t2*k5*t39 + (t21 + t22);  // (5, 1)
-  A[17] = -c_T2*(t40*t36 + k_M3*t41);  // (5, 2)
-  Adqd[0] = (-t45*s_T1 - t2*t46)*qd[0] - qd[2]*k_M3*t48 + qd[1]*t52;  // p_x
-  Adqd[1] = (c_T1*t45 - t2*t47)*qd[0] + qd[2]*(t40*t42 + t5*t46) - qd[1]*t53;  // p_y
-  Adqd[2] = qd[1]*(t45 + qd[2]*t5);  // p_z
-  Adqd[3] = t69;  // L_x
+  const double t65 = k7*qd[2];
+  const double t66 = s_T2*t65;
+  const double t67 = c_T2*t65;
+  const double t68 = t42*t18 - t50*t21 - s_T2*(t63 + t66 - t42*k10) - c_T2*(t64 - t16*t50 - (s_T2*t59 + t67));
+  const double t69 = t2*2.0*t46;
+  const double t70 = qd[2]*(t47*(c_T2*k15*t8 + t34) + k_M3*(s_T2*t56 + (t50*t31 + t32*(c_T2*t47))) + s_T1*t58)
+      + (qd[0]*(t48*t37 + (t26*t47 + s_T1*t62) + (-t68 + k5*(t2*t52 + t8*t46))*c_T1)
+         - ((t8*t54 + (s_T1*t69 + (t28*t47 + t52*t9)))*k5 + (k11*c_T1*t50 - t59*s_T1 - (t17*t47 + k11*s_T2*t48)
+      - k12*t49))*qd[1]);
+  Adqd[3] = t70;  // L_x
+  const double t71 = -k5*t69;
+  const double t72 = -((c_T1*t62 - t26*t48 + t23*t47 + s_T1*t68 - (t8*s_T1*t46 + t2*(t52*s_T1 + t8*t47))*k5)*qd[0]
+                       + qd[1]*((t48*t28 + t52*t4 + t8*t53)*k5 + ((t59 + t71)*c_T1
+      + (s_T1*(k11*t50 - k12*t42) + (t27*t47 - t48*t17)))) + qd[2]*
+                       ((t33*k15 + c_T2*(-t32*k_M3 - t8*k15))*t48 + c_T1*t58 + (s_T2*t57 + t50*t38)*k_M3));
+  const double t73 = (t28*(-k18*s_T1*t47 + t48*(c_T1*k18)) - (t22*t42 + t50*t19) - s_T2*(t67 - t50*k10 - t64)
+                      + (t71 + c_T2*(c_T2*t59 - t66 - (t16*t42 + t63))))*qd[0];
+  const double t74 = t73 - qd[2]*((t38*(k_M3*s_T1) - k_M3*t41)*t42
+                                  + c_T2*(c_T1*k_M3*t56 - (t38*t47 + t48*t31 + s_T1*t57)*k_M3))
+      + qd[1]*(t60 + t61 + t36*t48*t9 + (t2*(t4*t47 + s_T1*t53 + c_T1*t54) + t46*t39)*k5);
   Adqd[4] = t72;  // L_y
   Adqd[5] = t74;  // L_z
+  A[6] = 0.0;  // (2, 0)
 }
 
 }  // namespace report_rrp_parallel

@@ -58,54 +58,54 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
+  G[0] = -((-k16 - t0*k17)*c_T2*c_T1 - s_T2*k18*c_T1);  // T1
+  G[1] = -(s_T2*(t0*k17 + k16) + c_T2*k19)*s_T1;  // T2
   const double t1 = t0*t0;
   const double t2 = t0*k3;
+  M[4] = k_M3*(t1 + 0.0625) + (t2 + k10);  // (1, 1)
   const double t3 = k4 + k5*t0;
+  M[0] = c_T2*(c_T2*(k0 + t2 + t1*k_M3) - t3*s_T2) + k6 - s_T2*(-s_T2*k7 + c_T2*t3);  // (0, 0)
   const double t4 = c_T2*k8 - k9*s_T2;
-  const double t5 = s_T2*qd[0];
-  const double t6 = (c_T2*(qd[2] - k_A2*qd[1]) - qd[1]*t0*s_T2)*qd[0];
-  const double t7 = -qd[1]*k11*t5 + t6*k_M3;
-  const double t8 = t4*qd[0] + qd[1]*k10;
+  M[1] = t4;  // (0, 1)
+  M[3] = t4;  // (1, 0)
+  const double t5 = t4*qd[0] + qd[1]*k10;
+  const double t6 = s_T2*qd[0];
+  const double t7 = (c_T2*(qd[2] - k_A2*qd[1]) - qd[1]*t0*s_T2)*qd[0];
+  const double t8 = -qd[1]*k11*t6 + t7*k_M3;
   const double t9 = c_T2*qd[0];
   const double t10 = -k8*qd[1];
   const double t11 = (-s_T2*k14 + c_T2*k15)*qd[0] + t10;
   const double t12 = -t9*k14 + qd[1]*k9;
+  V[0] = (t5*t9 - t8*k13 + qd[1]*(t11 - t6*k14))*s_T2 + c_T2*
+      (t7*k3 - t6*t5 + qd[1]*(-t12 + qd[0]*(s_T2*k15 + c_T2*k14)) + t8*(t0*2.0));  // T1
   const double t13 = qd[1]*qd[1];
   const double t14 = (-k_A2*s_T2 + c_T2*t0)*qd[0];
-  const double t15 = qd[0]*qd[0];
-  const double t16 = k_M3*(t13*t0 + t14*t9) + k11*(t13 + c_T2*c_T2*t15);
-  const double t17 = t13*k_A2 - qd[1]*qd[2]*2.0 - t5*t14;
+  const double t15 = t13*k_A2 - qd[1]*qd[2]*2.0 - t6*t14;
+  const double t16 = qd[0]*qd[0];
+  const double t17 = k_M3*(t13*t0 + t14*t9) + k11*(t13 + c_T2*c_T2*t16);
+  V[1] = t17*k_A2 - k11*t15 + ((s_T2*(-t11 + t10) + c_T2*(-k9*qd[1] + t12))*qd[0]
+                               - (-c_T2*(k11*t16)*s_T2 + k_M3*t15)*t0);  // T2
+  V[2] = -t17;  // D3
   const double t18 = k_f1*qd[0];
   const double t19 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
   const double t20 = k11 + k_M3*t0;
   const double t21 = k_C4 + t0;
   const double t22 = (qd[0] > 0.0 ? t18 + k21 : (-qd[0] > 0.0 ? k22 + t18 : 0.0))
       - (-s_T2*(f_ext[1]*k_A2 + m_ext[2]) + c_T2*(-m_ext[0] + f_ext[1]*t21)) - (c_T2*t20*t19 - k23*s_T2*t19);
+  F[0] = t22;  // T1
   const double t23 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t24 = -c_T2*t23 - base_acc[2]*s_T2;
   const double t25 = (qd[1] - k25 > 0.0 ? k26 + qd[1]*k_f2 : (-qd[1] - k25 > 0.0 ? k28 + qd[1]*k29 : k30*qd[1]))
       + (f_ext[0]*t21 + (m_ext[1] - k_A2*f_ext[2])) + t24*k23 + (base_acc[2]*c_T2 - s_T2*t23)*t20;
+  F[1] = t25;  // T2
   const double t26 = k_f3*qd[2];
-  M[0] = c_T2*(c_T2*(k0 + t2 + t1*k_M3) - t3*s_T2) + k6 - s_T2*(-s_T2*k7 + c_T2*t3);  // (0, 0)
-  M[1] = t4;  // (0, 1)
+  F[2] = f_ext[2] + (-k31 + qd[2] > 0.0 ? k32 + t26 : (-k31 - qd[2] > 0.0 ? t26 + k34 : k35*qd[2])) - t24*k_M3;  // D3
   M[2] = 0.0;  // (0, 2)
-  M[3] = t4;  // (1, 0)
-  M[4] = k_M3*(t1 + 0.0625) + (t2 + k10);  // (1, 1)
   M[5] = -k5;  // (1, 2)
   M[6] = 0.0;  // (2, 0)
   M[7] = -k5;  // (2, 1)
   M[8] = k_M3;  // (2, 2)
-  V[0] = (t8*t9 - t7*k13 + qd[1]*(t11 - t5*k14))*s_T2 + c_T2*
-      (t6*k3 - t5*t8 + qd[1]*(-t12 + qd[0]*(s_T2*k15 + c_T2*k14)) + t7*(t0*2.0));  // T1
-  V[1] = t16*k_A2 - k11*t17 + ((s_T2*(-t11 + t10) + c_T2*(-k9*qd[1] + t12))*qd[0]
-                               - (-c_T2*(k11*t15)*s_T2 + k_M3*t17)*t0);  // T2
-  V[2] = -t16;  // D3
-  G[0] = -((-k16 - t0*k17)*c_T2*c_T1 - s_T2*k18*c_T1);  // T1
-  G[1] = -(s_T2*(t0*k17 + k16) + c_T2*k19)*s_T1;  // T2
   G[2] = c_T2*k17*s_T1;  // D3
-  F[0] = t22;  // T1
-  F[1] = t25;  // T2
-  F[2] = f_ext[2] + (-k31 + qd[2] > 0.0 ? k32 + t26 : (-k31 - qd[2] > 0.0 ? t26 + k34 : k35*qd[2])) - t24*k_M3;  // D3
 }
 
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
@@ -128,12 +128,12 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t1 = k1 + k2*t0;
   const double t2 = t0*t0;
   const double t3 = t0*k6;
-  const double t4 = c_T2*k8 - k9*s_T2;
   M[0] = k_IZZ - (-s_T2*k0 + c_T2*t1)*s_T2 + c_T2*((k4 + t3 + t2*k_M3)*c_T2 - t1*s_T2);  // (0, 0)
-  M[1] = t4;  // (0, 1)
-  M[2] = 0.0;  // (0, 2)
-  M[3] = t4;  // (1, 0)
   M[4] = k_M3*(t2 + 0.0625) + (t3 + k10);  // (1, 1)
+  const double t4 = c_T2*k8 - k9*s_T2;
+  M[1] = t4;  // (0, 1)
+  M[3] = t4;  // (1, 0)
+  M[2] = 0.0;  // (0, 2)
   M[5] = -k2;  // (1, 2)
   M[6] = 0.0;  // (2, 0)
   M[7] = -k2;  // (2, 1)
@@ -174,23 +174,23 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = q[2] + k_C3;
   const double t1 = k0*t0 + k2;
-  const double t2 = c_T2*(c_T2*t1 + s_T2*k3);
-  const double t3 = k4 + k5*t0;
-  const double t4 = c_T2*t3;
-  const double t5 = k6 + t0*k2 + t0*t0*k_M3;
-  const double t6 = -t3*s_T2;
-  const double t7 = -c_T2*(t4 + t5*s_T2 + (-s_T2*k8 + t4)) + s_T2*(-(t5*c_T2 + t6) - (-c_T2*k8 + t6));
-  const double t8 = 0.5*qd[0];
-  const double t9 = -0.5*qd[0];
-  const double t10 = qd[1]*t1;
-  C[0] = 0.5*(t2*qd[2] + qd[1]*t7);  // (0, 0)
-  C[1] = qd[1]*(-k9*c_T2 - k10*s_T2) + t8*t7;  // (0, 1)
-  C[2] = t2*t8;  // (0, 2)
-  C[3] = t9*t7;  // (1, 0)
   C[4] = t1*(qd[2]*0.5);  // (1, 1)
-  C[5] = t10*0.5;  // (1, 2)
-  C[6] = t2*t9;  // (2, 0)
-  C[7] = -t10*0.5;  // (2, 1)
+  const double t2 = c_T2*(c_T2*t1 + s_T2*k3);
+  const double t3 = qd[1]*t1;
+  C[5] = t3*0.5;  // (1, 2)
+  C[7] = -t3*0.5;  // (2, 1)
+  const double t4 = k4 + k5*t0;
+  const double t5 = k6 + t0*k2 + t0*t0*k_M3;
+  const double t6 = c_T2*t4;
+  const double t7 = -t4*s_T2;
+  const double t8 = -c_T2*(t6 + t5*s_T2 + (-s_T2*k8 + t6)) + s_T2*(-(t5*c_T2 + t7) - (-c_T2*k8 + t7));
+  C[0] = 0.5*(t2*qd[2] + qd[1]*t8);  // (0, 0)
+  const double t9 = 0.5*qd[0];
+  C[1] = qd[1]*(-k9*c_T2 - k10*s_T2) + t9*t8;  // (0, 1)
+  C[2] = t2*t9;  // (0, 2)
+  const double t10 = -0.5*qd[0];
+  C[3] = t10*t8;  // (1, 0)
+  C[6] = t2*t10;  // (2, 0)
   C[8] = 0.0;  // (2, 2)
 }
 

@@ -55,6 +55,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t11 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0)) + qdd[0]*k13
       + (k3*qdd[1] - qd[1]*t4 - t1*t2 - (t5*k6 + t6*k7) + t8*k11 + t9*t7)*c_T2
       + s_T2*(t6*k6 - (c_T1*k14 + k4*qdd[1]) + t2*t3 + qd[1]*t10 - k_A2*t9);
+  tau[0] = t11;  // T1
   const double t12 = qd[1]*qd[1];
   const double t13 = (-k_A2*s_T2 + c_T2*t7)*(qd[0]*qd[0]);
   const double t14 = t12*k_A2 - qd[1]*qd[2]*2.0 - qdd[1]*t7 + s_T2*(-t13 + k_GRAVITY*s_T1);
@@ -63,9 +64,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t17 = (qd[1] - k15 > 0.0 ? k16 + qd[1]*k_f2 : (-qd[1] - k15 > 0.0 ? k18 + qd[1]*k19 : k20*qd[1]))
       + qdd[1]*k5 + k4*t5 + k3*t6 - t10*t1 + c_T2*(-s_T1*k14 + qd[0]*t4) - t14*k11
       - (t14*k_M3 - (c_T2*t15*s_T2 + qdd[1])*k11)*t7 + t16*k_A2;
-  const double t18 = k_f3*qd[2];
-  tau[0] = t11;  // T1
   tau[1] = t17;  // T2
+  const double t18 = k_f3*qd[2];
   tau[2] = (-k21 + qd[2] > 0.0 ? k22 + t18 : (-k21 - qd[2] > 0.0 ? t18 + k24 : k25*qd[2])) - t16;  // D3
 }
 
@@ -119,18 +119,18 @@ void bias(const double* q, const double* qd, double* h) noexcept {
   const double t11 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0))
       + c_T2*(k6*t5 - t1*t2 + qd[1]*(-t7 + qd[0]*(s_T2*k11 + c_T2*k10)) + t8*t4)
       + s_T2*(t2*t6 - c_T1*k14 + qd[1]*(t10 - t1*k10) - k_A2*t8);
+  h[0] = t11;
   const double t12 = qd[1]*qd[1];
   const double t13 = (-k_A2*s_T2 + c_T2*t4)*(qd[0]*qd[0]);
-  const double t14 = qd[0]*qd[0];
-  const double t15 = k_M3*(t12*t4 + c_T2*(t13 - k_GRAVITY*s_T1)) + k6*(t12 + c_T2*c_T2*t14);
-  const double t16 = t12*k_A2 + qd[2]*t3 + s_T2*(-t13 + k_GRAVITY*s_T1);
+  const double t14 = t12*k_A2 + qd[2]*t3 + s_T2*(-t13 + k_GRAVITY*s_T1);
+  const double t15 = qd[0]*qd[0];
+  const double t16 = k_M3*(t12*t4 + c_T2*(t13 - k_GRAVITY*s_T1)) + k6*(t12 + c_T2*c_T2*t15);
   const double t17 = (qd[1] - k16 > 0.0 ? k17 + qd[1]*k_f2 : (-qd[1] - k16 > 0.0 ? k19 + qd[1]*k20 : k21*qd[1]))
-      - c_T2*k14*s_T1 - k6*t16 + (s_T2*(-t10 + t9) + c_T2*(-k4*qd[1] + t7))*qd[0] + t15*k_A2
-      - (-c_T2*(k6*t14)*s_T2 + k_M3*t16)*t4;
-  const double t18 = k_f3*qd[2];
-  h[0] = t11;
+      - c_T2*k14*s_T1 - k6*t14 + (s_T2*(-t10 + t9) + c_T2*(-k4*qd[1] + t7))*qd[0] + t16*k_A2
+      - (-c_T2*(k6*t15)*s_T2 + k_M3*t14)*t4;
   h[1] = t17;
-  h[2] = -t15 + (-k22 + qd[2] > 0.0 ? k23 + t18 : (-k22 - qd[2] > 0.0 ? t18 + k25 : k26*qd[2]));
+  const double t18 = k_f3*qd[2];
+  h[2] = -t16 + (-k22 + qd[2] > 0.0 ? k23 + t18 : (-k22 - qd[2] > 0.0 ? t18 + k25 : k26*qd[2]));
 }
 
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
@@ -179,7 +179,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
+  dtau_dq[3] = c_T1*(-s_T2*(t0*k2 + k0) + c_T2*k15);  // (1, 0)
+  dtau_dqd[5] = qd[1]*(k30 + k31*t0);  // (1, 2)
   const double t1 = s_T2*s_T1;
+  dtau_dq[0] = c_T2*(-k0 - t0*k2)*s_T1 + t1*k3;  // (0, 0)
   const double t2 = s_T2*qd[0];
   const double t3 = -t2*k4 - k5*qd[1];
   const double t4 = c_T2*qd[0];
@@ -191,78 +194,75 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t10 = qd[1]*t2;
   const double t11 = c_T2*qdd[0];
   const double t12 = t10 - t11;
-  const double t13 = (t7*qd[2] + qd[1]*(s_T2*k_A2 - t8))*qd[0] + (t9*t0 + t12*k_A2);
-  const double t14 = (-k10*c_T2 - k5*s_T2)*qd[0];
-  const double t15 = qd[1]*s_T2;
-  const double t16 = qd[2]*2.0;
-  const double t17 = -t10;
-  const double t18 = t17 + t11;
-  const double t19 = c_T1*k_GRAVITY + (-t15*t0 + c_T2*(t16 - k_A2*qd[1]))*qd[0] + (t9*k_A2 + t18*t0);
-  const double t20 = k_M3*t19;
-  const double t21 = t18 + t17;
-  const double t22 = t21*k8;
-  const double t23 = t20 + t22;
-  const double t24 = t13*k_M3 + (k8*t9 - qd[1]*k8*t4);
-  const double t25 = (c_T2*k5 - k10*s_T2)*qd[0];
-  const double t26 = t25 + qd[1]*k13;
-  const double t27 = -t2*t26;
-  const double t28 = -t4*k4;
-  const double t29 = t28 - k6*t2;
-  const double t30 = t28 + qd[1]*k10;
-  const double t31 = c_T2*(qd[1]*t5 - t12*k4 + (t18*k4 - t14*t2 - (qd[1]*t6 + (c_T1*k7 + k10*qdd[1]) + k6*t9)) + k8*t13
-                           - k_A2*t23 + t0*t24) - s_T2*(t27 + (k5*qdd[1] - qd[1]*t30) - (t9*k4 + t18*k6) + k8*t19
-                                                        + t23*t0 - (t27 + t14*t4 + (t9*k4 + qd[1]*t29) - k_A2*t24));
-  const double t32 = (-k_A2*c_T2 - s_T2*t0)*qd[0];
-  const double t33 = (-k_A2*s_T2 + t8)*qd[0];
-  const double t34 = -t2*t32 + c_T2*(k_GRAVITY*s_T1 - t33*qd[0]);
-  const double t35 = qd[0]*qd[0];
-  const double t36 = c_T2*s_T2;
-  const double t37 = -t2*t33 + t1*k_GRAVITY;
-  const double t38 = -k16*t35*t36 + k_M3*(t32*t4 + t37);
-  const double t39 = t38*k_A2 - (k_M3*t34 + (s_T2*k8*s_T2 - c_T2*k8*c_T2)*t35)*t0
-      + (k5*t9 + t1*k7 + k10*t12 - k8*t34 + qd[0]*(-s_T2*(t29 + t30) + c_T2*(-t5 + t6)));
-  const double t40 = qd[1]*qd[1];
-  const double t41 = -t36*k8;
-  const double t42 = t40 + t4*t4;
-  const double t43 = -k_M3*t0 - k8;
-  const double t44 = -s_T2*k4;
-  const double t45 = t44 + c_T2*k6;
-  const double t46 = c_T2*(qd[1]*k19 + t16) + qd[1]*t0*t7;
-  const double t47 = -k18*t15 + k_M3*t46;
-  const double t48 = t25 + t26;
-  const double t49 = (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0)) + s_T2*(qd[1]*(t44 + t45) - k_A2*t47 + c_T2*t48)
-      + c_T2*(t47*t0 + (k8*t46 + qd[1]*(s_T2*k6 + c_T2*k20)) - s_T2*t48);
-  const double t50 = (t7*t0 + c_T2*k19)*qd[0];
-  const double t51 = -t2*k18 + k_M3*t50;
-  const double t52 = c_T2*k4;
-  const double t53 = -k10*qd[1];
-  const double t54 = k22 + k23*t0;
-  const double t55 = t33*2.0;
-  const double t56 = s_T2*t55;
-  const double t57 = 2.0*qd[0];
-  const double t58 = k8*t57*(c_T2*c_T2) + c_T2*k_M3*t55;
-  const double t59 = t54*qd[1];
-  dtau_dq[0] = c_T2*(-k0 - t0*k2)*s_T1 + t1*k3;  // (0, 0)
-  dtau_dq[1] = t31;  // (0, 1)
-  dtau_dq[2] = c_T2*(t21*(k8 + k_M3*t0) + t22 + t20) - s_T2*k14*t21;  // (0, 2)
-  dtau_dq[3] = c_T1*(-s_T2*(t0*k2 + k0) + c_T2*k15);  // (1, 0)
-  dtau_dq[4] = t39;  // (1, 1)
-  dtau_dq[5] = k14*t42 + t43*(-t2*t4 - qdd[1]) - ((t40*k_A2 - qd[1]*qd[2]*2.0 - qdd[1]*t0 + t37)*k_M3
-                                                  + (t41*t35 - qdd[1]*k8));  // (1, 2)
+  const double t13 = -t10;
+  const double t14 = t13 + t11;
+  const double t15 = t14 + t13;
+  const double t16 = (t7*qd[2] + qd[1]*(s_T2*k_A2 - t8))*qd[0] + (t9*t0 + t12*k_A2);
+  const double t17 = (-k_A2*s_T2 + t8)*qd[0];
+  const double t18 = (-k10*c_T2 - k5*s_T2)*qd[0];
+  const double t19 = qd[1]*s_T2;
+  const double t20 = qd[2]*2.0;
+  const double t21 = c_T1*k_GRAVITY + (-t19*t0 + c_T2*(t20 - k_A2*qd[1]))*qd[0] + (t9*k_A2 + t14*t0);
+  const double t22 = c_T2*(qd[1]*k19 + t20) + qd[1]*t0*t7;
+  const double t23 = -k18*t19 + k_M3*t22;
+  const double t24 = (t7*t0 + c_T2*k19)*qd[0];
+  const double t25 = k_M3*t21;
+  const double t26 = t15*k8;
+  dtau_dq[2] = c_T2*(t15*(k8 + k_M3*t0) + t26 + t25) - s_T2*k14*t15;  // (0, 2)
+  const double t27 = t25 + t26;
+  const double t28 = t16*k_M3 + (k8*t9 - qd[1]*k8*t4);
+  const double t29 = (c_T2*k5 - k10*s_T2)*qd[0];
+  const double t30 = t29 + qd[1]*k13;
+  const double t31 = t29 + t30;
+  const double t32 = -t2*t30;
+  const double t33 = -t4*k4;
+  const double t34 = t33 - k6*t2;
+  const double t35 = t33 + qd[1]*k10;
+  const double t36 = c_T2*(qd[1]*t5 - t12*k4 + (t14*k4 - t18*t2 - (qd[1]*t6 + (c_T1*k7 + k10*qdd[1]) + k6*t9)) + k8*t16
+                           - k_A2*t27 + t0*t28) - s_T2*(t32 + (k5*qdd[1] - qd[1]*t35) - (t9*k4 + t14*k6) + k8*t21
+                                                        + t27*t0 - (t32 + t18*t4 + (t9*k4 + qd[1]*t34) - k_A2*t28));
+  dtau_dq[1] = t36;  // (0, 1)
+  const double t37 = (-k_A2*c_T2 - s_T2*t0)*qd[0];
+  const double t38 = -t2*t37 + c_T2*(k_GRAVITY*s_T1 - t17*qd[0]);
+  const double t39 = qd[0]*qd[0];
+  const double t40 = c_T2*s_T2;
+  const double t41 = -t2*t17 + t1*k_GRAVITY;
+  const double t42 = -k16*t39*t40 + k_M3*(t37*t4 + t41);
+  const double t43 = t42*k_A2 - (k_M3*t38 + (s_T2*k8*s_T2 - c_T2*k8*c_T2)*t39)*t0
+      + (k5*t9 + t1*k7 + k10*t12 - k8*t38 + qd[0]*(-s_T2*(t34 + t35) + c_T2*(-t5 + t6)));
+  dtau_dq[4] = t43;  // (1, 1)
+  dtau_dq[7] = -t42;  // (2, 1)
+  const double t44 = -t40*k8;
+  const double t45 = t17*2.0;
+  const double t46 = qd[1]*qd[1];
+  const double t47 = t46 + t4*t4;
+  dtau_dq[8] = -t47*k_M3;  // (2, 2)
+  const double t48 = -k_M3*t0 - k8;
+  dtau_dq[5] = k14*t47 + t48*(-t2*t4 - qdd[1]) - ((t46*k_A2 - qd[1]*qd[2]*2.0 - qdd[1]*t0 + t41)*k_M3
+                                                  + (t44*t39 - qdd[1]*k8));  // (1, 2)
+  const double t49 = -s_T2*k4;
+  const double t50 = t49 + c_T2*k6;
+  const double t51 = (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0)) + s_T2*(qd[1]*(t49 + t50) - k_A2*t23 + c_T2*t31)
+      + c_T2*(t23*t0 + (k8*t22 + qd[1]*(s_T2*k6 + c_T2*k20)) - s_T2*t31);
+  dtau_dqd[0] = t51;  // (0, 0)
+  const double t52 = -t2*k18 + k_M3*t24;
+  const double t53 = c_T2*k4;
+  const double t54 = -k10*qd[1];
+  dtau_dqd[1] = c_T2*(t52*t0 + ((s_T2*k21 + t53)*qd[0] + t54 - t35 + k8*t24))
+      + (t3 + k13*t4 + t5 - k_A2*t52)*s_T2;  // (0, 1)
+  const double t55 = k22 + k23*t0;
+  dtau_dqd[2] = c_T2*(t55*t4 - t2*k24);  // (0, 2)
+  const double t56 = t55*qd[1];
+  dtau_dqd[4] = (qd[1] - k25 > 0.0 ? k_f2 : (-qd[1] - k25 > 0.0 ? k27 : k28)) + t48*(qd[1]*k29 - qd[2]*2.0)
+      + t56*k_A2;  // (1, 1)
+  dtau_dqd[7] = -t56;  // (2, 1)
+  const double t57 = s_T2*t45;
+  const double t58 = 2.0*qd[0];
+  const double t59 = k8*t58*(c_T2*c_T2) + c_T2*k_M3*t45;
+  dtau_dqd[3] = c_T2*(t54 - t53*qd[0] + t35) - s_T2*(t5 + (t50*qd[0] + qd[1]*k5)) + k8*t57 + t59*k_A2
+      - t0*(t44*t58 - t57*k_M3);  // (1, 0)
+  dtau_dqd[6] = -t59;  // (2, 0)
   dtau_dq[6] = c_T2*k2*c_T1;  // (2, 0)
-  dtau_dq[7] = -t38;  // (2, 1)
-  dtau_dq[8] = -t42*k_M3;  // (2, 2)
-  dtau_dqd[0] = t49;  // (0, 0)
-  dtau_dqd[1] = c_T2*(t51*t0 + ((s_T2*k21 + t52)*qd[0] + t53 - t30 + k8*t50))
-      + (t3 + k13*t4 + t5 - k_A2*t51)*s_T2;  // (0, 1)
-  dtau_dqd[2] = c_T2*(t54*t4 - t2*k24);  // (0, 2)
-  dtau_dqd[3] = c_T2*(t53 - t52*qd[0] + t30) - s_T2*(t5 + (t45*qd[0] + qd[1]*k5)) + k8*t56 + t58*k_A2
-      - t0*(t41*t57 - t56*k_M3);  // (1, 0)
-  dtau_dqd[4] = (qd[1] - k25 > 0.0 ? k_f2 : (-qd[1] - k25 > 0.0 ? k27 : k28)) + t43*(qd[1]*k29 - qd[2]*2.0)
-      + t59*k_A2;  // (1, 1)
-  dtau_dqd[5] = qd[1]*(k30 + k31*t0);  // (1, 2)
-  dtau_dqd[6] = -t58;  // (2, 0)
-  dtau_dqd[7] = -t59;  // (2, 1)
   dtau_dqd[8] = (-k32 + qd[2] > 0.0 ? k_f3 : (-k32 - qd[2] > 0.0 ? k_f3 : k34));  // (2, 2)
 }
 

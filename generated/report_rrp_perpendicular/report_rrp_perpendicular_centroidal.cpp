@@ -19,23 +19,23 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = k_M3*q[2] + k3;
   const double t1 = k0*(c_T2*k1 - t0*s_T2);
-  const double t2 = c_T1*t1;
-  const double t3 = s_T1*t1;
-  const double t4 = c_T2*t0;
+  const double t2 = c_T2*t0;
+  J[7] = t1;  // (2, 1)
+  const double t3 = c_T1*t1;
+  const double t4 = s_T1*t1;
+  com[0] = t3;  // x
+  J[3] = t3;  // (1, 0)
+  com[1] = t4;  // y
+  J[0] = -t4;  // (0, 0)
   const double t5 = s_T2*k1;
-  const double t6 = k0*(t4 + t5);
-  const double t7 = s_T2*k5;
-  com[0] = t2;  // x
-  com[1] = t3;  // y
-  com[2] = k0*(t4 - k4 + t5);  // z
-  J[0] = -t3;  // (0, 0)
+  com[2] = k0*(t2 - k4 + t5);  // z
+  const double t6 = k0*(t2 + t5);
   J[1] = -t6*c_T1;  // (0, 1)
-  J[2] = -c_T1*t7;  // (0, 2)
-  J[3] = t2;  // (1, 0)
   J[4] = -t6*s_T1;  // (1, 1)
+  const double t7 = s_T2*k5;
+  J[2] = -c_T1*t7;  // (0, 2)
   J[5] = -s_T1*t7;  // (1, 2)
   J[6] = 0.0;  // (2, 0)
-  J[7] = t1;  // (2, 1)
   J[8] = c_T2*k5;  // (2, 2)
 }
 
@@ -66,42 +66,59 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_M3*q[2] + k2;
   const double t1 = c_T2*k0 - t0*s_T2;
+  A[0] = -t1*s_T1;  // (0, 0)
+  A[3] = t1*c_T1;  // (1, 0)
+  A[7] = t1;  // (2, 1)
   const double t2 = c_T2*t0;
   const double t3 = s_T2*k0;
   const double t4 = t2 + t3;
-  const double t5 = c_T1*t4;
-  const double t6 = k_M3*s_T2;
-  const double t7 = s_T1*t4;
-  const double t8 = k_M3*c_T2;
-  const double t9 = c_T2*k3;
-  const double t10 = -s_T2*k4;
-  const double t11 = t9 + t10;
-  const double t12 = -k5*q[2] + k6;
-  const double t13 = t12*s_T2;
-  const double t14 = q[2]*k7;
-  const double t15 = q[2]*q[2];
-  const double t16 = t14 + k8 + t15*k_M3;
-  const double t17 = -t13 + c_T2*t16;
-  const double t18 = t12*c_T2;
-  const double t19 = s_T2*k9 - t18;
-  const double t20 = s_T2*t17 - t19*c_T2;
-  const double t21 = t2 - k11 + t3;
-  const double t22 = t1*t21;
-  const double t23 = t20 + k10*t22;
-  const double t24 = s_T2*k3 + c_T2*k4;
-  const double t25 = t1*t1;
-  const double t26 = k12 + t14 + k_M3*(t15 + 0.078399999999999984);
-  const double t27 = q[2]*s_T2;
-  const double t28 = -c_T2*k_A2 + t27;
-  const double t29 = t28*s_T1;
-  const double t30 = t1*k14;
-  const double t31 = c_T2*q[2] + s_T2*k_A2;
-  const double t32 = c_T2*t30 + s_T2*(t21*k14 - k_M3*t31);
-  const double t33 = -t1*k14;
-  const double t34 = (-t27 + c_T2*k_A2)*c_T1;
-  const double t35 = t18 + s_T2*t16;
-  const double t36 = t13 + c_T2*k9;
-  const double t37 = s_T1*t34 + c_T1*t29;
+  const double t5 = t2 - k11 + t3;
+  const double t6 = c_T1*t4;
+  A[1] = -t6;  // (0, 1)
+  const double t7 = k_M3*s_T2;
+  A[2] = -t7*c_T1;  // (0, 2)
+  A[5] = -t7*s_T1;  // (1, 2)
+  const double t8 = s_T1*t4;
+  A[4] = -t8;  // (1, 1)
+  const double t9 = k_M3*c_T2;
+  A[8] = t9;  // (2, 2)
+  const double t10 = c_T2*k3;
+  const double t11 = -s_T2*k4;
+  A[16] = -(t10 + t11 + t1*(-k10*c_T1*t8 + k10*s_T1*t6));  // (5, 1)
+  const double t12 = t10 + t11;
+  const double t13 = -k5*q[2] + k6;
+  const double t14 = t13*s_T2;
+  const double t15 = q[2]*k7;
+  const double t16 = q[2]*q[2];
+  const double t17 = t15 + k8 + t16*k_M3;
+  const double t18 = k12 + t15 + k_M3*(t16 + 0.078399999999999984);
+  const double t19 = -t14 + c_T2*t17;
+  const double t20 = t14 + c_T2*k9;
+  const double t21 = t13*c_T2;
+  const double t22 = s_T2*k9 - t21;
+  const double t23 = t21 + s_T2*t17;
+  A[15] = s_T2*t23 + k_IZZ + c_T2*t20 - k10*t1*t1;  // (5, 0)
+  const double t24 = s_T2*t19 - t22*c_T2;
+  const double t25 = t1*t5;
+  const double t26 = t24 + k10*t25;
+  A[9] = -t12*s_T1 + t26*c_T1;  // (3, 0)
+  A[12] = t26*s_T1 + t12*c_T1;  // (4, 0)
+  const double t27 = s_T2*k3 + c_T2*k4;
+  const double t28 = t1*t1;
+  A[10] = c_T1*t27 + t18*s_T1 - k10*(t8*t5 + s_T1*t28);  // (3, 1)
+  A[13] = k10*(t6*t5 + c_T1*t28) + (t27*s_T1 - t18*c_T1);  // (4, 1)
+  const double t29 = q[2]*s_T2;
+  const double t30 = -c_T2*k_A2 + t29;
+  const double t31 = (-t29 + c_T2*k_A2)*c_T1;
+  const double t32 = t30*s_T1;
+  const double t33 = t1*k14;
+  const double t34 = c_T2*q[2] + s_T2*k_A2;
+  const double t35 = c_T2*t33 + s_T2*(t5*k14 - k_M3*t34);
+  A[11] = -(t9*t32 + t35*s_T1);  // (3, 2)
+  const double t36 = -t1*k14;
+  A[14] = -(c_T1*(s_T2*(k_M3*t34 - k14*t5) + c_T2*t36) + t9*t31);  // (4, 2)
+  const double t37 = s_T1*t31 + c_T1*t32;
+  A[17] = -k_M3*(s_T2*t37);  // (5, 2)
   const double t38 = s_T1*qd[0];
   const double t39 = c_T2*qd[1];
   const double t40 = k_M3*qd[2];
@@ -110,68 +127,51 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t43 = c_T1*qd[0];
   const double t44 = qd[1]*s_T2;
   const double t45 = -t0*t44;
-  const double t46 = t39*k0 + c_T2*t40 + t45;
-  const double t47 = c_T1*t46 + (-t2 - k0*s_T2)*t38;
-  const double t48 = s_T2*t43 + t39*s_T1;
-  const double t49 = s_T1*t46 + t4*t43;
-  const double t50 = -k_M3*s_T2;
-  const double t51 = qd[2]*(k7 + k16*q[2]);
-  const double t52 = t41*(t1*2.0);
-  const double t53 = (qd[1]*k0 + t40)*c_T2 + t45;
-  const double t54 = -k3*t44;
-  const double t55 = -t39*k4;
-  const double t56 = t54 + t55;
-  const double t57 = k5*qd[2];
-  const double t58 = c_T2*t57;
-  const double t59 = t12*t44;
-  const double t60 = (t39*t17 - c_T2*(t58 + t39*k9 + t59)) + t19*t44;
-  const double t61 = s_T2*t57;
-  const double t62 = t12*t39;
-  const double t63 = (c_T2*t51 + t61 - t62 - t16*t44)*s_T2;
-  const double t64 = s_T2*t53 + c_T2*t41 + t39*t21;
-  const double t65 = t39*t31 + (-q[2]*t44 + c_T2*(qd[2] + qd[1]*k_A2))*s_T2;
-  const double t66 = -k_M3*t44;
-  const double t67 = t39*q[2];
-  const double t68 = s_T2*qd[2];
-  const double t69 = t28*t43 + (t44*k_A2 + t68 + t67)*s_T1;
-  const double t70 = (c_T1*(-t44*k4 + t39*k3) + (t51*s_T1 + t26*t43 + t38*(-s_T2*k3 - c_T2*k4))
-                      - k10*(t52*s_T1 + (t7*t53 + t25*t43) + t49*t21))*qd[1]
-      + qd[0]*((-t20 - k10*t22)*t38 - (t56*s_T1 + t11*t43) + c_T1*(t60 + (k10*(t41*t21 + t1*t53) + t63)))
-      - (s_T1*(t33*t44 - k_M3*t65 + t64*k14) + (t32*t43 + (t66*t29 + t8*t69)))*qd[2];
-  const double t71 = -(t68 + k_A2*t44 + t67)*c_T1 + t38*t28;
-  const double t72 = qd[1]*(k10*(t5*t53 + t52*c_T1 + t47*t21)
-                            + (c_T2*k4*t43 - (t44*(k4*s_T1) + t51*c_T1) + t48*k3 + t38*(t26 - k10*t25)))
-      + (k10*(t1*(t21*t43 + t53*s_T1) + t42*t21) + (t20*t43 + (t56*c_T1 - t38*t11)) + (t60 + t63)*s_T1)*qd[0]
-      - qd[2]*(t8*t71 + t66*t34 + t32*t38 + c_T1*(k_M3*t65 + t30*t44 - t64*k14));
-  const double t73 = (c_T2*(t62 - (k9*t44 + t61)) + (t39*t35 - t44*t36 + (-s_T1*k17*t43 + t38*(c_T1*k17))*t25)
-                      + (s_T2*(s_T2*t51 - t58 - t59 + t39*t16) - k10*t52))*qd[0];
-  const double t74 = t73 - qd[1]*(t54 + t55 - k10*((t41*t7 + t49*t1)*c_T1)
-                                  + k10*(t1*(t38*t7 + t5*t43 + t47*s_T1) + t42*t5))
-      - qd[2]*(k_M3*(s_T2*(t34*t43 + c_T1*t69 + s_T1*t71) + t39*t37) + t50*t38*t29);
-  A[0] = -t1*s_T1;  // (0, 0)
-  A[1] = -t5;  // (0, 1)
-  A[2] = -t6*c_T1;  // (0, 2)
-  A[3] = t1*c_T1;  // (1, 0)
-  A[4] = -t7;  // (1, 1)
-  A[5] = -t6*s_T1;  // (1, 2)
+  const double t46 = t39*t34 + (-q[2]*t44 + c_T2*(qd[2] + qd[1]*k_A2))*s_T2;
+  const double t47 = t39*k0 + c_T2*t40 + t45;
+  const double t48 = (qd[1]*k0 + t40)*c_T2 + t45;
+  const double t49 = c_T1*t47 + (-t2 - k0*s_T2)*t38;
+  const double t50 = s_T1*t47 + t4*t43;
+  Adqd[0] = (t7*t38 - t39*(k_M3*c_T1))*qd[2] + qd[0]*(-t42 - t1*t43) - qd[1]*t49;  // p_x
+  const double t51 = s_T2*t43 + t39*s_T1;
+  Adqd[1] = (-t1*t38 + t41*c_T1)*qd[0] - qd[2]*(k_M3*t51) - qd[1]*t50;  // p_y
+  const double t52 = -k_M3*s_T2;
+  Adqd[2] = qd[1]*(t41 + t52*qd[2]);  // p_z
+  const double t53 = qd[2]*(k7 + k16*q[2]);
+  const double t54 = t41*(t1*2.0);
+  const double t55 = -k3*t44;
+  const double t56 = -t39*k4;
+  const double t57 = t55 + t56;
+  const double t58 = k5*qd[2];
+  const double t59 = c_T2*t58;
+  const double t60 = s_T2*t58;
+  const double t61 = t13*t44;
+  const double t62 = (t39*t19 - c_T2*(t59 + t39*k9 + t61)) + t22*t44;
+  const double t63 = t13*t39;
+  const double t64 = (c_T2*(t63 - (k9*t44 + t60)) + (t39*t23 - t44*t20 + (-s_T1*k17*t43 + t38*(c_T1*k17))*t28)
+                      + (s_T2*(s_T2*t53 - t59 - t61 + t39*t17) - k10*t54))*qd[0];
+  const double t65 = (c_T2*t53 + t60 - t63 - t17*t44)*s_T2;
+  const double t66 = s_T2*t48 + c_T2*t41 + t39*t5;
+  const double t67 = -k_M3*t44;
+  const double t68 = t39*q[2];
+  const double t69 = s_T2*qd[2];
+  const double t70 = t30*t43 + (t44*k_A2 + t69 + t68)*s_T1;
+  const double t71 = -(t69 + k_A2*t44 + t68)*c_T1 + t38*t30;
+  const double t72 = t64 - qd[1]*(t55 + t56 - k10*((t41*t8 + t50*t1)*c_T1)
+                                  + k10*(t1*(t38*t8 + t6*t43 + t49*s_T1) + t42*t6))
+      - qd[2]*(k_M3*(s_T2*(t31*t43 + c_T1*t70 + s_T1*t71) + t39*t37) + t52*t38*t32);
+  const double t73 = (c_T1*(-t44*k4 + t39*k3) + (t53*s_T1 + t18*t43 + t38*(-s_T2*k3 - c_T2*k4))
+                      - k10*(t54*s_T1 + (t8*t48 + t28*t43) + t50*t5))*qd[1]
+      + qd[0]*((-t24 - k10*t25)*t38 - (t57*s_T1 + t12*t43) + c_T1*(t62 + (k10*(t41*t5 + t1*t48) + t65)))
+      - (s_T1*(t36*t44 - k_M3*t46 + t66*k14) + (t35*t43 + (t67*t32 + t9*t70)))*qd[2];
+  const double t74 = qd[1]*(k10*(t6*t48 + t54*c_T1 + t49*t5)
+                            + (c_T2*k4*t43 - (t44*(k4*s_T1) + t53*c_T1) + t51*k3 + t38*(t18 - k10*t28)))
+      + (k10*(t1*(t5*t43 + t48*s_T1) + t42*t5) + (t24*t43 + (t57*c_T1 - t38*t12)) + (t62 + t65)*s_T1)*qd[0]
+      - qd[2]*(t9*t71 + t67*t31 + t35*t38 + c_T1*(k_M3*t46 + t33*t44 - t66*k14));
+  Adqd[3] = t73;  // L_x
+  Adqd[4] = t74;  // L_y
+  Adqd[5] = t72;  // L_z
   A[6] = 0.0;  // (2, 0)
-  A[7] = t1;  // (2, 1)
-  A[8] = t8;  // (2, 2)
-  A[9] = -t11*s_T1 + t23*c_T1;  // (3, 0)
-  A[10] = c_T1*t24 + t26*s_T1 - k10*(t7*t21 + s_T1*t25);  // (3, 1)
-  A[11] = -(t8*t29 + t32*s_T1);  // (3, 2)
-  A[12] = t23*s_T1 + t11*c_T1;  // (4, 0)
-  A[13] = k10*(t5*t21 + c_T1*t25) + (t24*s_T1 - t26*c_T1);  // (4, 1)
-  A[14] = -(c_T1*(s_T2*(k_M3*t31 - k14*t21) + c_T2*t33) + t8*t34);  // (4, 2)
-  A[15] = s_T2*t35 + k_IZZ + c_T2*t36 - k10*t1*t1;  // (5, 0)
-  A[16] = -(t9 + t10 + t1*(-k10*c_T1*t7 + k10*s_T1*t5));  // (5, 1)
-  A[17] = -k_M3*(s_T2*t37);  // (5, 2)
-  Adqd[0] = (t6*t38 - t39*(k_M3*c_T1))*qd[2] + qd[0]*(-t42 - t1*t43) - qd[1]*t47;  // p_x
-  Adqd[1] = (-t1*t38 + t41*c_T1)*qd[0] - qd[2]*(k_M3*t48) - qd[1]*t49;  // p_y
-  Adqd[2] = qd[1]*(t41 + t50*qd[2]);  // p_z
-  Adqd[3] = t70;  // L_x
-  Adqd[4] = t72;  // L_y
-  Adqd[5] = t74;  // L_z
 }
 
 }  // namespace report_rrp_perpendicular

@@ -57,7 +57,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t0 = -k1*q[2] + k2;
   const double t1 = q[2]*k4;
   const double t2 = q[2]*q[2];
+  M[0] = k0 + s_T2*(t0*c_T2 + s_T2*(k3 + t1 + t2*k_M3)) + c_T2*(t0*s_T2 + c_T2*k6);  // (0, 0)
+  M[4] = k9 + t1 + k_M3*(t2 + 0.078399999999999984);  // (1, 1)
   const double t3 = -(c_T2*k7 - s_T2*k8);
+  M[1] = t3;  // (0, 1)
+  M[3] = t3;  // (1, 0)
   const double t4 = qd[1]*k9 + qd[0]*(-c_T2*k7 + s_T2*k8);
   const double t5 = c_T2*qd[0];
   const double t6 = (s_T2*qd[2] + qd[1]*(c_T2*q[2] + s_T2*k_A2))*qd[0];
@@ -67,42 +71,38 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t10 = -((c_T2*k12 - s_T2*k13)*qd[0] + t9);
   const double t11 = s_T2*(qd[1]*((s_T2*k12 + c_T2*k13)*qd[0] + (t7*k12 - qd[1]*k7)) - t4*t5 - k10*t6 - q[2]*2.0*t8)
       + c_T2*(qd[1]*(-k12*t5 + t10) + t4*t7 + k15*t8);
+  V[0] = -t11;  // T1
   const double t12 = (-c_T2*k_A2 + q[2]*s_T2)*qd[0];
   const double t13 = qd[1]*qd[1];
   const double t14 = t13*k_A2 + qd[1]*qd[2]*2.0 - t12*t5;
   const double t15 = qd[0]*qd[0];
   const double t16 = (t13 + t15*(s_T2*s_T2))*k14 + k_M3*(t13*q[2] + t12*t7);
+  V[1] = t14*k14 - k_A2*t16 + ((s_T2*k12*t7 + c_T2*(t10 + t9))*qd[0] - q[2]*(-t14*k_M3 + c_T2*(k14*t15)*s_T2));  // T2
+  V[2] = -t16;  // D3
   const double t17 = -k17 - q[2]*k18;
+  G[0] = -(k16*c_T2*c_T1 - s_T2*t17*c_T1);  // T1
+  G[1] = (k16*s_T2 + c_T2*t17)*s_T1;  // T2
   const double t18 = k_f1*qd[0];
   const double t19 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
   const double t20 = q[2] + k_C4;
   const double t21 = (qd[0] > 0.0 ? t18 + k20 : (-qd[0] > 0.0 ? k21 + t18 : 0.0))
       + c_T2*(f_ext[1]*k_A2 + m_ext[2] - k22*t19) + s_T2*(-(-m_ext[0] + f_ext[1]*t20) + (k_M3*q[2] + k14)*t19);
+  F[0] = t21;  // T1
   const double t22 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t23 = qd[1]*k_f2;
   const double t24 = base_acc[2]*c_T2 - s_T2*t22;
   const double t25 = (-k14 - k_M3*q[2])*(c_T2*t22 + base_acc[2]*s_T2)
       + ((qd[1] > 0.0 ? k24 + t23 : (-qd[1] > 0.0 ? t23 + k26 : 0.0)) - (f_ext[0]*t20 + (m_ext[1] - k_A2*f_ext[2])))
       + t24*k22;
-  M[0] = k0 + s_T2*(t0*c_T2 + s_T2*(k3 + t1 + t2*k_M3)) + c_T2*(t0*s_T2 + c_T2*k6);  // (0, 0)
-  M[1] = t3;  // (0, 1)
+  F[1] = t25;  // T2
+  F[2] = f_ext[2] + (-k27 + qd[2] > 0.0 ? k28 + k_f3*qd[2] : (-k27 - qd[2] > 0.0 ? k30 + k31*qd[2] : qd[2]*k32))
+      + t24*k_M3;  // D3
   M[2] = 0.0;  // (0, 2)
-  M[3] = t3;  // (1, 0)
-  M[4] = k9 + t1 + k_M3*(t2 + 0.078399999999999984);  // (1, 1)
   M[5] = k1;  // (1, 2)
   M[6] = 0.0;  // (2, 0)
   M[7] = k1;  // (2, 1)
   M[8] = k_M3;  // (2, 2)
-  V[0] = -t11;  // T1
-  V[1] = t14*k14 - k_A2*t16 + ((s_T2*k12*t7 + c_T2*(t10 + t9))*qd[0] - q[2]*(-t14*k_M3 + c_T2*(k14*t15)*s_T2));  // T2
-  V[2] = -t16;  // D3
-  G[0] = -(k16*c_T2*c_T1 - s_T2*t17*c_T1);  // T1
-  G[1] = (k16*s_T2 + c_T2*t17)*s_T1;  // T2
   G[2] = -s_T2*k18*s_T1;  // D3
-  F[0] = t21;  // T1
-  F[1] = t25;  // T2
-  F[2] = f_ext[2] + (-k27 + qd[2] > 0.0 ? k28 + k_f3*qd[2] : (-k27 - qd[2] > 0.0 ? k30 + k31*qd[2] : qd[2]*k32))
-      + t24*k_M3;  // D3
 }
 
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
@@ -123,12 +123,12 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t0 = -k0*q[2] + k1;
   const double t1 = q[2]*k2;
   const double t2 = q[2]*q[2];
-  const double t3 = -(c_T2*k7 - s_T2*k8);
   M[0] = s_T2*(t0*c_T2 + s_T2*(t1 + k3 + t2*k_M3)) + k_IZZ + c_T2*(t0*s_T2 + c_T2*k5);  // (0, 0)
-  M[1] = t3;  // (0, 1)
-  M[2] = 0.0;  // (0, 2)
-  M[3] = t3;  // (1, 0)
   M[4] = k9 + t1 + k_M3*(t2 + 0.078399999999999984);  // (1, 1)
+  const double t3 = -(c_T2*k7 - s_T2*k8);
+  M[1] = t3;  // (0, 1)
+  M[3] = t3;  // (1, 0)
+  M[2] = 0.0;  // (0, 2)
   M[5] = k0;  // (1, 2)
   M[6] = 0.0;  // (2, 0)
   M[7] = k0;  // (2, 1)
@@ -170,20 +170,20 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t3 = t2*s_T2;
   const double t4 = q[2]*k0 + k6 + q[2]*q[2]*k_M3;
   const double t5 = s_T2*(c_T2*t4 - t3 - (t3 + c_T2*k5)) + c_T2*(s_T2*t4 + t2*2.0*c_T2 - k5*s_T2);
-  const double t6 = -s_T2*k8;
-  const double t7 = -c_T2*k9;
-  const double t8 = t6 + t7;
-  const double t9 = t5*qd[0];
-  const double t10 = qd[0]*t1;
-  const double t11 = t6 + t7 - t8;
-  const double t12 = qd[1]*t0;
   C[0] = (qd[2]*t1 + qd[1]*t5)*0.5;  // (0, 0)
-  C[1] = -qd[1]*t8 + t9*0.5;  // (0, 1)
-  C[2] = t10*0.5;  // (0, 2)
-  C[3] = t11*(qd[1]*0.5) - t9*0.5;  // (1, 0)
+  const double t6 = t5*qd[0];
+  const double t7 = qd[0]*t1;
+  C[2] = t7*0.5;  // (0, 2)
+  C[6] = -t7*0.5;  // (2, 0)
+  const double t8 = -s_T2*k8;
+  const double t9 = -c_T2*k9;
+  const double t10 = t8 + t9;
+  const double t11 = t8 + t9 - t10;
+  C[1] = -qd[1]*t10 + t6*0.5;  // (0, 1)
+  C[3] = t11*(qd[1]*0.5) - t6*0.5;  // (1, 0)
   C[4] = (qd[2]*t0 + t11*qd[0])*0.5;  // (1, 1)
+  const double t12 = qd[1]*t0;
   C[5] = t12*0.5;  // (1, 2)
-  C[6] = -t10*0.5;  // (2, 0)
   C[7] = -0.5*t12;  // (2, 1)
   C[8] = 0.0;  // (2, 2)
 }

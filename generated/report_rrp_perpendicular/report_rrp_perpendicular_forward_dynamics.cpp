@@ -69,22 +69,22 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
       - c_T2*(qd[1]*(-k17*t7 + t14) + (t6*t11 - c_T1*k19) + t10*k_A2);
   const double t16 = tau[0] - t15;
   const double t17 = t4*(c_T2*k11 - s_T2*k12);
-  const double t18 = qd[1]*qd[1];
-  const double t19 = -(-c_T2*k_A2 + q[2]*s_T2)*(qd[0]*qd[0]) - k_GRAVITY*s_T1;
-  const double t20 = qd[1]*t8 + t18*k_A2 + c_T2*t19;
-  const double t21 = qd[1]*k_f2;
-  const double t22 = qd[0]*qd[0];
-  const double t23 = -k_M3*(-t18*q[2] + s_T2*t19) + (t18 + t22*(s_T2*s_T2))*k15;
-  const double t24 = (qd[1] > 0.0 ? k21 + t21 : (-qd[1] > 0.0 ? t21 + k23 : 0.0)) - s_T2*k19*s_T1 + k15*t20
-      + ((qd[1]*k11 + t12)*s_T2 + c_T2*(t14 + t13))*qd[0] - k_A2*t23 + q[2]*(k_M3*t20 - c_T2*(k15*t22)*s_T2);
-  const double t25 = tau[1] - t24 + t17*t16;
-  const double t26 = k10 + t1 + k_M3*(t2 + 0.078399999999999984) - t3*t17*t17;
-  const double t27 = 1.0/t26;
+  const double t18 = k10 + t1 + k_M3*(t2 + 0.078399999999999984) - t3*t17*t17;
+  const double t19 = qd[1]*qd[1];
+  const double t20 = -(-c_T2*k_A2 + q[2]*s_T2)*(qd[0]*qd[0]) - k_GRAVITY*s_T1;
+  const double t21 = qd[1]*t8 + t19*k_A2 + c_T2*t20;
+  const double t22 = qd[1]*k_f2;
+  const double t23 = qd[0]*qd[0];
+  const double t24 = -k_M3*(-t19*q[2] + s_T2*t20) + (t19 + t23*(s_T2*s_T2))*k15;
+  const double t25 = (qd[1] > 0.0 ? k21 + t22 : (-qd[1] > 0.0 ? t22 + k23 : 0.0)) - s_T2*k19*s_T1 + k15*t21
+      + ((qd[1]*k11 + t12)*s_T2 + c_T2*(t14 + t13))*qd[0] - k_A2*t24 + q[2]*(k_M3*t21 - c_T2*(k15*t23)*s_T2);
+  const double t26 = tau[1] - t25 + t17*t16;
+  const double t27 = 1.0/t18;
   const double t28 = k30*t27;
-  const double t29 = (tau[2] - (-t23 + (-k24 + qd[2] > 0.0 ? k25 + k_f3*qd[2]
-                                        : (-k24 - qd[2] > 0.0 ? k27 + k28*qd[2] : qd[2]*k29))) - t25*t28)*
-      (1.0/(-t26*t28*t28 + k31));
-  const double t30 = t25*t27 - t29*t28;
+  const double t29 = (tau[2] - (-t24 + (-k24 + qd[2] > 0.0 ? k25 + k_f3*qd[2]
+                                        : (-k24 - qd[2] > 0.0 ? k27 + k28*qd[2] : qd[2]*k29))) - t26*t28)*
+      (1.0/(-t18*t28*t28 + k31));
+  const double t30 = t26*t27 - t29*t28;
   qdd[0] = t4*t16 + t17*t30;  // T1
   qdd[1] = t30;  // T2
   qdd[2] = t29;  // D3
@@ -175,138 +175,138 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t29 = qd[1]*qd[1];
   const double t30 = -c_T2*k_A2 + q[2]*s_T2;
   const double t31 = t30*qd[0];
-  const double t32 = t31*t6;
-  const double t33 = s_T2*s_T1;
-  const double t34 = qd[0]*qd[0];
-  const double t35 = s_T2*s_T2;
-  const double t36 = k_M3*(t29*q[2] + t33*k_GRAVITY + t32) + (t29 + t34*t35)*k14;
-  const double t37 = -k21 + qd[2];
-  const double t38 = -k21 - qd[2];
-  const double t39 = qd[1]*t5 + t29*k_A2;
-  const double t40 = c_T2*s_T1;
-  const double t41 = -k_GRAVITY*t40 - t31*t2;
-  const double t42 = t39 + t41;
-  const double t43 = c_T2*s_T2;
-  const double t44 = -t43*k14;
-  const double t45 = t44*t34;
-  const double t46 = qd[1]*k_f2;
-  const double t47 = -qd[1];
-  const double t48 = qd[1]*k10;
-  const double t49 = -t16;
-  const double t50 = t42*k14 + ((qd[1] > 0.0 ? k27 + t46 : (t47 > 0.0 ? t46 + k29 : 0.0)) - t33*k12) - k_A2*t36
-      + ((t48 + t20)*s_T2 + c_T2*(t49 + t15))*qd[0] + (k_M3*t42 + t45)*q[2];
-  const double t51 = t28*(c_T2*k10 - s_T2*k11);
-  const double t52 = tau[1] - t50 + t23*t51;
-  const double t53 = k9 + t25 + k_M3*(t26 + 0.078399999999999984) - t27*t51*t51;
-  const double t54 = 1.0/t53;
-  const double t55 = k30*t54;
-  const double t56 = 1.0/(-t53*t55*t55 + k31);
-  const double t57 = (tau[2] - (-t36 + (t37 > 0.0 ? k22 + k_f3*qd[2] : (t38 > 0.0 ? k24 + k25*qd[2] : qd[2]*k26)))
-                      - t52*t55)*t56;
-  const double t58 = -t57*t55 + t52*t54;
-  const double t59 = t23*t28 + t58*t51;
-  const double t60 = -k32*t40 + t33*(q[2]*k33 + k34);
-  const double t61 = -t51*t60 - (s_T2*k35 + c_T2*(-k34 - q[2]*k33))*c_T1;
-  const double t62 = t56*(-t55*t61 + s_T2*k33*c_T1);
-  const double t63 = t54*t61 - t55*t62;
-  const double t64 = (c_T2*q[2] + s_T2*k_A2)*qd[0];
-  const double t65 = t33*k_GRAVITY - t64*t2 + t32;
-  const double t66 = t43*(k19*t34);
-  const double t67 = -k_M3*(t41 - t6*t64);
-  const double t68 = t59*s_T2 + t3;
-  const double t69 = -t6*k8;
-  const double t70 = t69 - k13*t2;
-  const double t71 = t59*c_T2;
-  const double t72 = -t8 + t71;
-  const double t73 = q[2]*((-c_T2*k14*c_T2 + s_T2*k14*s_T2)*t34 + k_M3*t65) - k_A2*(t66 + t67)
-      + (t65*k14 - t40*k12 + (s_T2*(t14 + t16) + (t20 - t70)*c_T2)*qd[0]) + t68*k10 + t72*k11;
-  const double t74 = t68 + t3;
-  const double t75 = t74*k14;
-  const double t76 = -t71 + t8;
-  const double t77 = q[2]*t68 + t7 + (t76 + t8)*k_A2;
-  const double t78 = k_M3*t77;
-  const double t79 = t75 + t78;
-  const double t80 = t68*k_A2 + (-s_T2*t4 + c_T2*(t5 + qd[1]*k_A2))*qd[0] + q[2]*t72;
-  const double t81 = t72*k14 - t8*k14 + t80*k_M3;
-  const double t82 = (s_T2*k10 + c_T2*k11)*qd[0];
-  const double t83 = c_T2*(t79*q[2] + (t21 + k11*t58 - t68*k13 - t76*k8 + t77*k14)
-                           - (t18 + (t82*t6 - qd[1]*t70) - t72*k8 + t81*k_A2))
-      + (t82*t2 - qd[1]*t14 + t17 + t58*k10 - t72*k13 + k36*t68 + t80*k14 + t79*k_A2 + q[2]*t81)*s_T2;
-  const double t84 = -t73 - t83*t51;
-  const double t85 = (t66 + t67 - t55*t84)*t56;
-  const double t86 = t54*t84 - t55*t85;
-  const double t87 = k_M3*q[2] + k14;
-  const double t88 = -c_T2*k16*t74 + s_T2*(t75 + t87*t74 + t78);
-  const double t89 = -t6*t6 - t29;
-  const double t90 = -(t87*(-t6*t2 + t58) + (k16*t89 + t45 + t58*k14) + k_M3*(q[2]*t58 + (t39 + t41))) - t88*t51;
-  const double t91 = (-k_M3*t89 - t90*t55)*t56;
-  const double t92 = t90*t54 - t91*t55;
-  const double t93 = c_T2*k8 - s_T2*k13;
-  const double t94 = -2.0*qd[0]*t30;
-  const double t95 = c_T2*t94;
-  const double t96 = 2.0*qd[0];
-  const double t97 = k14*t96*t35;
-  const double t98 = -k_M3*s_T2*t94;
-  const double t99 = -c_T2*k8;
-  const double t100 = k5*s_T2 + c_T2*(q[2]*2.0);
-  const double t101 = s_T2*t5 + qd[1]*t100;
-  const double t102 = k_M3*t101 + c_T2*t10;
-  const double t103 = (qd[0] > 0.0 ? k_f1 : (t1 > 0.0 ? k_f1 : 0.0))
-      - c_T2*(qd[1]*(-t93 + t99) + s_T2*(t13 + t12) + t102*k_A2)
-      + s_T2*(qd[1]*k36*s_T2 + k14*t101 + c_T2*(t12 - qd[1]*k13 + t13) + q[2]*t102);
-  const double t104 = -(c_T2*(t49 + (t15 - t93*qd[0])) + (t95*k14 + s_T2*(t48 + t19 + t20)) - k_A2*(t97 + t98)
-                        + q[2]*(t44*t96 + k_M3*t95)) - t51*t103;
-  const double t105 = (t97 + t98 - t104*t55)*t56;
-  const double t106 = t54*t104 - t105*t55;
-  const double t107 = t100*qd[0];
-  const double t108 = k6*t2 + k_M3*t107;
-  const double t109 = s_T2*(k10*qd[1] + t69 + k37*t2 - t20 + t107*k14 + q[2]*t108)
-      - c_T2*(t49 + ((s_T2*k9 + t99)*qd[0] - qd[1]*k11) + t108*k_A2);
-  const double t110 = qd[1]*k39;
-  const double t111 = k40*t4;
-  const double t112 = t110 + t111;
-  const double t113 = -(t87*(t5 + qd[1]*k38) + (qd[1] > 0.0 ? k_f2 : (t47 > 0.0 ? k_f2 : 0.0)) - k_A2*t112) - t51*t109;
-  const double t114 = (t110 + t111 - t113*t55)*t56;
-  const double t115 = -t114*t55 + t113*t54;
-  const double t116 = s_T2*(-k41*t2 + (k39 + k40*q[2])*t6);
-  const double t117 = -t51*t116 - t112;
-  const double t118 = (-(t37 > 0.0 ? k_f3 : (t38 > 0.0 ? k25 : k26)) - t117*t55)*t56;
-  const double t119 = t117*t54 - t118*t55;
-  const double t120 = t51*t55*t56;
-  const double t121 = t55*t120 + t51*t54;
-  const double t122 = -k30*t54*t56;
-  const double t123 = -t122*t55 + t54;
-  const double t124 = t56*t55;
-  qdd[0] = t59;  // T1
-  qdd[1] = t58;  // T2
-  qdd[2] = t57;  // D3
-  dqdd_dq[0] = t51*t63 - t28*t60;  // (0, 0)
-  dqdd_dq[1] = t86*t51 - t83*t28;  // (0, 1)
-  dqdd_dq[2] = -t88*t28 + t51*t92;  // (0, 2)
-  dqdd_dq[3] = t63;  // (1, 0)
-  dqdd_dq[4] = t86;  // (1, 1)
-  dqdd_dq[5] = t92;  // (1, 2)
-  dqdd_dq[6] = t62;  // (2, 0)
-  dqdd_dq[7] = t85;  // (2, 1)
-  dqdd_dq[8] = t91;  // (2, 2)
-  dqdd_dqd[0] = t51*t106 - t28*t103;  // (0, 0)
-  dqdd_dqd[1] = -t28*t109 + t51*t115;  // (0, 1)
-  dqdd_dqd[2] = -t28*t116 + t51*t119;  // (0, 2)
-  dqdd_dqd[3] = t106;  // (1, 0)
-  dqdd_dqd[4] = t115;  // (1, 1)
+  const double t32 = -2.0*qd[0]*t30;
+  const double t33 = t31*t6;
+  const double t34 = s_T2*s_T1;
+  const double t35 = qd[0]*qd[0];
+  const double t36 = s_T2*s_T2;
+  const double t37 = k_M3*(t29*q[2] + t34*k_GRAVITY + t33) + (t29 + t35*t36)*k14;
+  const double t38 = -k21 + qd[2];
+  const double t39 = -k21 - qd[2];
+  const double t40 = qd[1]*t5 + t29*k_A2;
+  const double t41 = -t6*t6 - t29;
+  const double t42 = c_T2*s_T1;
+  const double t43 = -k_GRAVITY*t42 - t31*t2;
+  const double t44 = t40 + t43;
+  const double t45 = c_T2*s_T2;
+  const double t46 = -t45*k14;
+  const double t47 = t45*(k19*t35);
+  const double t48 = t46*t35;
+  const double t49 = qd[1]*k_f2;
+  const double t50 = -qd[1];
+  const double t51 = qd[1]*k10;
+  const double t52 = -t16;
+  const double t53 = t44*k14 + ((qd[1] > 0.0 ? k27 + t49 : (t50 > 0.0 ? t49 + k29 : 0.0)) - t34*k12) - k_A2*t37
+      + ((t51 + t20)*s_T2 + c_T2*(t52 + t15))*qd[0] + (k_M3*t44 + t48)*q[2];
+  const double t54 = t28*(c_T2*k10 - s_T2*k11);
+  const double t55 = k9 + t25 + k_M3*(t26 + 0.078399999999999984) - t27*t54*t54;
+  const double t56 = tau[1] - t53 + t23*t54;
+  const double t57 = 1.0/t55;
+  const double t58 = k30*t57;
+  const double t59 = 1.0/(-t55*t58*t58 + k31);
+  const double t60 = (tau[2] - (-t37 + (t38 > 0.0 ? k22 + k_f3*qd[2] : (t39 > 0.0 ? k24 + k25*qd[2] : qd[2]*k26)))
+                      - t56*t58)*t59;
+  const double t61 = -t60*t58 + t56*t57;
+  qdd[2] = t60;  // D3
+  const double t62 = t23*t28 + t61*t54;
+  qdd[0] = t62;  // T1
+  qdd[1] = t61;  // T2
+  Minv[8] = t59;  // (2, 2)
+  const double t63 = -k32*t42 + t34*(q[2]*k33 + k34);
+  const double t64 = -t54*t63 - (s_T2*k35 + c_T2*(-k34 - q[2]*k33))*c_T1;
+  const double t65 = t59*(-t58*t64 + s_T2*k33*c_T1);
+  const double t66 = t57*t64 - t58*t65;
+  dqdd_dq[0] = t54*t66 - t28*t63;  // (0, 0)
+  dqdd_dq[3] = t66;  // (1, 0)
+  dqdd_dq[6] = t65;  // (2, 0)
+  const double t67 = (c_T2*q[2] + s_T2*k_A2)*qd[0];
+  const double t68 = t34*k_GRAVITY - t67*t2 + t33;
+  const double t69 = -k_M3*(t43 - t6*t67);
+  const double t70 = t62*s_T2 + t3;
+  const double t71 = t62*c_T2;
+  const double t72 = t70 + t3;
+  const double t73 = -t6*k8;
+  const double t74 = t73 - k13*t2;
+  const double t75 = -t8 + t71;
+  const double t76 = q[2]*((-c_T2*k14*c_T2 + s_T2*k14*s_T2)*t35 + k_M3*t68) - k_A2*(t47 + t69)
+      + (t68*k14 - t42*k12 + (s_T2*(t14 + t16) + (t20 - t74)*c_T2)*qd[0]) + t70*k10 + t75*k11;
+  const double t77 = -t71 + t8;
+  const double t78 = q[2]*t70 + t7 + (t77 + t8)*k_A2;
+  const double t79 = t72*k14;
+  const double t80 = k_M3*t78;
+  const double t81 = t79 + t80;
+  const double t82 = t70*k_A2 + (-s_T2*t4 + c_T2*(t5 + qd[1]*k_A2))*qd[0] + q[2]*t75;
+  const double t83 = t75*k14 - t8*k14 + t82*k_M3;
+  const double t84 = k40*t4;
+  const double t85 = (s_T2*k10 + c_T2*k11)*qd[0];
+  const double t86 = c_T2*(t81*q[2] + (t21 + k11*t61 - t70*k13 - t77*k8 + t78*k14)
+                           - (t18 + (t85*t6 - qd[1]*t74) - t75*k8 + t83*k_A2))
+      + (t85*t2 - qd[1]*t14 + t17 + t61*k10 - t75*k13 + k36*t70 + t82*k14 + t81*k_A2 + q[2]*t83)*s_T2;
+  const double t87 = -t76 - t86*t54;
+  const double t88 = (t47 + t69 - t58*t87)*t59;
+  const double t89 = t57*t87 - t58*t88;
+  dqdd_dq[1] = t89*t54 - t86*t28;  // (0, 1)
+  dqdd_dq[4] = t89;  // (1, 1)
+  dqdd_dq[7] = t88;  // (2, 1)
+  const double t90 = k_M3*q[2] + k14;
+  const double t91 = -c_T2*k16*t72 + s_T2*(t79 + t90*t72 + t80);
+  const double t92 = -(t90*(-t6*t2 + t61) + (k16*t41 + t48 + t61*k14) + k_M3*(q[2]*t61 + (t40 + t43))) - t91*t54;
+  const double t93 = (-k_M3*t41 - t92*t58)*t59;
+  const double t94 = t92*t57 - t93*t58;
+  dqdd_dq[2] = -t91*t28 + t54*t94;  // (0, 2)
+  dqdd_dq[5] = t94;  // (1, 2)
+  dqdd_dq[8] = t93;  // (2, 2)
+  const double t95 = s_T2*(-k41*t2 + (k39 + k40*q[2])*t6);
+  const double t96 = c_T2*k8 - s_T2*k13;
+  const double t97 = c_T2*t32;
+  const double t98 = -k_M3*s_T2*t32;
+  const double t99 = 2.0*qd[0];
+  const double t100 = k14*t99*t36;
+  const double t101 = -c_T2*k8;
+  const double t102 = k5*s_T2 + c_T2*(q[2]*2.0);
+  const double t103 = s_T2*t5 + qd[1]*t102;
+  const double t104 = k_M3*t103 + c_T2*t10;
+  const double t105 = (qd[0] > 0.0 ? k_f1 : (t1 > 0.0 ? k_f1 : 0.0))
+      - c_T2*(qd[1]*(-t96 + t101) + s_T2*(t13 + t12) + t104*k_A2)
+      + s_T2*(qd[1]*k36*s_T2 + k14*t103 + c_T2*(t12 - qd[1]*k13 + t13) + q[2]*t104);
+  const double t106 = -(c_T2*(t52 + (t15 - t96*qd[0])) + (t97*k14 + s_T2*(t51 + t19 + t20)) - k_A2*(t100 + t98)
+                        + q[2]*(t46*t99 + k_M3*t97)) - t54*t105;
+  const double t107 = (t100 + t98 - t106*t58)*t59;
+  const double t108 = t57*t106 - t107*t58;
+  dqdd_dqd[0] = t54*t108 - t28*t105;  // (0, 0)
+  dqdd_dqd[3] = t108;  // (1, 0)
+  dqdd_dqd[6] = t107;  // (2, 0)
+  const double t109 = t102*qd[0];
+  const double t110 = k6*t2 + k_M3*t109;
+  const double t111 = s_T2*(k10*qd[1] + t73 + k37*t2 - t20 + t109*k14 + q[2]*t110)
+      - c_T2*(t52 + ((s_T2*k9 + t101)*qd[0] - qd[1]*k11) + t110*k_A2);
+  const double t112 = qd[1]*k39;
+  const double t113 = t112 + t84;
+  const double t114 = -(t90*(t5 + qd[1]*k38) + (qd[1] > 0.0 ? k_f2 : (t50 > 0.0 ? k_f2 : 0.0)) - k_A2*t113) - t54*t111;
+  const double t115 = (t112 + t84 - t114*t58)*t59;
+  const double t116 = -t115*t58 + t114*t57;
+  dqdd_dqd[1] = -t28*t111 + t54*t116;  // (0, 1)
+  dqdd_dqd[4] = t116;  // (1, 1)
+  dqdd_dqd[7] = t115;  // (2, 1)
+  const double t117 = -t54*t95 - t113;
+  const double t118 = (-(t38 > 0.0 ? k_f3 : (t39 > 0.0 ? k25 : k26)) - t117*t58)*t59;
+  const double t119 = t117*t57 - t118*t58;
+  dqdd_dqd[2] = -t28*t95 + t54*t119;  // (0, 2)
   dqdd_dqd[5] = t119;  // (1, 2)
-  dqdd_dqd[6] = t105;  // (2, 0)
-  dqdd_dqd[7] = t114;  // (2, 1)
   dqdd_dqd[8] = t118;  // (2, 2)
-  Minv[0] = t28 + t121*t51;  // (0, 0)
-  Minv[1] = t51*t123;  // (0, 1)
-  Minv[2] = -t51*t124;  // (0, 2)
+  const double t120 = t54*t58*t59;
+  Minv[6] = -t120;  // (2, 0)
+  const double t121 = t58*t120 + t54*t57;
+  Minv[0] = t28 + t121*t54;  // (0, 0)
   Minv[3] = t121;  // (1, 0)
+  const double t122 = -k30*t57*t59;
+  const double t123 = -t122*t58 + t57;
+  const double t124 = t59*t58;
+  Minv[7] = t122;  // (2, 1)
+  Minv[1] = t54*t123;  // (0, 1)
+  Minv[2] = -t54*t124;  // (0, 2)
   Minv[4] = t123;  // (1, 1)
   Minv[5] = -t124;  // (1, 2)
-  Minv[6] = -t120;  // (2, 0)
-  Minv[7] = t122;  // (2, 1)
-  Minv[8] = t56;  // (2, 2)
 }
 
 }  // namespace report_rrp_perpendicular

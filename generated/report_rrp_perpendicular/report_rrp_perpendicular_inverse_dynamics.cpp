@@ -54,18 +54,18 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t12 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0)) + qdd[0]*k13
       - (k3*qdd[1] - c_T1*k11 - k4*t4 - qd[1]*t1 + t10*t5 + t9*k_A2)*c_T2
       + s_T2*(k6*qdd[1] - k5*t4 + t10*t2 - (t6*k4 + qd[1]*t11) + t8*k10 + t9*q[2]);
+  tau[0] = t12;  // T1
   const double t13 = qd[1]*qd[1];
   const double t14 = -(-c_T2*k_A2 + q[2]*s_T2)*(qd[0]*qd[0]) - k_GRAVITY*s_T1;
   const double t15 = q[2]*qdd[1] + qd[1]*t7 + t13*k_A2 + c_T2*t14;
   const double t16 = qd[0]*qd[0];
   const double t17 = (t13 + t16*(s_T2*s_T2))*k10 - k_M3*(qdd[1]*k_A2 + qdd[2] - t13*q[2] + s_T2*t14);
+  tau[2] = (-k17 + qd[2] > 0.0 ? k18 + k_f3*qd[2] : (-k17 - qd[2] > 0.0 ? k20 + k21*qd[2] : qd[2]*k22)) - t17;  // D3
   const double t18 = qd[1]*k_f2;
   const double t19 = q[2]*(k_M3*t15 + (qdd[1]*k10 - c_T2*(k10*t16)*s_T2)) - k_A2*t17
       + (k3*t6 + ((qd[1] > 0.0 ? k14 + t18 : (-qd[1] > 0.0 ? t18 + k16 : 0.0)) + k12*qdd[1]) + k6*t4 - t1*t2
          + s_T2*(t11*qd[0] - s_T1*k11) + t15*k10);
-  tau[0] = t12;  // T1
   tau[1] = t19;  // T2
-  tau[2] = (-k17 + qd[2] > 0.0 ? k18 + k_f3*qd[2] : (-k17 - qd[2] > 0.0 ? k20 + k21*qd[2] : qd[2]*k22)) - t17;  // D3
 }
 
 // h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
@@ -114,6 +114,7 @@ void bias(const double* q, const double* qd, double* h) noexcept {
   const double t10 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0))
       + (t1*t2 + ((-s_T2*k11 - c_T2*k12)*qd[0] - t7)*qd[1] + t4*k8 + q[2]*t5)*s_T2
       - c_T2*(qd[1]*(-k11*t2 + t9) + (t1*t6 - c_T1*k13) + t5*k_A2);
+  h[0] = t10;
   const double t11 = qd[1]*qd[1];
   const double t12 = -(-c_T2*k_A2 + q[2]*s_T2)*(qd[0]*qd[0]) - k_GRAVITY*s_T1;
   const double t13 = qd[1]*t3 + t11*k_A2 + c_T2*t12;
@@ -122,7 +123,6 @@ void bias(const double* q, const double* qd, double* h) noexcept {
   const double t16 = -k_M3*(-t11*q[2] + s_T2*t12) + (t11 + t15*(s_T2*s_T2))*k8;
   const double t17 = (qd[1] > 0.0 ? k15 + t14 : (-qd[1] > 0.0 ? t14 + k17 : 0.0)) - s_T2*k13*s_T1 + k8*t13
       + ((qd[1]*k4 + t7)*s_T2 + c_T2*(t9 + t8))*qd[0] - k_A2*t16 + q[2]*(k_M3*t13 - c_T2*(k8*t15)*s_T2);
-  h[0] = t10;
   h[1] = t17;
   h[2] = -t16 + (-k18 + qd[2] > 0.0 ? k19 + k_f3*qd[2] : (-k18 - qd[2] > 0.0 ? k21 + k22*qd[2] : qd[2]*k23));
 }
@@ -168,91 +168,91 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = c_T2*s_T1;
+  dtau_dq[0] = -k0*t0 + s_T2*(q[2]*k1 + k2)*s_T1;  // (0, 0)
   const double t1 = (s_T2*k3 + c_T2*k4)*qd[0];
   const double t2 = c_T2*qd[0];
   const double t3 = s_T2*qd[0];
   const double t4 = qd[1]*t3;
   const double t5 = c_T2*qdd[0];
   const double t6 = -t4 + t5;
-  const double t7 = qd[1]*t2;
-  const double t8 = qdd[0]*s_T2 + t7;
-  const double t9 = qd[1]*s_T2;
-  const double t10 = qd[2]*2.0;
-  const double t11 = q[2]*t6 + k_A2*t8 + (-q[2]*t9 + c_T2*(t10 + qd[1]*k_A2))*qd[0];
-  const double t12 = t4 - t5;
-  const double t13 = s_T2*t10;
-  const double t14 = c_T2*q[2] + s_T2*k_A2;
-  const double t15 = q[2]*t8 - k_GRAVITY*c_T1 + t12*k_A2 + (t13 + qd[1]*t14)*qd[0];
-  const double t16 = k_M3*t15;
-  const double t17 = t7 + t8;
-  const double t18 = t17*k5;
-  const double t19 = t16 + t18;
-  const double t20 = k10*t2;
-  const double t21 = qd[1]*k4;
-  const double t22 = t20 + t21 - t3*k11;
-  const double t23 = t6*k5 - qd[1]*k5*t3 + k_M3*t11;
-  const double t24 = qd[0]*(-c_T2*k3 + s_T2*k4);
-  const double t25 = qd[1]*k13 + t24;
-  const double t26 = t25*t2;
-  const double t27 = -t3*k10;
-  const double t28 = t27 - k11*t2;
-  const double t29 = t3*k10;
-  const double t30 = t29 - qd[1]*k3;
-  const double t31 = s_T2*(t1*t2 + (k3*qdd[1] - c_T1*k9 - qd[1]*t20) - qd[1]*t22 + (k12*t8 - t6*k11) + k5*t11 + q[2]*t23
-                           + t19*k_A2) + c_T2*(k4*qdd[1] - k11*t8 + t26 - (t12*k10 + qd[1]*t30) + t15*k5
-                                               - (t26 + t1*t3 - (t6*k10 + qd[1]*t28) + t23*k_A2) + t19*q[2]);
-  const double t32 = k_M3*q[2] + k5;
-  const double t33 = c_T2*s_T2;
-  const double t34 = qd[0]*qd[0];
-  const double t35 = -c_T2*k_A2 + q[2]*s_T2;
-  const double t36 = t35*qd[0];
-  const double t37 = -k_GRAVITY*t0 - t36*t2;
-  const double t38 = t14*qd[0];
-  const double t39 = t33*(k16*t34) - k_M3*(t37 - t3*t38);
-  const double t40 = (k_GRAVITY*s_T1 + t36*qd[0])*s_T2 - t38*t2;
-  const double t41 = k5*t40 - k_A2*t39 + (t6*k4 - t0*k9 + k3*t8 + (s_T2*(t20 + t22) + (t30 - t28)*c_T2)*qd[0])
-      + q[2]*((-c_T2*k5*c_T2 + s_T2*k5*s_T2)*t34 + k_M3*t40);
-  const double t42 = qd[1]*qd[1];
-  const double t43 = -t3*t3 - t42;
-  const double t44 = -t3*t2 + qdd[1];
-  const double t45 = -t33*k5;
-  const double t46 = c_T2*k10 - s_T2*k11;
-  const double t47 = -c_T2*k10;
-  const double t48 = k18*s_T2 + c_T2*(q[2]*2.0);
-  const double t49 = t13 + qd[1]*t48;
-  const double t50 = k_M3*t49 + c_T2*(qd[1]*k19);
-  const double t51 = (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0))
-      - c_T2*(qd[1]*(-t46 + t47) + s_T2*(t25 + t24) + t50*k_A2)
-      + (k12*t9 + k5*t49 + c_T2*(t24 - qd[1]*k11 + t25) + q[2]*t50)*s_T2;
-  const double t52 = t48*qd[0];
-  const double t53 = k19*t2 + k_M3*t52;
-  const double t54 = -t22;
-  const double t55 = k22 + k23*q[2];
-  const double t56 = -2.0*qd[0]*t35;
-  const double t57 = c_T2*t56;
-  const double t58 = 2.0*qd[0];
-  const double t59 = k5*t58*(s_T2*s_T2) - k_M3*s_T2*t56;
-  const double t60 = qd[1]*t55;
-  dtau_dq[0] = -k0*t0 + s_T2*(q[2]*k1 + k2)*s_T1;  // (0, 0)
-  dtau_dq[1] = t31;  // (0, 1)
-  dtau_dq[2] = (t16 + (t18 + t32*t17))*s_T2 - c_T2*k14*t17;  // (0, 2)
-  dtau_dq[3] = (s_T2*k15 + c_T2*(-k2 - q[2]*k1))*c_T1;  // (1, 0)
-  dtau_dq[4] = t41;  // (1, 1)
-  dtau_dq[5] = k14*t43 + t45*t34 + (t44 + qdd[1])*k5 + (q[2]*qdd[1] + qd[1]*t10 + t42*k_A2 + t44*q[2] + t37)*
+  const double t7 = t4 - t5;
+  const double t8 = qd[1]*t2;
+  const double t9 = qdd[0]*s_T2 + t8;
+  const double t10 = t8 + t9;
+  const double t11 = qd[1]*s_T2;
+  const double t12 = qd[2]*2.0;
+  const double t13 = q[2]*t6 + k_A2*t9 + (-q[2]*t11 + c_T2*(t12 + qd[1]*k_A2))*qd[0];
+  const double t14 = s_T2*t12;
+  const double t15 = c_T2*q[2] + s_T2*k_A2;
+  const double t16 = q[2]*t9 - k_GRAVITY*c_T1 + t7*k_A2 + (t14 + qd[1]*t15)*qd[0];
+  const double t17 = t15*qd[0];
+  const double t18 = k_M3*t16;
+  const double t19 = t10*k5;
+  const double t20 = t18 + t19;
+  const double t21 = k10*t2;
+  const double t22 = qd[1]*k4;
+  const double t23 = t21 + t22 - t3*k11;
+  const double t24 = t6*k5 - qd[1]*k5*t3 + k_M3*t13;
+  const double t25 = qd[0]*(-c_T2*k3 + s_T2*k4);
+  const double t26 = qd[1]*k13 + t25;
+  const double t27 = t26*t2;
+  const double t28 = -t3*k10;
+  const double t29 = t28 - k11*t2;
+  const double t30 = t3*k10;
+  const double t31 = t30 - qd[1]*k3;
+  const double t32 = s_T2*(t1*t2 + (k3*qdd[1] - c_T1*k9 - qd[1]*t21) - qd[1]*t23 + (k12*t9 - t6*k11) + k5*t13 + q[2]*t24
+                           + t20*k_A2) + c_T2*(k4*qdd[1] - k11*t9 + t27 - (t7*k10 + qd[1]*t31) + t16*k5
+                                               - (t27 + t1*t3 - (t6*k10 + qd[1]*t29) + t24*k_A2) + t20*q[2]);
+  dtau_dq[1] = t32;  // (0, 1)
+  const double t33 = k_M3*q[2] + k5;
+  dtau_dq[2] = (t18 + (t19 + t33*t10))*s_T2 - c_T2*k14*t10;  // (0, 2)
+  const double t34 = c_T2*s_T2;
+  const double t35 = qd[0]*qd[0];
+  const double t36 = -c_T2*k_A2 + q[2]*s_T2;
+  const double t37 = t36*qd[0];
+  const double t38 = -2.0*qd[0]*t36;
+  const double t39 = -k_GRAVITY*t0 - t37*t2;
+  const double t40 = (k_GRAVITY*s_T1 + t37*qd[0])*s_T2 - t17*t2;
+  const double t41 = t34*(k16*t35) - k_M3*(t39 - t3*t17);
+  const double t42 = k5*t40 - k_A2*t41 + (t6*k4 - t0*k9 + k3*t9 + (s_T2*(t21 + t23) + (t31 - t29)*c_T2)*qd[0])
+      + q[2]*((-c_T2*k5*c_T2 + s_T2*k5*s_T2)*t35 + k_M3*t40);
+  dtau_dq[4] = t42;  // (1, 1)
+  dtau_dq[7] = -t41;  // (2, 1)
+  const double t43 = -t34*k5;
+  const double t44 = -t23;
+  const double t45 = qd[1]*qd[1];
+  const double t46 = -t3*t3 - t45;
+  dtau_dq[8] = k_M3*t46;  // (2, 2)
+  const double t47 = -t3*t2 + qdd[1];
+  dtau_dq[5] = k14*t46 + t43*t35 + (t47 + qdd[1])*k5 + (q[2]*qdd[1] + qd[1]*t12 + t45*k_A2 + t47*q[2] + t39)*
       k_M3;  // (1, 2)
+  const double t48 = c_T2*k10 - s_T2*k11;
+  const double t49 = -c_T2*k10;
+  const double t50 = k18*s_T2 + c_T2*(q[2]*2.0);
+  const double t51 = t14 + qd[1]*t50;
+  const double t52 = t50*qd[0];
+  const double t53 = k_M3*t51 + c_T2*(qd[1]*k19);
+  const double t54 = (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0))
+      - c_T2*(qd[1]*(-t48 + t49) + s_T2*(t26 + t25) + t53*k_A2)
+      + (k12*t11 + k5*t51 + c_T2*(t25 - qd[1]*k11 + t26) + q[2]*t53)*s_T2;
+  dtau_dqd[0] = t54;  // (0, 0)
+  const double t55 = k19*t2 + k_M3*t52;
+  dtau_dqd[1] = s_T2*(k3*qd[1] + t28 + k20*t2 - t31 + t52*k5 + q[2]*t55)
+      - c_T2*(t44 + ((s_T2*k13 + t49)*qd[0] - qd[1]*k4) + t55*k_A2);  // (0, 1)
+  const double t56 = k22 + k23*q[2];
+  dtau_dqd[2] = s_T2*(-k21*t2 + t56*t3);  // (0, 2)
+  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k_f2 : 0.0)) - qd[1]*k_A2*t56 + t33*(t12 + qd[1]*k24);  // (1, 1)
+  const double t57 = qd[1]*t56;
+  dtau_dqd[5] = t57;  // (1, 2)
+  dtau_dqd[7] = -t57;  // (2, 1)
+  const double t58 = c_T2*t38;
+  const double t59 = 2.0*qd[0];
+  const double t60 = k5*t59*(s_T2*s_T2) - k_M3*s_T2*t38;
+  dtau_dqd[3] = c_T2*(t44 + (t22 - t48*qd[0])) + (t58*k5 + s_T2*(qd[1]*k3 + t30 + t31)) - k_A2*t60
+      + q[2]*(t43*t59 + k_M3*t58);  // (1, 0)
+  dtau_dqd[6] = -t60;  // (2, 0)
+  dtau_dq[3] = (s_T2*k15 + c_T2*(-k2 - q[2]*k1))*c_T1;  // (1, 0)
   dtau_dq[6] = -s_T2*k1*c_T1;  // (2, 0)
-  dtau_dq[7] = -t39;  // (2, 1)
-  dtau_dq[8] = k_M3*t43;  // (2, 2)
-  dtau_dqd[0] = t51;  // (0, 0)
-  dtau_dqd[1] = s_T2*(k3*qd[1] + t27 + k20*t2 - t30 + t52*k5 + q[2]*t53)
-      - c_T2*(t54 + ((s_T2*k13 + t47)*qd[0] - qd[1]*k4) + t53*k_A2);  // (0, 1)
-  dtau_dqd[2] = s_T2*(-k21*t2 + t55*t3);  // (0, 2)
-  dtau_dqd[3] = c_T2*(t54 + (t21 - t46*qd[0])) + (t57*k5 + s_T2*(qd[1]*k3 + t29 + t30)) - k_A2*t59
-      + q[2]*(t45*t58 + k_M3*t57);  // (1, 0)
-  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k_f2 : 0.0)) - qd[1]*k_A2*t55 + t32*(t10 + qd[1]*k24);  // (1, 1)
-  dtau_dqd[5] = t60;  // (1, 2)
-  dtau_dqd[6] = -t59;  // (2, 0)
-  dtau_dqd[7] = -t60;  // (2, 1)
   dtau_dqd[8] = (-k26 + qd[2] > 0.0 ? k_f3 : (-k26 - qd[2] > 0.0 ? k28 : k29));  // (2, 2)
 }
 

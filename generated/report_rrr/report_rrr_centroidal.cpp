@@ -23,25 +23,25 @@ void center_of_mass(const double* q, double* com, double* J, const Params& p) no
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k0 + (k_A2 + c_T3*k2)*p.M3;
   const double t1 = c_T2*t0 + s_T2*p.d[11]*s_T3;
-  const double t2 = p.d[15]*c_T1;
-  const double t3 = t1*t2;
-  const double t4 = p.d[15]*s_T1;
-  const double t5 = t4*t1;
-  const double t6 = s_T2*t0;
+  const double t2 = s_T2*t0;
+  J[7] = t1*p.d[15];  // (2, 1)
+  const double t3 = p.d[15]*c_T1;
+  const double t4 = t1*t3;
+  com[0] = t4;  // x
+  J[3] = t4;  // (1, 0)
+  const double t5 = p.d[15]*s_T1;
+  const double t6 = t5*t1;
+  com[1] = t6;  // y
+  J[0] = -t6;  // (0, 0)
   const double t7 = c_T2*p.d[10]*s_T3;
-  const double t8 = t6 + t7;
+  com[2] = p.d[15]*(t2 + (t7 - k3));  // z
+  const double t8 = t2 + t7;
+  J[1] = -t8*t3;  // (0, 1)
+  J[4] = -t8*t5;  // (1, 1)
   const double t9 = (c_T2*s_T3 + s_T2*c_T3)*p.d[16];
-  com[0] = t3;  // x
-  com[1] = t5;  // y
-  com[2] = p.d[15]*(t6 + (t7 - k3));  // z
-  J[0] = -t5;  // (0, 0)
-  J[1] = -t8*t2;  // (0, 1)
   J[2] = -c_T1*t9;  // (0, 2)
-  J[3] = t3;  // (1, 0)
-  J[4] = -t8*t4;  // (1, 1)
   J[5] = -t9*s_T1;  // (1, 2)
   J[6] = 0.0;  // (2, 0)
-  J[7] = t1*p.d[15];  // (2, 1)
   J[8] = (c_T2*c_T3 - s_T2*s_T3)*p.d[16];  // (2, 2)
 }
 
@@ -84,149 +84,149 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t0 = k0 + (k_A2 + c_T3*k2)*p.M3;
   const double t1 = s_T3*p.d[11];
   const double t2 = c_T2*t0 + t1*s_T2;
+  A[3] = c_T1*t2;  // (1, 0)
+  A[7] = t2;  // (2, 1)
   const double t3 = t2*s_T1;
+  A[0] = -t3;  // (0, 0)
   const double t4 = s_T2*t0;
   const double t5 = c_T2*p.d[10]*s_T3;
   const double t6 = t4 + t5;
-  const double t7 = t6*c_T1;
-  const double t8 = c_T2*s_T3;
-  const double t9 = s_T2*c_T3;
-  const double t10 = t8 + t9;
-  const double t11 = t10*c_T1;
-  const double t12 = t6*s_T1;
-  const double t13 = t10*s_T1;
-  const double t14 = c_T2*c_T3;
-  const double t15 = s_T2*s_T3;
-  const double t16 = t14 - t15;
-  const double t17 = k_KYZ*s_T3;
-  const double t18 = -k_KXZ*c_T3;
-  const double t19 = t17 - k_JXZ + t18;
-  const double t20 = s_T2*t19;
-  const double t21 = -(k_JYZ + k_KXZ*s_T3 + c_T3*k_KYZ);
-  const double t22 = c_T2*t21;
-  const double t23 = t20 + t22;
-  const double t24 = c_T3*p.d[1] - k_KXY*s_T3;
-  const double t25 = t24 + p.d[3];
-  const double t26 = t25*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3));
-  const double t27 = -k_KXY*c_T3;
-  const double t28 = t27*s_T3;
-  const double t29 = t27 - p.d[1]*s_T3;
-  const double t30 = p.d[7]*c_T3;
-  const double t31 = t28 + t30 + s_T3*t29;
-  const double t32 = c_T2*t26 + s_T2*t31;
-  const double t33 = s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t29;
-  const double t34 = p.d[0] + t28 + t24*c_T3;
-  const double t35 = s_T2*t33 + c_T2*t34;
-  const double t36 = c_T2*t32 + s_T2*t35;
-  const double t37 = p.d[15]*t2;
-  const double t38 = t4 + (t5 - k9);
-  const double t39 = t37*t38;
-  const double t40 = t2*t2;
-  const double t41 = t30 + p.d[5];
-  const double t42 = c_T2*t19;
-  const double t43 = s_T2*t21;
-  const double t44 = t15 - t14;
-  const double t45 = p.d[15]*t38;
-  const double t46 = t36 - t39;
-  const double t47 = t42 - t43;
-  const double t48 = c_T2*c_T1;
-  const double t49 = t16*t2;
-  const double t50 = -s_T2*t26 + c_T2*t31;
-  const double t51 = s_T2*t34 - c_T2*t33;
-  const double t52 = -s_T1*t7 + c_T1*t12;
-  const double t53 = t11*s_T1;
-  const double t54 = t13*c_T1;
-  const double t55 = s_T1*qd[0];
-  const double t56 = qd[2]*s_T3;
-  const double t57 = p.d[10]*t56;
-  const double t58 = qd[1]*s_T2;
-  const double t59 = c_T3*qd[2];
-  const double t60 = c_T2*qd[1];
-  const double t61 = p.M3*(-k2*s_T3*t58 + c_T2*k2*t59) - s_T2*t57 + t60*t0;
-  const double t62 = t55*(-t4 + t1*c_T2) + c_T1*t61;
-  const double t63 = qd[2]*p.d[11];
-  const double t64 = t60*c_T3 - t58*s_T3 + (c_T2*t59 - s_T2*t56);
-  const double t65 = t64*c_T1 + t55*(-t8 - t9);
-  const double t66 = c_T1*qd[0];
-  const double t67 = t2*t66;
-  const double t68 = s_T2*t59;
-  const double t69 = t60*s_T3;
-  const double t70 = -(t58*t0 + c_T2*t57 + k2*(p.M3*(t68 + t69)));
-  const double t71 = t70*s_T1;
-  const double t72 = -t67 - t71;
-  const double t73 = t61*s_T1 + t6*t66;
-  const double t74 = t10*t66 + t64*s_T1;
-  const double t75 = c_T2*t56;
-  const double t76 = c_T3*t58;
-  const double t77 = -(t68 + t69 + (t75 + t76));
-  const double t78 = p.M3*t56;
-  const double t79 = k11*t78;
-  const double t80 = t58*t19;
-  const double t81 = qd[2]*(k_KXZ*s_T3 + k_KYZ*c_T3);
-  const double t82 = c_T2*t81;
-  const double t83 = qd[2]*(t17 + t18);
-  const double t84 = t83*s_T2;
-  const double t85 = t60*t21;
-  const double t86 = t70*(t2*2.0);
-  const double t87 = (t16*(k10*s_T1*t58) - (t74*s_T2 + t13*t60 + (t77*s_T1 + t16*t66)*c_T2)*k10
-                      + p.d[15]*((t16*(t67 + t71) + (t74*t38 + t13*t61 + t77*t3))*k2))*p.M3;
-  const double t88 = t68 + t69 + (t75 + t76);
-  const double t89 = k_KXY*s_T3;
-  const double t90 = t56*t89 + t59*t27;
-  const double t91 = qd[2]*t89 - p.d[1]*t59;
-  const double t92 = t59*t29 + t90 - t78*k11 + s_T3*t91;
-  const double t93 = qd[2]*t27 - p.d[1]*t56;
-  const double t94 = s_T3*t93 - c_T3*k12*t56 + t25*t59;
-  const double t95 = t90 - t24*t56 + c_T3*t93;
-  const double t96 = (k12*s_T3 + p.d[2])*t59 - t56*t29 + c_T3*t91;
-  const double t97 = t60*t35 - t32*t58 + s_T2*(c_T2*t95 + s_T2*t96 + (t60*t33 - t34*t58))
-      + c_T2*(t92*s_T2 + (t60*t31 - t58*t26) + c_T2*t94);
-  const double t98 = c_T2*t83 - t21*t58;
-  const double t99 = t60*t19 + s_T2*t81;
-  const double t100 = t98 + t99;
-  const double t101 = (t23*t66 + t100*s_T1 + t46*t55 + c_T1*((t70*t38 + t2*t61)*p.d[15] - t97))*qd[0]
-      - qd[1]*(t79*s_T1 - t41*t66 + t47*t55 + c_T1*(t80 - t82 + (t84 + t85))
-               + p.d[15]*(t61*t12 + t40*t66 + t73*t38 + t86*s_T1)) - qd[2]*
-      (t87 - (t65*k_KYZ + p.d[6]*t66 + k_KXZ*(t55*t16 + t88*c_T1)));
-  const double t102 = k10*(t60*t11 + t77*t48 + t65*s_T2) - t16*(k10*(c_T2*t55 + c_T1*t58))
-      + p.d[15]*(-k2*(t65*t38 + t11*t61 + c_T1*(t77*t2 + t70*t16)) + t55*k2*t49);
-  const double t103 = qd[1]*(p.d[15]*(t61*t7 - t55*t40 + t62*t38 + c_T1*t86)
-                             + ((t82 - t84 - (t85 + t80))*s_T1 + (t47*t66 + (t55*t41 + t79*c_T1))))
-      - (t36*t66 + (c_T1*t100 - t23*t55) + s_T1*t97 + (-t3*t61 + t72*t38)*p.d[15])*qd[0]
-      - qd[2]*(p.M3*t102 - (k_KXZ*(t44*t66 + t88*s_T1) + t55*p.d[6] + t74*k_KYZ));
-  const double t104 = t13*t55 + t11*t66 + t65*s_T1;
-  const double t105 = ((c_T1*((t70*t13 + t74*t2)*k2) - k2*(t104*t2 + t70*t53))*p.d[15]
-                       + ((t104*k10 - t74*(c_T1*k10))*c_T2 + (-t53*k10 + t54*k10)*t58))*p.M3 - (k_KXZ*t64 + t77*k_KYZ);
-  const double t106 = p.d[15]*(t40*(t55*(c_T1*2.0) - 2.0*s_T1*t66) - t86)
-      - (s_T2*(s_T2*t95 - c_T2*t96 + (t60*t34 + t33*t58)) + (t60*t51 + t50*t58))
-      + c_T2*(t92*c_T2 - (t60*t26 + t58*t31) - s_T2*t94);
-  A[0] = -t3;  // (0, 0)
-  A[1] = -t7;  // (0, 1)
-  A[2] = -t11*p.d[10];  // (0, 2)
-  A[3] = c_T1*t2;  // (1, 0)
-  A[4] = -t12;  // (1, 1)
-  A[5] = -t13*p.d[10];  // (1, 2)
-  A[6] = 0.0;  // (2, 0)
-  A[7] = t2;  // (2, 1)
-  A[8] = t16*p.d[10];  // (2, 2)
-  A[9] = t23*s_T1 + c_T1*(-t36 + t39);  // (3, 0)
-  A[10] = -((t40*s_T1 + t12*t38)*p.d[15] + (c_T1*(-t42 + t43) - t41*s_T1));  // (3, 1)
-  A[11] = -((t13*(t45*k2 - s_T2*k10) + t16*((t37*k2 - c_T2*k10)*s_T1))*p.M3
-            - (s_T1*p.d[6] + k_KXZ*(t44*c_T1) + t11*k_KYZ));  // (3, 2)
-  A[12] = -(t46*s_T1 + t23*c_T1);  // (4, 0)
-  A[13] = t45*t7 + t47*s_T1 + c_T1*(-t41 + p.d[15]*t40);  // (4, 1)
-  A[14] = -(c_T1*p.d[6] - t13*k_KYZ - k_KXZ*(t44*s_T1) + (k10*(t16*t48 + s_T2*t11) - k2*((t11*t38 + c_T1*t49)*p.d[15]))*
+  const double t7 = t4 + (t5 - k9);
+  const double t8 = t6*c_T1;
+  A[1] = -t8;  // (0, 1)
+  const double t9 = c_T2*s_T3;
+  const double t10 = s_T2*c_T3;
+  const double t11 = t9 + t10;
+  const double t12 = t11*c_T1;
+  A[2] = -t12*p.d[10];  // (0, 2)
+  const double t13 = t6*s_T1;
+  A[4] = -t13;  // (1, 1)
+  const double t14 = t11*s_T1;
+  A[5] = -t14*p.d[10];  // (1, 2)
+  const double t15 = c_T2*c_T3;
+  const double t16 = s_T2*s_T3;
+  const double t17 = t15 - t16;
+  const double t18 = t16 - t15;
+  A[8] = t17*p.d[10];  // (2, 2)
+  const double t19 = k_KYZ*s_T3;
+  const double t20 = -k_KXZ*c_T3;
+  const double t21 = t19 - k_JXZ + t20;
+  const double t22 = qd[2]*(t19 + t20);
+  const double t23 = s_T2*t21;
+  const double t24 = -(k_JYZ + k_KXZ*s_T3 + c_T3*k_KYZ);
+  const double t25 = c_T2*t24;
+  const double t26 = t23 + t25;
+  const double t27 = c_T3*p.d[1] - k_KXY*s_T3;
+  const double t28 = t27 + p.d[3];
+  const double t29 = t28*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3));
+  const double t30 = -k_KXY*c_T3;
+  const double t31 = t30*s_T3;
+  const double t32 = t30 - p.d[1]*s_T3;
+  const double t33 = p.d[7]*c_T3;
+  const double t34 = t31 + t33 + s_T3*t32;
+  const double t35 = p.d[0] + t31 + t27*c_T3;
+  const double t36 = t33 + p.d[5];
+  const double t37 = c_T2*t29 + s_T2*t34;
+  const double t38 = s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t32;
+  const double t39 = s_T2*t38 + c_T2*t35;
+  const double t40 = c_T2*t37 + s_T2*t39;
+  const double t41 = p.d[15]*t2;
+  const double t42 = t41*t7;
+  A[9] = t26*s_T1 + c_T1*(-t40 + t42);  // (3, 0)
+  const double t43 = t40 - t42;
+  A[12] = -(t43*s_T1 + t26*c_T1);  // (4, 0)
+  const double t44 = t2*t2;
+  const double t45 = c_T2*t21;
+  const double t46 = s_T2*t24;
+  A[10] = -((t44*s_T1 + t13*t7)*p.d[15] + (c_T1*(-t45 + t46) - t36*s_T1));  // (3, 1)
+  const double t47 = t45 - t46;
+  const double t48 = p.d[15]*t7;
+  A[11] = -((t14*(t48*k2 - s_T2*k10) + t17*((t41*k2 - c_T2*k10)*s_T1))*p.M3
+            - (s_T1*p.d[6] + k_KXZ*(t18*c_T1) + t12*k_KYZ));  // (3, 2)
+  A[13] = t48*t8 + t47*s_T1 + c_T1*(-t36 + p.d[15]*t44);  // (4, 1)
+  const double t49 = c_T2*c_T1;
+  const double t50 = t17*t2;
+  A[14] = -(c_T1*p.d[6] - t14*k_KYZ - k_KXZ*(t18*s_T1) + (k10*(t17*t49 + s_T2*t12) - k2*((t12*t7 + c_T1*t50)*p.d[15]))*
             p.M3);  // (4, 2)
-  A[15] = c_T2*t50 + (p.d[4] - t51*s_T2) - t2*t37;  // (5, 0)
-  A[16] = t20 + t22 + t2*(t52*p.d[15]);  // (5, 1)
-  A[17] = p.M3*(c_T2*(t53*k10 - t54*k10) + t2*(p.d[15]*(t54*k2 - k2*t53))) - (k_KXZ*t10 + t16*k_KYZ);  // (5, 2)
-  Adqd[0] = t63*t65 - qd[1]*t62 + t72*qd[0];  // p_x
-  Adqd[1] = t63*t74 - t73*qd[1] + (-t55*t2 + t70*c_T1)*qd[0];  // p_y
-  Adqd[2] = t77*(qd[2]*p.d[10]) + t70*qd[1];  // p_z
-  Adqd[3] = t101;  // L_x
-  Adqd[4] = t103;  // L_y
-  Adqd[5] = qd[2]*t105 + (qd[1]*(t98 + t99 + (t70*t52 + (t73*c_T1 - (t7*t66 + t55*t12) - t62*s_T1)*t2)*p.d[15])
-                          + t106*qd[0]);  // L_z
+  const double t51 = -s_T2*t29 + c_T2*t34;
+  const double t52 = s_T2*t35 - c_T2*t38;
+  A[15] = c_T2*t51 + (p.d[4] - t52*s_T2) - t2*t41;  // (5, 0)
+  const double t53 = -s_T1*t8 + c_T1*t13;
+  A[16] = t23 + t25 + t2*(t53*p.d[15]);  // (5, 1)
+  const double t54 = t12*s_T1;
+  const double t55 = t14*c_T1;
+  A[17] = p.M3*(c_T2*(t54*k10 - t55*k10) + t2*(p.d[15]*(t55*k2 - k2*t54))) - (k_KXZ*t11 + t17*k_KYZ);  // (5, 2)
+  const double t56 = s_T1*qd[0];
+  const double t57 = qd[2]*s_T3;
+  const double t58 = p.d[10]*t57;
+  const double t59 = qd[1]*s_T2;
+  const double t60 = c_T3*qd[2];
+  const double t61 = c_T2*qd[1];
+  const double t62 = p.M3*(-k2*s_T3*t59 + c_T2*k2*t60) - s_T2*t58 + t61*t0;
+  const double t63 = t56*(-t4 + t1*c_T2) + c_T1*t62;
+  const double t64 = qd[2]*p.d[11];
+  const double t65 = t61*c_T3 - t59*s_T3 + (c_T2*t60 - s_T2*t57);
+  const double t66 = t65*c_T1 + t56*(-t9 - t10);
+  const double t67 = c_T1*qd[0];
+  const double t68 = t62*s_T1 + t6*t67;
+  const double t69 = t11*t67 + t65*s_T1;
+  const double t70 = t2*t67;
+  const double t71 = s_T2*t60;
+  const double t72 = t61*s_T3;
+  const double t73 = -(t59*t0 + c_T2*t58 + k2*(p.M3*(t71 + t72)));
+  Adqd[1] = t64*t69 - t68*qd[1] + (-t56*t2 + t73*c_T1)*qd[0];  // p_y
+  const double t74 = t73*s_T1;
+  const double t75 = -t70 - t74;
+  Adqd[0] = t64*t66 - qd[1]*t63 + t75*qd[0];  // p_x
+  const double t76 = c_T2*t57;
+  const double t77 = c_T3*t59;
+  const double t78 = -(t71 + t72 + (t76 + t77));
+  const double t79 = t71 + t72 + (t76 + t77);
+  const double t80 = (t17*(k10*s_T1*t59) - (t69*s_T2 + t14*t61 + (t78*s_T1 + t17*t67)*c_T2)*k10
+                      + p.d[15]*((t17*(t70 + t74) + (t69*t7 + t14*t62 + t78*t3))*k2))*p.M3;
+  const double t81 = k10*(t61*t12 + t78*t49 + t66*s_T2) - t17*(k10*(c_T2*t56 + c_T1*t59))
+      + p.d[15]*(-k2*(t66*t7 + t12*t62 + c_T1*(t78*t2 + t73*t17)) + t56*k2*t50);
+  const double t82 = t14*t56 + t12*t67 + t66*s_T1;
+  const double t83 = ((c_T1*((t73*t14 + t69*t2)*k2) - k2*(t82*t2 + t73*t54))*p.d[15]
+                      + ((t82*k10 - t69*(c_T1*k10))*c_T2 + (-t54*k10 + t55*k10)*t59))*p.M3 - (k_KXZ*t65 + t78*k_KYZ);
+  Adqd[2] = t78*(qd[2]*p.d[10]) + t73*qd[1];  // p_z
+  const double t84 = p.M3*t57;
+  const double t85 = k11*t84;
+  const double t86 = t59*t21;
+  const double t87 = qd[2]*(k_KXZ*s_T3 + k_KYZ*c_T3);
+  const double t88 = t61*t21 + s_T2*t87;
+  const double t89 = c_T2*t87;
+  const double t90 = t22*s_T2;
+  const double t91 = c_T2*t22 - t24*t59;
+  const double t92 = t61*t24;
+  const double t93 = t73*(t2*2.0);
+  const double t94 = k_KXY*s_T3;
+  const double t95 = t57*t94 + t60*t30;
+  const double t96 = qd[2]*t94 - p.d[1]*t60;
+  const double t97 = t60*t32 + t95 - t84*k11 + s_T3*t96;
+  const double t98 = (k12*s_T3 + p.d[2])*t60 - t57*t32 + c_T3*t96;
+  const double t99 = qd[2]*t30 - p.d[1]*t57;
+  const double t100 = s_T3*t99 - c_T3*k12*t57 + t28*t60;
+  const double t101 = t95 - t27*t57 + c_T3*t99;
+  const double t102 = t61*t39 - t37*t59 + s_T2*(c_T2*t101 + s_T2*t98 + (t61*t38 - t35*t59))
+      + c_T2*(t97*s_T2 + (t61*t34 - t59*t29) + c_T2*t100);
+  const double t103 = p.d[15]*(t44*(t56*(c_T1*2.0) - 2.0*s_T1*t67) - t93)
+      - (s_T2*(s_T2*t101 - c_T2*t98 + (t61*t35 + t38*t59)) + (t61*t52 + t51*t59))
+      + c_T2*(t97*c_T2 - (t61*t29 + t59*t34) - s_T2*t100);
+  Adqd[5] = qd[2]*t83 + (qd[1]*(t91 + t88 + (t73*t53 + (t68*c_T1 - (t8*t67 + t56*t13) - t63*s_T1)*t2)*p.d[15])
+                         + t103*qd[0]);  // L_z
+  const double t104 = t91 + t88;
+  const double t105 = (t26*t67 + t104*s_T1 + t43*t56 + c_T1*((t73*t7 + t2*t62)*p.d[15] - t102))*qd[0]
+      - qd[1]*(t85*s_T1 - t36*t67 + t47*t56 + c_T1*(t86 - t89 + (t90 + t92))
+               + p.d[15]*(t62*t13 + t44*t67 + t68*t7 + t93*s_T1)) - qd[2]*
+      (t80 - (t66*k_KYZ + p.d[6]*t67 + k_KXZ*(t56*t17 + t79*c_T1)));
+  const double t106 = qd[1]*(p.d[15]*(t62*t8 - t56*t44 + t63*t7 + c_T1*t93)
+                             + ((t89 - t90 - (t92 + t86))*s_T1 + (t47*t67 + (t56*t36 + t85*c_T1))))
+      - (t40*t67 + (c_T1*t104 - t26*t56) + s_T1*t102 + (-t3*t62 + t75*t7)*p.d[15])*qd[0]
+      - qd[2]*(p.M3*t81 - (k_KXZ*(t18*t67 + t79*s_T1) + t56*p.d[6] + t69*k_KYZ));
+  Adqd[3] = t105;  // L_x
+  Adqd[4] = t106;  // L_y
+  A[6] = 0.0;  // (2, 0)
 }
 
 }  // namespace report_rrr

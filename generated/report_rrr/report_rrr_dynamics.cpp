@@ -65,14 +65,23 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t1 = -k_KXY*c_T3 - p.d[1]*s_T3;
   const double t2 = -k_KXY*c_T3*s_T3;
   const double t3 = c_T3*p.M3;
+  G[0] = -c_T2*c_T1*(p.d[13] - t3*k9) + p.d[14]*s_T2*(c_T1*s_T3);  // T1
   const double t4 = k2*t3;
   const double t5 = p.d[4] - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t1))*
       s_T2 + (-s_T2*((t0 + p.d[3])*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3))) + c_T2*(s_T3*t1 + (t2 + t4)))*c_T2;
-  const double t6 = -k_KXZ*s_T3;
-  const double t7 = -c_T3*k_KYZ;
-  const double t8 = s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t6 - k_JYZ + t7);
-  const double t9 = -(-c_T2*(t6 + t7) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2);
-  const double t10 = t3*k7 + p.d[6];
+  M[0] = t5;  // (0, 0)
+  M[4] = p.d[5] + t4;  // (1, 1)
+  const double t6 = t3*k7 + p.d[6];
+  M[5] = t6;  // (1, 2)
+  M[7] = t6;  // (2, 1)
+  const double t7 = -k_KXZ*s_T3;
+  const double t8 = -c_T3*k_KYZ;
+  const double t9 = s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t7 - k_JYZ + t8);
+  const double t10 = -(-c_T2*(t7 + t8) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2);
+  M[1] = t9;  // (0, 1)
+  M[3] = t9;  // (1, 0)
+  M[2] = t10;  // (0, 2)
+  M[6] = t10;  // (2, 0)
   const double t11 = -qd[1]*k_JXZ + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd[0];
   const double t12 = c_T2*qd[0];
   const double t13 = (s_T2*s_T3 - c_T2*c_T3)*qd[0];
@@ -80,56 +89,47 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t15 = t13*t14;
   const double t16 = c_T2*s_T3 + s_T2*c_T3;
   const double t17 = t16*qd[0];
-  const double t18 = t14*p.d[6] - t17*k_KXZ + k_KYZ*t13;
-  const double t19 = -t14*k_KYZ - t17*k_KXY;
-  const double t20 = t17*t14;
-  const double t21 = t14*t19 - (t15*p.d[1] + t20*k_KXY) + t18*t13;
-  const double t22 = s_T2*qd[0];
-  const double t23 = qd[1]*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
-  const double t24 = t17*p.d[1] + k_KXZ*t14 - k_KXY*t13;
-  const double t25 = t17*t18 + (p.d[7]*qd[1]*t22 - t15*k_KXY) + t24*t14;
-  const double t26 = -k_JXY*t22;
-  const double t27 = -qd[1]*k_JYZ;
-  const double t28 = c_T2*(qd[1]*(-t11 + k_JXY*t12) + (t22*t23 + t20*p.d[9]) + s_T3*t21 + c_T3*t25)
-      + s_T2*(qd[1]*(t26 + t27 + (-k_JXY*s_T2 + p.d[0]*c_T2)*qd[0]) - t23*t12 + c_T3*t21 - s_T3*t25);
-  const double t29 = qd[0]*qd[0];
-  const double t30 = ((-t20*k_KYZ - t15*k_KXZ) + (k_A2*s_T3*(qd[1]*qd[1] + c_T2*c_T2*t29)
-                                                  + c_T2*(k_A2*t29)*(s_T2*c_T3))*p.d[11]) - t17*t19;
-  const double t31 = p.d[10]*s_T3;
-  const double t32 = t24*t13;
-  const double t33 = p.d[14]*s_T1*t16;
+  const double t18 = p.d[14]*s_T1*t16;
+  G[1] = s_T2*p.d[13]*s_T1 + t18;  // T2
+  G[2] = t18;  // T3
+  const double t19 = t14*p.d[6] - t17*k_KXZ + k_KYZ*t13;
+  const double t20 = -t14*k_KYZ - t17*k_KXY;
+  const double t21 = t17*t14;
+  const double t22 = t14*t20 - (t15*p.d[1] + t21*k_KXY) + t19*t13;
+  const double t23 = s_T2*qd[0];
+  const double t24 = qd[1]*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
+  const double t25 = t17*p.d[1] + k_KXZ*t14 - k_KXY*t13;
+  const double t26 = t17*t19 + (p.d[7]*qd[1]*t23 - t15*k_KXY) + t25*t14;
+  const double t27 = t25*t13;
+  const double t28 = -k_JXY*t23;
+  const double t29 = -qd[1]*k_JYZ;
+  const double t30 = c_T2*(qd[1]*(-t11 + k_JXY*t12) + (t23*t24 + t21*p.d[9]) + s_T3*t22 + c_T3*t26)
+      + s_T2*(qd[1]*(t28 + t29 + (-k_JXY*s_T2 + p.d[0]*c_T2)*qd[0]) - t24*t12 + c_T3*t22 - s_T3*t26);
+  V[0] = -t30;  // T1
+  const double t31 = qd[0]*qd[0];
+  const double t32 = ((-t21*k_KYZ - t15*k_KXZ) + (k_A2*s_T3*(qd[1]*qd[1] + c_T2*c_T2*t31)
+                                                  + c_T2*(k_A2*t31)*(s_T2*c_T3))*p.d[11]) - t17*t20;
+  V[2] = -(t32 + t27);  // T3
+  const double t33 = p.d[10]*s_T3;
+  V[1] = -(t32 + t27 + (k_A2*((t13*t13 + t14*t14)*t33 + t17*(c_T3*p.d[10])*t13)
+                        + qd[0]*(s_T2*(-(t28 + t29) + t29) + c_T2*(t11 + k_JXZ*qd[1]))));  // T2
   const double t34 = k_f1*qd[0];
   const double t35 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
   const double t36 = f_ext[2]*k_A3 - m_ext[1];
   const double t37 = (-k10 + qd[0] > 0.0 ? t34 + k12 : (-k10 - qd[0] > 0.0 ? k13 + t34 : k14*qd[0]))
       + c_T2*(-t35*(p.d[12] + c_T3*p.d[10]) - (f_ext[2]*k_A2 - s_T3*m_ext[0] + t36*c_T3))
-      + s_T2*(t35*t31 + (t36*s_T3 + c_T3*m_ext[0]));
+      + s_T2*(t35*t33 + (t36*s_T3 + c_T3*m_ext[0]));
+  F[0] = t37;  // T1
   const double t38 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t39 = base_acc[2]*c_T2 - s_T2*t38;
   const double t40 = -t39*c_T3 + (c_T2*t38 + base_acc[2]*s_T2)*s_T3;
   const double t41 = m_ext[2] + f_ext[1]*k_A3;
   const double t42 = t41 + (qd[1] > 0.0 ? k16 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k18 + qd[1]*k19 : 0.0))
       + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1]) - (-t39*p.d[12] + t40*p.d[10]);
-  const double t43 = qd[2]*k_f3;
-  M[0] = t5;  // (0, 0)
-  M[1] = t8;  // (0, 1)
-  M[2] = t9;  // (0, 2)
-  M[3] = t8;  // (1, 0)
-  M[4] = p.d[5] + t4;  // (1, 1)
-  M[5] = t10;  // (1, 2)
-  M[6] = t9;  // (2, 0)
-  M[7] = t10;  // (2, 1)
-  M[8] = p.d[6];  // (2, 2)
-  V[0] = -t28;  // T1
-  V[1] = -(t30 + t32 + (k_A2*((t13*t13 + t14*t14)*t31 + t17*(c_T3*p.d[10])*t13)
-                        + qd[0]*(s_T2*(-(t26 + t27) + t27) + c_T2*(t11 + k_JXZ*qd[1]))));  // T2
-  V[2] = -(t30 + t32);  // T3
-  G[0] = -c_T2*c_T1*(p.d[13] - t3*k9) + p.d[14]*s_T2*(c_T1*s_T3);  // T1
-  G[1] = s_T2*p.d[13]*s_T1 + t33;  // T2
-  G[2] = t33;  // T3
-  F[0] = t37;  // T1
   F[1] = t42;  // T2
+  const double t43 = qd[2]*k_f3;
   F[2] = t41 + (qd[2] > 0.0 ? k20 + t43 : (-qd[2] > 0.0 ? k22 + t43 : 0.0)) + t40*p.d[11];  // T3
+  M[8] = p.d[6];  // (2, 2)
 }
 
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
@@ -164,19 +164,19 @@ void mass_matrix(const double* q, double* M, const Params& p) noexcept {
   const double t4 = k2*t3;
   const double t5 = p.d[4] - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t1))*
       s_T2 + (-s_T2*((t0 + p.d[3])*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3))) + c_T2*(s_T3*t1 + (t2 + t4)))*c_T2;
-  const double t6 = -k_KXZ*s_T3;
-  const double t7 = -c_T3*k_KYZ;
-  const double t8 = s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t6 - k_JYZ + t7);
-  const double t9 = -(-c_T2*(t6 + t7) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2);
-  const double t10 = t3*k7 + p.d[6];
   M[0] = t5;  // (0, 0)
-  M[1] = t8;  // (0, 1)
-  M[2] = t9;  // (0, 2)
-  M[3] = t8;  // (1, 0)
   M[4] = p.d[5] + t4;  // (1, 1)
-  M[5] = t10;  // (1, 2)
-  M[6] = t9;  // (2, 0)
-  M[7] = t10;  // (2, 1)
+  const double t6 = t3*k7 + p.d[6];
+  M[5] = t6;  // (1, 2)
+  M[7] = t6;  // (2, 1)
+  const double t7 = -k_KXZ*s_T3;
+  const double t8 = -c_T3*k_KYZ;
+  const double t9 = s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t7 - k_JYZ + t8);
+  const double t10 = -(-c_T2*(t7 + t8) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2);
+  M[1] = t9;  // (0, 1)
+  M[3] = t9;  // (1, 0)
+  M[2] = t10;  // (0, 2)
+  M[6] = t10;  // (2, 0)
   M[8] = p.d[6];  // (2, 2)
 }
 
@@ -193,9 +193,9 @@ void gravity(const double* q, double* G, const Params& p) noexcept {
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const double t0 = p.d[14]*s_T1*(c_T2*s_T3 + s_T2*c_T3);
-  G[0] = -c_T2*c_T1*(p.d[13] + p.d[14]*c_T3) + p.d[14]*s_T2*(c_T1*s_T3);  // T1
   G[1] = s_T2*p.d[13]*s_T1 + t0;  // T2
   G[2] = t0;  // T3
+  G[0] = -c_T2*c_T1*(p.d[13] + p.d[14]*c_T3) + p.d[14]*s_T2*(c_T1*s_T3);  // T1
 }
 
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
@@ -228,50 +228,50 @@ void coriolis(const double* q, const double* qd, double* C, const Params& p) noe
   const double t1 = t0*s_T3;
   const double t2 = c_T3*p.d[1];
   const double t3 = t2 - k_KXY*s_T3;
-  const double t4 = t3*c_T3;
-  const double t5 = p.d[0] + t1 + t4;
-  const double t6 = t0 - p.d[1]*s_T3;
-  const double t7 = c_T3*t6;
-  const double t8 = p.M3*s_T3;
-  const double t9 = s_T3*s_T3*k_KXY - (k_JXY + t8*k2) + t7;
-  const double t10 = t3*s_T3;
-  const double t11 = t10 + k_KXY*(c_T3*c_T3) + (k_JXY + t8*k2);
-  const double t12 = s_T3*t6;
-  const double t13 = t1 + p.d[7]*c_T3 + t12;
-  const double t14 = -c_T2*((s_T2*t5 - c_T2*t9) + (c_T2*t11 + s_T2*t13))
-      + s_T2*(-(-s_T2*t11 + c_T2*t13) - (c_T2*t5 + s_T2*t9));
-  const double t15 = t7 + (k_KXY*s_T3*s_T3 + c_T3*t0);
-  const double t16 = k_KXY*s_T3 - t2;
-  const double t17 = -t8*k4;
-  const double t18 = -s_T2*(s_T2*(t15 - t10) - c_T2*(c_T3*(k3*s_T3 + p.d[2] + t16) - t12))
-      + c_T2*(-s_T2*(t12 + c_T3*(p.d[3] - k3*s_T3) + t4) + c_T2*(t17 + t16*s_T3 + t15));
+  const double t4 = k_KXY*s_T3 - t2;
+  const double t5 = t3*c_T3;
+  const double t6 = t3*s_T3;
+  const double t7 = p.d[0] + t1 + t5;
+  const double t8 = t0 - p.d[1]*s_T3;
+  const double t9 = c_T3*t8;
+  const double t10 = s_T3*t8;
+  const double t11 = t1 + p.d[7]*c_T3 + t10;
+  const double t12 = t9 + (k_KXY*s_T3*s_T3 + c_T3*t0);
+  const double t13 = p.M3*s_T3;
+  const double t14 = s_T3*s_T3*k_KXY - (k_JXY + t13*k2) + t9;
+  const double t15 = t6 + k_KXY*(c_T3*c_T3) + (k_JXY + t13*k2);
+  const double t16 = -c_T2*((s_T2*t7 - c_T2*t14) + (c_T2*t15 + s_T2*t11))
+      + s_T2*(-(-s_T2*t15 + c_T2*t11) - (c_T2*t7 + s_T2*t14));
+  const double t17 = -t13*k4;
+  const double t18 = -s_T2*(s_T2*(t12 - t6) - c_T2*(c_T3*(k3*s_T3 + p.d[2] + t4) - t10))
+      + c_T2*(-s_T2*(t10 + c_T3*(p.d[3] - k3*s_T3) + t5) + c_T2*(t17 + t4*s_T3 + t12));
+  C[0] = (qd[1]*t16 + qd[2]*t18)*0.5;  // (0, 0)
   const double t19 = k_KYZ*s_T3;
   const double t20 = -k_KXZ*c_T3;
   const double t21 = -k_KXZ*s_T3;
   const double t22 = -c_T3*k_KYZ;
   const double t23 = c_T2*(t19 + t20);
   const double t24 = t23 + s_T2*(k_KXZ*s_T3 + k_KYZ*c_T3);
-  const double t25 = c_T2*(-s_T3*k_KYZ + c_T3*k_KXZ);
-  const double t26 = (t21 + t22)*s_T2;
-  const double t27 = -(t25 + t26);
-  const double t28 = t24 + t27;
-  const double t29 = -t23;
-  const double t30 = t29 + t26;
-  const double t31 = t24 + (t25 + t26);
-  const double t32 = qd[2]*0.5;
-  const double t33 = -0.5*qd[0];
-  const double t34 = t29 + t26 - t30;
-  const double t35 = -t24 + t27;
+  const double t25 = -t23;
+  const double t26 = c_T2*(-s_T3*k_KYZ + c_T3*k_KXZ);
+  const double t27 = (t21 + t22)*s_T2;
+  const double t28 = -(t26 + t27);
+  const double t29 = t24 + (t26 + t27);
+  C[5] = (t29*qd[0] + qd[1]*t17)*0.5 + t13*(qd[2]*k9);  // (1, 2)
+  const double t30 = t24 + t28;
+  C[1] = qd[1]*(c_T2*(t19 - k_JXZ + t20) - s_T2*(t21 - k_JYZ + t22)) + (qd[2]*t30 + t16*qd[0])*0.5;  // (0, 1)
+  const double t31 = -t24 + t28;
+  const double t32 = t25 + t27;
+  const double t33 = t25 + t27 - t32;
+  C[2] = (qd[0]*t18 + qd[1]*t30)*0.5 - qd[2]*t32;  // (0, 2)
+  const double t34 = qd[2]*0.5;
+  C[4] = t17*t34;  // (1, 1)
+  const double t35 = -0.5*qd[0];
+  C[3] = t29*t34 + t16*t35;  // (1, 0)
+  C[6] = t35*t18 + 0.5*(qd[2]*t33 + qd[1]*t31);  // (2, 0)
   const double t36 = 0.5*qd[0];
-  C[0] = (qd[1]*t14 + qd[2]*t18)*0.5;  // (0, 0)
-  C[1] = qd[1]*(c_T2*(t19 - k_JXZ + t20) - s_T2*(t21 - k_JYZ + t22)) + (qd[2]*t28 + t14*qd[0])*0.5;  // (0, 1)
-  C[2] = (qd[0]*t18 + qd[1]*t28)*0.5 - qd[2]*t30;  // (0, 2)
-  C[3] = t31*t32 + t14*t33;  // (1, 0)
-  C[4] = t17*t32;  // (1, 1)
-  C[5] = (t31*qd[0] + qd[1]*t17)*0.5 + t8*(qd[2]*k9);  // (1, 2)
-  C[6] = t33*t18 + 0.5*(qd[2]*t34 + qd[1]*t35);  // (2, 0)
-  C[7] = t36*t35 + qd[1]*k10*t8;  // (2, 1)
-  C[8] = t36*t34;  // (2, 2)
+  C[7] = t36*t31 + qd[1]*k10*t13;  // (2, 1)
+  C[8] = t36*t33;  // (2, 2)
 }
 
 // p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
@@ -301,51 +301,51 @@ void update_params(Params& p) noexcept {
   constexpr double k22 = 8.2368212047833584e-12;  // KYZ*KYZ
   constexpr double k23 = 0.59999999999999998;  // A2 + A2
   const double t0 = 0.089999999999999997*p.M3;
+  p.d[8] = k7 + t0;  // JZZ + 0.0225*M2 + 0.09*M3
   const double t1 = t0 + k0;
+  p.d[0] = t1;  // 0.09*M3 - JXX + JYY + 0.0225*M2
+  p.d[29] = -t1;  // -(0.09*M3 - JXX + JYY + 0.0225*M2)
   const double t2 = 0.015625*p.M3;
   const double t3 = t2 + k1;
-  const double t4 = 0.105625*p.M3;
-  const double t5 = k_KZZ + t2;
-  const double t6 = p.M3*k9;
-  const double t7 = k10 + k_A2*p.M3;
-  const double t8 = 1.0/(p.M3 + k14);
-  const double t9 = 1.0/t5;
-  const double t10 = t6*t9;
-  const double t11 = -t10*t5 + t6;
-  p.d[0] = t1;  // 0.09*M3 - JXX + JYY + 0.0225*M2
+  const double t4 = k_KZZ + t2;
   p.d[1] = t3;  // 0.015625*M3 - KXX + KYY
-  p.d[2] = -p.M3*k2;  // -M3*0.5*L3*A2
-  p.d[3] = k2*p.M3;  // 0.5*L3*A2*M3
-  p.d[4] = k3 + t4;  // KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
-  p.d[5] = k4 + t4;  // KZZ + JZZ + 0.0225*M2 + 0.105625*M3
-  p.d[6] = t5;  // KZZ + 0.015625*M3
-  p.d[7] = k6*p.M3;  // 0.5*L3*A2*2*M3
-  p.d[8] = k7 + t0;  // JZZ + 0.0225*M2 + 0.09*M3
-  p.d[9] = k8*p.M3;  // 0.5*L3*2*A2*M3
+  p.d[6] = t4;  // KZZ + 0.015625*M3
+  const double t5 = 0.105625*p.M3;
+  p.d[4] = k3 + t5;  // KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  p.d[5] = k4 + t5;  // KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  const double t6 = p.M3*k9;
   p.d[10] = t6;  // M3*0.5*L3
-  p.d[11] = -k9*p.M3;  // -0.5*L3*M3
+  p.d[31] = -t6*k_A2;  // -M3*0.5*L3*A2
+  p.d[32] = k23*t6;  // (A2 + A2)*M3*0.5*L3
+  const double t7 = k10 + k_A2*p.M3;
   p.d[12] = t7;  // 0.5*L2*M2 + A2*M3
   p.d[13] = -k_GRAVITY*t7;  // -GRAVITY*(0.5*L2*M2 + A2*M3)
-  p.d[14] = -p.M3*k13;  // -M3*GRAVITY*0.5*L3
+  p.d[17] = k_GRAVITY*t7;  // GRAVITY*(0.5*L2*M2 + A2*M3)
+  p.d[33] = -t7;  // -(0.5*L2*M2 + A2*M3)
+  const double t8 = 1.0/(p.M3 + k14);
   p.d[15] = t8;  // 1/(M3 + M2 + M1)
   p.d[16] = t6*t8;  // M3*0.5*L3/(M3 + M2 + M1)
-  p.d[17] = k_GRAVITY*t7;  // GRAVITY*(0.5*L2*M2 + A2*M3)
-  p.d[18] = p.M3*k15;  // M3*0.5*L3*(A2 + A2)
-  p.d[19] = p.M3*k16;  // M3*(0.5*L3 + 0.5*L3)*A2
+  const double t9 = 1.0/t4;
+  p.d[28] = -k21*t9 - t3;  // -KXZ*KXZ/(KZZ + 0.015625*M3) - (0.015625*M3 - KXX + KYY)
   p.d[20] = t9;  // 1/(KZZ + 0.015625*M3)
+  p.d[27] = -k_KXY - t9*k20;  // -KXY - 1/(KZZ + 0.015625*M3)*KXZ*KYZ
+  p.d[30] = k22*t9;  // KYZ*KYZ/(KZZ + 0.015625*M3)
+  const double t10 = t6*t9;
+  const double t11 = -t10*t4 + t6;
+  p.d[23] = t10*t6;  // M3*0.5*L3/(KZZ + 0.015625*M3)*M3*0.5*L3
   p.d[21] = t10;  // M3*0.5*L3/(KZZ + 0.015625*M3)
   p.d[22] = t11;  // -M3*0.5*L3/(KZZ + 0.015625*M3)*(KZZ + 0.015625*M3) + M3*0.5*L3
-  p.d[23] = t10*t6;  // M3*0.5*L3/(KZZ + 0.015625*M3)*M3*0.5*L3
   p.d[24] = -t11;  // -(-M3*0.5*L3/(KZZ + 0.015625*M3)*(KZZ + 0.015625*M3) + M3*0.5*L3)
   p.d[25] = -t10*k_KYZ;  // -M3*0.5*L3/(KZZ + 0.015625*M3)*KYZ
   p.d[26] = -t10*k_KXZ;  // -M3*0.5*L3/(KZZ + 0.015625*M3)*KXZ
-  p.d[27] = -k_KXY - t9*k20;  // -KXY - 1/(KZZ + 0.015625*M3)*KXZ*KYZ
-  p.d[28] = -k21*t9 - t3;  // -KXZ*KXZ/(KZZ + 0.015625*M3) - (0.015625*M3 - KXX + KYY)
-  p.d[29] = -t1;  // -(0.09*M3 - JXX + JYY + 0.0225*M2)
-  p.d[30] = k22*t9;  // KYZ*KYZ/(KZZ + 0.015625*M3)
-  p.d[31] = -t6*k_A2;  // -M3*0.5*L3*A2
-  p.d[32] = k23*t6;  // (A2 + A2)*M3*0.5*L3
-  p.d[33] = -t7;  // -(0.5*L2*M2 + A2*M3)
+  p.d[2] = -p.M3*k2;  // -M3*0.5*L3*A2
+  p.d[3] = k2*p.M3;  // 0.5*L3*A2*M3
+  p.d[7] = k6*p.M3;  // 0.5*L3*A2*2*M3
+  p.d[9] = k8*p.M3;  // 0.5*L3*2*A2*M3
+  p.d[11] = -k9*p.M3;  // -0.5*L3*M3
+  p.d[14] = -p.M3*k13;  // -M3*GRAVITY*0.5*L3
+  p.d[18] = p.M3*k15;  // M3*0.5*L3*(A2 + A2)
+  p.d[19] = p.M3*k16;  // M3*(0.5*L3 + 0.5*L3)*A2
 }
 
 }  // namespace report_rrr

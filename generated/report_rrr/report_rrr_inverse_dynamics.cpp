@@ -70,6 +70,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t20 = (k_JXZ*qdd[1] + p.d[0]*t6 - t1*t2 + (qd[1]*t18 - k_JXY*t5) + c_T3*t15 - t17*s_T3)*s_T2
       - qdd[0]*p.d[4] + c_T2*(qdd[1]*k_JYZ + c_T1*p.d[13] + k_JXY*t6 - qd[1]*t19 + t3*t1 + p.d[3]*(t9*t10 + t12)
                               + s_T3*t15 + t17*c_T3);
+  tau[0] = (-k0 + qd[0] > 0.0 ? t0 + k2 : (-k0 - qd[0] > 0.0 ? k3 + t0 : k4*qd[0])) - t20;  // T1
   const double t21 = -k_GRAVITY*s_T1;
   const double t22 = qd[0]*qd[0];
   const double t23 = (t8*k_KXZ + t9*t14) + (k_KYZ*t12 + ((k_A2*qdd[1] + s_T2*(t21 + c_T2*(k_A2*t22)))*c_T3
@@ -79,9 +80,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t25 = p.d[8]*qdd[1] + (qd[1] > 0.0 ? k14 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k16 + qd[1]*k17 : 0.0))
       + t5*k_JYZ - k_JXZ*t6 - t19*t2 + s_T2*(t18*qd[0] + t21*p.d[12])
       - k_A2*(p.d[10]*s_T3*(t7*t7 + t10*t10) - c_T3*p.M3*(t13*k13 - t9*k13*t7)) + t24;
-  const double t26 = qd[2]*k_f3;
-  tau[0] = (-k0 + qd[0] > 0.0 ? t0 + k2 : (-k0 - qd[0] > 0.0 ? k3 + t0 : k4*qd[0])) - t20;  // T1
   tau[1] = t25;  // T2
+  const double t26 = qd[2]*k_f3;
   tau[2] = (qd[2] > 0.0 ? k18 + t26 : (-qd[2] > 0.0 ? k20 + t26 : 0.0)) + t24;  // T3
 }
 
@@ -135,29 +135,29 @@ void bias(const double* q, const double* qd, double* h, const Params& p) noexcep
   const double t7 = -qd[1]*k_JXZ;
   const double t8 = -(t7 + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd[0]);
   const double t9 = (s_T2*s_T3 - c_T2*c_T3)*qd[0];
-  const double t10 = t1*p.d[6] - t0*k_KXZ + k_KYZ*t9;
-  const double t11 = t0*p.d[1] + k_KXZ*t1 - k_KXY*t9;
-  const double t12 = t3*s_T3 - c_T3*t5 + qd[2]*t9;
-  const double t13 = t0*t10 + t11*t1 + (p.d[10]*(-k_GRAVITY*c_T1 + qd[1]*k6*t2) - k_KXY*t12);
+  const double t10 = t3*s_T3 - c_T3*t5 + qd[2]*t9;
+  const double t11 = t1*p.d[6] - t0*k_KXZ + k_KYZ*t9;
+  const double t12 = t0*p.d[1] + k_KXZ*t1 - k_KXY*t9;
+  const double t13 = t0*t11 + t12*t1 + (p.d[10]*(-k_GRAVITY*c_T1 + qd[1]*k6*t2) - k_KXY*t10);
   const double t14 = qd[1]*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
   const double t15 = -t1*k_KYZ - t0*k_KXY;
-  const double t16 = t10*t9 + t1*t15 - (p.d[1]*t12 + t6*k_KXY);
+  const double t16 = t11*t9 + t1*t15 - (p.d[1]*t10 + t6*k_KXY);
   const double t17 = -k_JXY*t2;
   const double t18 = t17 - qd[1]*k_JYZ;
   const double t19 = c_T2*(p.d[3]*(t0*t1 + t6) + (qd[1]*(t8 + k_JXY*t4) + (t2*t14 + c_T1*p.d[13])) + c_T3*t13
                            + s_T3*t16) + s_T2*(qd[1]*(t18 + t17) + p.d[0]*t5 - t14*t4 - t13*s_T3 + c_T3*t16);
   const double t20 = k_f1*qd[0];
+  h[0] = -t19 + (-k8 + qd[0] > 0.0 ? t20 + k10 : (-k8 - qd[0] > 0.0 ? k11 + t20 : k12*qd[0]));
   const double t21 = -k_GRAVITY*s_T1;
   const double t22 = qd[0]*qd[0];
-  const double t23 = ((-t11*t9 + p.d[10]*(s_T2*c_T3*(t21 + c_T2*(k_A2*t22))
+  const double t23 = ((-t12*t9 + p.d[10]*(s_T2*c_T3*(t21 + c_T2*(k_A2*t22))
                                           + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t22) + c_T2*t21)*s_T3))
-                      + (k_KXZ*t12 + k_KYZ*t6)) + t0*t15;
+                      + (k_KXZ*t10 + k_KYZ*t6)) + t0*t15;
   const double t24 = s_T2*p.d[12]*t21 + (qd[1] > 0.0 ? k14 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k16 + qd[1]*k17 : 0.0))
       - k_A2*(p.d[10]*s_T3*(t9*t9 + t1*t1) + t0*(c_T3*p.d[10])*t9) + (c_T2*(t7 + t8) + s_T2*(t18 + qd[1]*k_JYZ))*qd[0]
       + t23;
-  const double t25 = qd[2]*k_f3;
-  h[0] = -t19 + (-k8 + qd[0] > 0.0 ? t20 + k10 : (-k8 - qd[0] > 0.0 ? k11 + t20 : k12*qd[0]));
   h[1] = t24;
+  const double t25 = qd[2]*k_f3;
   h[2] = (qd[2] > 0.0 ? k18 + t25 : (-qd[2] > 0.0 ? k20 + t25 : 0.0)) + t23;
 }
 
@@ -207,6 +207,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = s_T2*s_T3;
   const double t1 = p.d[14]*s_T1;
+  dtau_dq[0] = -(t0*t1 + c_T2*(-c_T3*t1 + s_T1*p.d[17]));  // (0, 0)
   const double t2 = (-c_T2*k_JXZ + s_T2*k_JYZ)*qd[0];
   const double t3 = c_T2*qd[0];
   const double t4 = s_T2*qd[0];
@@ -216,130 +217,129 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t8 = qd[1]*t4;
   const double t9 = c_T2*qdd[0];
   const double t10 = -t8 + t9;
-  const double t11 = qd[1]*t3;
-  const double t12 = qdd[0]*s_T2 + t11;
-  const double t13 = c_T2*s_T3 + s_T2*c_T3;
-  const double t14 = t13*qd[0];
-  const double t15 = t4*s_T3;
-  const double t16 = c_T3*t3;
-  const double t17 = -t15 + t16;
-  const double t18 = k_KYZ*t14 - k_KXZ*t17;
-  const double t19 = qd[1] + qd[2];
-  const double t20 = -t14*k_KXY;
-  const double t21 = t20 + p.d[1]*t17;
-  const double t22 = -t16 + t15;
-  const double t23 = t19*p.d[6] - t14*k_KXZ + k_KYZ*t22;
-  const double t24 = t14*t18 + (t19*t21 + t23*t17);
-  const double t25 = s_T3*t12 + t14*qd[2];
-  const double t26 = t25 - t10*c_T3;
-  const double t27 = p.d[3]*(t11 + t12) - k_KXY*t26 + t24;
-  const double t28 = c_T3*t12;
-  const double t29 = t28 + qd[2]*t17;
-  const double t30 = t10*s_T3 + t29;
-  const double t31 = t14*t23;
-  const double t32 = -k_KXY*t17;
-  const double t33 = (t31 + t18*t22) + t19*t32;
-  const double t34 = t33 - (k_KXY*t30 + t26*p.d[1]);
-  const double t35 = t8 - t9;
-  const double t36 = t35*s_T3;
-  const double t37 = t36 + qd[2]*t22 - t28;
-  const double t38 = -k_KXY*t22;
-  const double t39 = k_KXZ*t19;
-  const double t40 = t14*p.d[1] + t39 + t38;
-  const double t41 = qdd[1] + qdd[2];
-  const double t42 = t31 + k_KYZ*t41 + (k_A2*(t8 + t35) - k_GRAVITY*c_T1)*p.d[10] + (t19*t40 - k_KXY*t37);
-  const double t43 = t42*c_T3;
-  const double t44 = c_T3*t35 + t25;
-  const double t45 = -t44*k_KXY;
-  const double t46 = -t19*k_KYZ;
-  const double t47 = t46 + t20;
-  const double t48 = t45 - p.d[1]*t37 + (t23*t22 + (k_KXZ*t41 + t19*t47));
-  const double t49 = t48*s_T3;
-  const double t50 = -qd[1]*k_JXZ;
-  const double t51 = -k_JXY*t3;
-  const double t52 = t50 + t51 - p.d[0]*t4;
-  const double t53 = qd[1]*t51 - t2*t3 + t7 + (p.d[0]*t10 - k_JXY*t12) - s_T3*t27 + c_T3*t34
-      - (qdd[1]*k_JYZ + c_T1*p.d[13] + k_JXY*t12 + t7 - qd[1]*t52 + (t14*t19 + t44)*p.d[3] + t49 + t43);
-  const double t54 = qd[0]*(s_T2*k_JXY - p.d[0]*c_T2);
-  const double t55 = p.d[10]*t19*t17;
-  const double t56 = -t42*s_T3 + t48*c_T3;
-  const double t57 = -k_JXY*t4;
-  const double t58 = -qd[1]*k_JYZ;
-  const double t59 = t57 + t58;
-  const double t60 = (t10*k_JXY + k_JXZ*qdd[1] + qd[1]*t59 + (p.d[0]*t12 - qd[1]*t54 + (t2*t4 - k_JXY*t35))
-                      + k_A2*(t55 + p.d[10]*t30) + c_T3*t27 + s_T3*t34 + t56)*c_T2;
-  const double t61 = -t36 + t29;
-  const double t62 = t45 + t24;
-  const double t63 = t33 - (t44*p.d[1] + k_KXY*t61);
-  const double t64 = p.d[14]*c_T1*t13;
-  const double t65 = t26*k_KXZ;
-  const double t66 = (-t14*t40 - t21*t22) + (t14*t32 + t17*t47);
-  const double t67 = qd[0]*qd[0];
-  const double t68 = c_T2*s_T1;
-  const double t69 = -k_GRAVITY*t68;
-  const double t70 = c_T2*k_A2;
-  const double t71 = (k_KYZ*t30 + t66) + (t0*(k_GRAVITY*s_T1 - c_T2*(k8*t67))
-                                          + c_T3*(t69 + (c_T2*t70 - s_T2*k_A2*s_T2)*t67))*p.d[10];
-  const double t72 = t14*t22;
-  const double t73 = p.M3*s_T3;
-  const double t74 = t73*k9;
-  const double t75 = t72*t74;
-  const double t76 = c_T3*p.d[10];
-  const double t77 = (t14*t14 + t17*t22)*t76;
-  const double t78 = c_T2*c_T2;
-  const double t79 = (c_T3*(k_A2*(qd[1]*qd[1] + t78*t67) + t69)
-                      - s_T3*(k_A2*qdd[1] + s_T2*(-k_GRAVITY*s_T1 + t70*t67)))*p.d[10] + (t44*k_KXZ + k_KYZ*t61);
-  const double t80 = t0 - c_T2*c_T3;
-  const double t81 = k_KYZ*t80 - k_KXZ*t13;
-  const double t82 = qd[1]*s_T2;
-  const double t83 = -k_KXY*t80 + p.d[1]*t13;
-  const double t84 = c_T2*qd[1];
-  const double t85 = t82*s_T3 - t84*c_T3 + qd[2]*t80;
-  const double t86 = t14*t81 + t82*p.d[18] + (t83*t19 - k_KXY*t85) + t23*t13;
-  const double t87 = -k_KXY*t13;
-  const double t88 = qd[2]*t13 + (t84*s_T3 + c_T3*t82);
-  const double t89 = t81*t22 + t87*t19 - (p.d[1]*t85 + t88*k_KXY) + t23*t80;
-  const double t90 = c_T2*k_JXY;
-  const double t91 = -k_JXY*c_T2 - p.d[0]*s_T2;
-  const double t92 = s_T2*(c_T2*(-t5 - t6) + (k11*t82 + p.d[0]*t84) - s_T3*t86 + t89*c_T3)
-      + c_T2*(qd[1]*(t90 - t91) + s_T2*(t6 + t5) + p.d[3]*(t88 + t13*t19) + t89*s_T3 + c_T3*t86);
-  const double t93 = t14*p.d[6] + (t39 + t40);
-  const double t94 = t38 + t4*p.d[18] + t93;
-  const double t95 = t59 + t57;
-  const double t96 = (t46 + t47) + p.d[6]*t22;
-  const double t97 = -p.d[1]*t22;
-  const double t98 = c_T3*t4 + s_T3*t3;
-  const double t99 = t96 + (t97 - k_KXY*t98);
-  const double t100 = -t52;
-  const double t101 = s_T2*(t95 + (p.d[0]*t3 + t58 - p.d[8]*t3) + c_T3*t99 - s_T3*t94)
-      + c_T2*(c_T3*t94 + (k_JXZ*qd[1] + (s_T2*p.d[8] + t90)*qd[0] + t100 + p.d[3]*(t14 + t98) + s_T3*t99));
-  const double t102 = t38 + t93;
-  const double t103 = t96 + (t20 + t97);
-  const double t104 = p.d[7]*qd[0]*(c_T2*s_T2*c_T3 + t78*s_T3) + ((-t80*t40 - t83*t22) + k_KXZ*t85);
-  const double t105 = (t14*t87 + t13*t47) + k_KYZ*t88;
-  const double t106 = k_KYZ*t98;
-  const double t107 = -t73*(k17*t19);
-  const double t108 = (-t14*k_KYZ - k_KXZ*t22) + (qd[1]*k18*t73 + k_KXZ*t22);
-  dtau_dq[0] = -(t0*t1 + c_T2*(-c_T3*t1 + s_T1*p.d[17]));  // (0, 0)
-  dtau_dq[1] = -(s_T2*t53 + t60);  // (0, 1)
-  dtau_dq[2] = -(c_T2*((t55 + p.d[10]*t61)*k_A2 + c_T3*t62 + s_T3*t63 + t56)
-                 + (c_T3*t63 - t43 - (t49 + s_T3*t62))*s_T2);  // (0, 2)
-  dtau_dq[3] = s_T2*p.d[13]*c_T1 + t64;  // (1, 0)
-  dtau_dq[4] = t65 + (k_JYZ*t12 + t68*p.d[13] - t10*k_JXZ) - (t75 + t77)*k_A2
-      + qd[0]*(c_T2*(t59 - t54) + s_T2*(t51 + t52)) + t71;  // (1, 1)
-  dtau_dq[5] = t66 + t79 - (t73*(t41*k10 - t72*k10) + (t22*t22 + t19*t19)*t76 + (t75 + t77))*k_A2;  // (1, 2)
-  dtau_dq[6] = t64;  // (2, 0)
-  dtau_dq[7] = t65 + t71;  // (2, 1)
-  dtau_dq[8] = t66 + t79;  // (2, 2)
-  dtau_dqd[0] = -t92 + (-k12 + qd[0] > 0.0 ? k_f1 : (-k12 - qd[0] > 0.0 ? k_f1 : k14));  // (0, 0)
-  dtau_dqd[1] = -t101;  // (0, 1)
-  dtau_dqd[2] = -((t14*p.d[19] + s_T3*t103 + c_T3*t102)*c_T2 + s_T2*(c_T3*t103 - s_T3*t102));  // (0, 2)
-  dtau_dqd[3] = t104 + (t105 + (s_T2*(qd[1]*k_JYZ + t95) + c_T2*(t50 - t91*qd[0] + t100))
-                        - k_A2*(t80*t74*t22 + (t13*t22 + t14*t80)*t76));  // (1, 0)
-  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k16 : 0.0)) + t107 + t106 + t108;  // (1, 1)
-  dtau_dqd[5] = t107;  // (1, 2)
-  dtau_dqd[6] = t104 + t105;  // (2, 0)
-  dtau_dqd[7] = t106 + t108;  // (2, 1)
+  const double t11 = t8 - t9;
+  const double t12 = qd[1]*t3;
+  const double t13 = qdd[0]*s_T2 + t12;
+  const double t14 = c_T2*s_T3 + s_T2*c_T3;
+  const double t15 = t14*qd[0];
+  const double t16 = t4*s_T3;
+  const double t17 = c_T3*t3;
+  const double t18 = -t16 + t17;
+  const double t19 = -t17 + t16;
+  const double t20 = k_KYZ*t15 - k_KXZ*t18;
+  const double t21 = qd[1] + qd[2];
+  const double t22 = -t15*k_KXY;
+  const double t23 = t22 + p.d[1]*t18;
+  const double t24 = t21*p.d[6] - t15*k_KXZ + k_KYZ*t19;
+  const double t25 = t15*t20 + (t21*t23 + t24*t18);
+  const double t26 = s_T3*t13 + t15*qd[2];
+  const double t27 = t26 - t10*c_T3;
+  const double t28 = p.d[3]*(t12 + t13) - k_KXY*t27 + t25;
+  const double t29 = c_T3*t11 + t26;
+  const double t30 = c_T3*t13;
+  const double t31 = t30 + qd[2]*t18;
+  const double t32 = t10*s_T3 + t31;
+  const double t33 = t15*t24;
+  const double t34 = -k_KXY*t18;
+  const double t35 = (t33 + t20*t19) + t21*t34;
+  const double t36 = t35 - (k_KXY*t32 + t27*p.d[1]);
+  const double t37 = t27*k_KXZ;
+  const double t38 = t11*s_T3;
+  const double t39 = t38 + qd[2]*t19 - t30;
+  const double t40 = -t38 + t31;
+  const double t41 = t35 - (t29*p.d[1] + k_KXY*t40);
+  const double t42 = -k_KXY*t19;
+  const double t43 = k_KXZ*t21;
+  const double t44 = t15*p.d[1] + t43 + t42;
+  const double t45 = t15*p.d[6] + (t43 + t44);
+  const double t46 = qdd[1] + qdd[2];
+  const double t47 = t33 + k_KYZ*t46 + (k_A2*(t8 + t11) - k_GRAVITY*c_T1)*p.d[10] + (t21*t44 - k_KXY*t39);
+  const double t48 = t47*c_T3;
+  const double t49 = -t29*k_KXY;
+  const double t50 = t49 + t25;
+  const double t51 = -t21*k_KYZ;
+  const double t52 = t51 + t22;
+  const double t53 = t49 - p.d[1]*t39 + (t24*t19 + (k_KXZ*t46 + t21*t52));
+  const double t54 = (-t15*t44 - t23*t19) + (t15*t34 + t18*t52);
+  const double t55 = -t47*s_T3 + t53*c_T3;
+  const double t56 = t53*s_T3;
+  const double t57 = (t51 + t52) + p.d[6]*t19;
+  const double t58 = -qd[1]*k_JXZ;
+  const double t59 = -k_JXY*t3;
+  const double t60 = t58 + t59 - p.d[0]*t4;
+  const double t61 = qd[1]*t59 - t2*t3 + t7 + (p.d[0]*t10 - k_JXY*t13) - s_T3*t28 + c_T3*t36
+      - (qdd[1]*k_JYZ + c_T1*p.d[13] + k_JXY*t13 + t7 - qd[1]*t60 + (t15*t21 + t29)*p.d[3] + t56 + t48);
+  const double t62 = qd[0]*(s_T2*k_JXY - p.d[0]*c_T2);
+  const double t63 = p.d[10]*t21*t18;
+  dtau_dq[2] = -(c_T2*((t63 + p.d[10]*t40)*k_A2 + c_T3*t50 + s_T3*t41 + t55)
+                 + (c_T3*t41 - t48 - (t56 + s_T3*t50))*s_T2);  // (0, 2)
+  const double t64 = -k_JXY*t4;
+  const double t65 = -qd[1]*k_JYZ;
+  const double t66 = t64 + t65;
+  const double t67 = (t10*k_JXY + k_JXZ*qdd[1] + qd[1]*t66 + (p.d[0]*t13 - qd[1]*t62 + (t2*t4 - k_JXY*t11))
+                      + k_A2*(t63 + p.d[10]*t32) + c_T3*t28 + s_T3*t36 + t55)*c_T2;
+  dtau_dq[1] = -(s_T2*t61 + t67);  // (0, 1)
+  const double t68 = t66 + t64;
+  const double t69 = p.d[14]*c_T1*t14;
+  dtau_dq[3] = s_T2*p.d[13]*c_T1 + t69;  // (1, 0)
+  dtau_dq[6] = t69;  // (2, 0)
+  const double t70 = qd[0]*qd[0];
+  const double t71 = c_T2*s_T1;
+  const double t72 = -k_GRAVITY*t71;
+  const double t73 = c_T2*k_A2;
+  const double t74 = (k_KYZ*t32 + t54) + (t0*(k_GRAVITY*s_T1 - c_T2*(k8*t70))
+                                          + c_T3*(t72 + (c_T2*t73 - s_T2*k_A2*s_T2)*t70))*p.d[10];
+  const double t75 = t0 - c_T2*c_T3;
+  dtau_dq[7] = t37 + t74;  // (2, 1)
+  const double t76 = t15*t19;
+  const double t77 = p.M3*s_T3;
+  const double t78 = t77*k9;
+  const double t79 = t76*t78;
+  const double t80 = c_T3*p.d[10];
+  const double t81 = (t15*t15 + t18*t19)*t80;
+  dtau_dq[4] = t37 + (k_JYZ*t13 + t71*p.d[13] - t10*k_JXZ) - (t79 + t81)*k_A2
+      + qd[0]*(c_T2*(t66 - t62) + s_T2*(t59 + t60)) + t74;  // (1, 1)
+  const double t82 = -t60;
+  const double t83 = c_T2*c_T2;
+  const double t84 = (c_T3*(k_A2*(qd[1]*qd[1] + t83*t70) + t72)
+                      - s_T3*(k_A2*qdd[1] + s_T2*(-k_GRAVITY*s_T1 + t73*t70)))*p.d[10] + (t29*k_KXZ + k_KYZ*t40);
+  dtau_dq[5] = t54 + t84 - (t77*(t46*k10 - t76*k10) + (t19*t19 + t21*t21)*t80 + (t79 + t81))*k_A2;  // (1, 2)
+  dtau_dq[8] = t54 + t84;  // (2, 2)
+  const double t85 = k_KYZ*t75 - k_KXZ*t14;
+  const double t86 = qd[1]*s_T2;
+  const double t87 = -k_KXY*t75 + p.d[1]*t14;
+  const double t88 = c_T2*qd[1];
+  const double t89 = t86*s_T3 - t88*c_T3 + qd[2]*t75;
+  const double t90 = p.d[7]*qd[0]*(c_T2*s_T2*c_T3 + t83*s_T3) + ((-t75*t44 - t87*t19) + k_KXZ*t89);
+  const double t91 = t15*t85 + t86*p.d[18] + (t87*t21 - k_KXY*t89) + t24*t14;
+  const double t92 = -k_KXY*t14;
+  const double t93 = qd[2]*t14 + (t88*s_T3 + c_T3*t86);
+  const double t94 = t85*t19 + t92*t21 - (p.d[1]*t89 + t93*k_KXY) + t24*t75;
+  const double t95 = (t15*t92 + t14*t52) + k_KYZ*t93;
+  dtau_dqd[6] = t90 + t95;  // (2, 0)
+  const double t96 = c_T2*k_JXY;
+  const double t97 = -k_JXY*c_T2 - p.d[0]*s_T2;
+  const double t98 = s_T2*(c_T2*(-t5 - t6) + (k11*t86 + p.d[0]*t88) - s_T3*t91 + t94*c_T3)
+      + c_T2*(qd[1]*(t96 - t97) + s_T2*(t6 + t5) + p.d[3]*(t93 + t14*t21) + t94*s_T3 + c_T3*t91);
+  dtau_dqd[3] = t90 + (t95 + (s_T2*(qd[1]*k_JYZ + t68) + c_T2*(t58 - t97*qd[0] + t82))
+                       - k_A2*(t75*t78*t19 + (t14*t19 + t15*t75)*t80));  // (1, 0)
+  dtau_dqd[0] = -t98 + (-k12 + qd[0] > 0.0 ? k_f1 : (-k12 - qd[0] > 0.0 ? k_f1 : k14));  // (0, 0)
+  const double t99 = -t77*(k17*t21);
+  const double t100 = (-t15*k_KYZ - k_KXZ*t19) + (qd[1]*k18*t77 + k_KXZ*t19);
+  const double t101 = -p.d[1]*t19;
+  const double t102 = t57 + (t22 + t101);
+  dtau_dqd[5] = t99;  // (1, 2)
+  const double t103 = t42 + t4*p.d[18] + t45;
+  const double t104 = t42 + t45;
+  dtau_dqd[2] = -((t15*p.d[19] + s_T3*t102 + c_T3*t104)*c_T2 + s_T2*(c_T3*t102 - s_T3*t104));  // (0, 2)
+  const double t105 = c_T3*t4 + s_T3*t3;
+  const double t106 = t57 + (t101 - k_KXY*t105);
+  const double t107 = s_T2*(t68 + (p.d[0]*t3 + t65 - p.d[8]*t3) + c_T3*t106 - s_T3*t103)
+      + c_T2*(c_T3*t103 + (k_JXZ*qd[1] + (s_T2*p.d[8] + t96)*qd[0] + t82 + p.d[3]*(t15 + t105) + s_T3*t106));
+  dtau_dqd[1] = -t107;  // (0, 1)
+  const double t108 = k_KYZ*t105;
+  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k16 : 0.0)) + t99 + t108 + t100;  // (1, 1)
+  dtau_dqd[7] = t108 + t100;  // (2, 1)
   dtau_dqd[8] = (qd[2] > 0.0 ? k_f3 : (-qd[2] > 0.0 ? k_f3 : 0.0));  // (2, 2)
 }
 

@@ -22,13 +22,13 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t1 = k0*(-s_j2*k1*s_j1 + c_j1*t0);
   const double t2 = k0*(s_j2*k1*c_j1 + t0*s_j1);
   com[0] = t1;  // x
+  J[4] = t1;  // (1, 0)
   com[1] = t2;  // y
-  com[2] = -k0*(q[2]*k3 + k4);  // z
   J[0] = -t2;  // (0, 0)
+  com[2] = -k0*(q[2]*k3 + k4);  // z
   J[1] = -(c_j2*s_j1 + s_j2*c_j1)*k5;  // (0, 1)
   J[2] = 0.0;  // (0, 2)
   J[3] = 0.0;  // (0, 3)
-  J[4] = t1;  // (1, 0)
   J[5] = -(s_j2*s_j1 - c_j2*c_j1)*k5;  // (1, 1)
   J[6] = 0.0;  // (1, 2)
   J[7] = 0.0;  // (1, 3)
@@ -70,10 +70,18 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t0 = c_j1*k0;
   const double t1 = c_j2*k0 + k1;
   const double t2 = s_j2*t0 + t1*s_j1;
+  A[0] = -t2;  // (0, 0)
   const double t3 = c_j2*s_j1 + s_j2*c_j1;
+  A[1] = -t3*k0;  // (0, 1)
+  A[14] = k12*t2 - k3*(k_l1*s_j1 + t3*k_l2);  // (3, 2)
   const double t4 = -s_j2*k0;
   const double t5 = t4*s_j1 + c_j1*t1;
+  A[4] = t5;  // (1, 0)
+  A[20] = k14 + c_j2*k15 - (t5*t5 + t2*t2)*k2;  // (5, 0)
   const double t6 = s_j2*s_j1 - c_j2*c_j1;
+  A[5] = -t6*k0;  // (1, 1)
+  A[18] = k3*(c_j1*k_l1 - k_l2*t6) - t5*k12;  // (4, 2)
+  A[21] = t6*(-k16*c_j1 + t5*k11) + k17 + (-k11*t2 + k16*s_j1)*t3;  // (5, 1)
   const double t7 = q[2]*k3;
   const double t8 = t7 + k4;
   const double t9 = k2*t8;
@@ -83,6 +91,10 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t13 = c_j2*t12 + (k8 - (t7 + k9)*k_l1);
   const double t14 = s_j2*t12;
   const double t15 = k11*t8 + (k5 + t11);
+  A[12] = -(t9*t5 + (t13*c_j1 - s_j1*t14));  // (3, 0)
+  A[16] = -(c_j1*t14 + t13*s_j1 + t9*t2);  // (4, 0)
+  A[13] = t6*t15;  // (3, 1)
+  A[17] = -t3*t15;  // (4, 1)
   const double t16 = -qd[1]*k0;
   const double t17 = s_j1*qd[0];
   const double t18 = c_j1*qd[0];
@@ -91,51 +103,39 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t21 = c_j2*t18 - s_j2*t17 + (t19*c_j1 - t20*s_j1);
   const double t22 = k0*t20;
   const double t23 = t1*t18 - t22*s_j1 + (t4*t17 + t19*t0);
+  Adqd[0] = t16*t21 - qd[0]*t23;  // p_x
   const double t24 = s_j2*t18;
   const double t25 = t19*s_j1;
   const double t26 = -(t17*t1 + c_j1*t22 + (t24 + t25)*k0);
   const double t27 = c_j2*t17 + c_j1*t20 + (t24 + t25);
+  Adqd[1] = t26*qd[0] + t16*t27;  // p_y
   const double t28 = k19*qd[2];
   const double t29 = qd[2]*k6;
   const double t30 = c_j2*(qd[1]*k5) - s_j2*t29 - t10*t19;
-  const double t31 = qd[2]*k3;
-  const double t32 = t10*t20 - (c_j2*t29 + qd[2]*k20 + t20*k5);
-  const double t33 = qd[1]*(t15*t27 + t6*t28) + (k12*t23 - k3*(k_l2*t21 + c_j1*(k_l1*qd[0])))*qd[2]
-      - (c_j1*t32 - (t30*s_j1 + (t14*t18 + t13*t17)) + k2*(t26*t8 + t31*t5))*qd[0];
-  const double t34 = qd[2]*((-s_j1*(k_l1*qd[0]) - k_l2*t27)*k3 - k12*t26) - qd[1]*(t15*t21 + t3*t28)
-      - (s_j1*t32 + (t13*t18 - t17*t14 + c_j1*t30) + k2*(t31*t2 + t8*t23))*qd[0];
-  const double t35 = (-k21*(t5*t26 + t2*t23) - t20*k15)*qd[0]
+  const double t31 = t10*t20 - (c_j2*t29 + qd[2]*k20 + t20*k5);
+  const double t32 = (-k21*(t5*t26 + t2*t23) - t20*k15)*qd[0]
       + qd[1]*(k16*(t6*t17 + t3*t18 + s_j1*t21) - k16*c_j1*t27 - k11*(t3*t23 + t2*t21) + (t6*t26 + t5*t27)*k11);
-  A[0] = -t2;  // (0, 0)
-  A[1] = -t3*k0;  // (0, 1)
+  Adqd[5] = t32;  // L_z
+  const double t33 = qd[2]*k3;
+  const double t34 = qd[1]*(t15*t27 + t6*t28) + (k12*t23 - k3*(k_l2*t21 + c_j1*(k_l1*qd[0])))*qd[2]
+      - (c_j1*t31 - (t30*s_j1 + (t14*t18 + t13*t17)) + k2*(t26*t8 + t33*t5))*qd[0];
+  const double t35 = qd[2]*((-s_j1*(k_l1*qd[0]) - k_l2*t27)*k3 - k12*t26) - qd[1]*(t15*t21 + t3*t28)
+      - (s_j1*t31 + (t13*t18 - t17*t14 + c_j1*t30) + k2*(t33*t2 + t8*t23))*qd[0];
+  Adqd[3] = t34;  // L_x
+  Adqd[4] = t35;  // L_y
   A[2] = 0.0;  // (0, 2)
   A[3] = 0.0;  // (0, 3)
-  A[4] = t5;  // (1, 0)
-  A[5] = -t6*k0;  // (1, 1)
   A[6] = 0.0;  // (1, 2)
   A[7] = 0.0;  // (1, 3)
   A[8] = 0.0;  // (2, 0)
   A[9] = 0.0;  // (2, 1)
   A[10] = -3.7999999999999998;  // (2, 2)
   A[11] = 0.0;  // (2, 3)
-  A[12] = -(t9*t5 + (t13*c_j1 - s_j1*t14));  // (3, 0)
-  A[13] = t6*t15;  // (3, 1)
-  A[14] = k12*t2 - k3*(k_l1*s_j1 + t3*k_l2);  // (3, 2)
   A[15] = 0.0;  // (3, 3)
-  A[16] = -(c_j1*t14 + t13*s_j1 + t9*t2);  // (4, 0)
-  A[17] = -t3*t15;  // (4, 1)
-  A[18] = k3*(c_j1*k_l1 - k_l2*t6) - t5*k12;  // (4, 2)
   A[19] = 0.0;  // (4, 3)
-  A[20] = k14 + c_j2*k15 - (t5*t5 + t2*t2)*k2;  // (5, 0)
-  A[21] = t6*(-k16*c_j1 + t5*k11) + k17 + (-k11*t2 + k16*s_j1)*t3;  // (5, 1)
   A[22] = 0.0;  // (5, 2)
   A[23] = -k_I4zz;  // (5, 3)
-  Adqd[0] = t16*t21 - qd[0]*t23;  // p_x
-  Adqd[1] = t26*qd[0] + t16*t27;  // p_y
   Adqd[2] = 0.0;  // p_z
-  Adqd[3] = t33;  // L_x
-  Adqd[4] = t34;  // L_y
-  Adqd[5] = t35;  // L_z
 }
 
 }  // namespace scara_ts80

@@ -37,11 +37,15 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const auto [s_j1, c_j1] = sin_cos(q[0]);
   const auto [s_j4, c_j4] = sin_cos(q[3]);
   const double t0 = c_j2*k2 + k3;
+  M[1] = t0;  // (0, 1)
+  M[4] = t0;  // (1, 0)
   const double t1 = qd[0]*qd[0];
   const double t2 = s_j2*(k6*t1);
   const double t3 = c_j2*t1;
+  V[1] = t2;  // j2
   const double t4 = qd[1] + qd[0];
   const double t5 = t4*t4;
+  V[0] = t2 + s_j2*k_l1*(k7*t3 - (t5*k8 + k5*(k_l1*t3 + t5*k_l2)));  // j1
   const double t6 = base_acc[0]*s_j1 - base_acc[1]*c_j1;
   const double t7 = base_acc[1]*s_j1 + c_j1*base_acc[0];
   const double t8 = c_j2*t6 + s_j2*t7;
@@ -49,11 +53,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t10 = t9*k_l2;
   const double t11 = -(t8*k12 + k13*t6 - (s_j2*k5*(c_j2*t7 - s_j2*t6) - t8*(c_j2*k5))*k_l1)
       - (t10 + m_ext[2] + (c_j2*t9 + s_j2*(s_j4*f_ext[1] - c_j4*f_ext[0]))*k_l1);
+  F[1] = -t8*k12 - (t10 + m_ext[2]);  // j2
+  F[0] = t11;  // j1
   M[0] = k0 + c_j2*k1;  // (0, 0)
-  M[1] = t0;  // (0, 1)
   M[2] = 0.0;  // (0, 2)
   M[3] = -k_I4zz;  // (0, 3)
-  M[4] = t0;  // (1, 0)
   M[5] = k3;  // (1, 1)
   M[6] = 0.0;  // (1, 2)
   M[7] = -k_I4zz;  // (1, 3)
@@ -65,16 +69,12 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[13] = -k_I4zz;  // (3, 1)
   M[14] = 0.0;  // (3, 2)
   M[15] = k_I4zz;  // (3, 3)
-  V[0] = t2 + s_j2*k_l1*(k7*t3 - (t5*k8 + k5*(k_l1*t3 + t5*k_l2)));  // j1
-  V[1] = t2;  // j2
   V[2] = 0.0;  // j3
   V[3] = 0.0;  // j4
   G[0] = 0.0;  // j1
   G[1] = 0.0;  // j2
   G[2] = -k11;  // j3
   G[3] = 0.0;  // j4
-  F[0] = t11;  // j1
-  F[1] = -t8*k12 - (t10 + m_ext[2]);  // j2
   F[2] = -base_acc[2]*k5 + f_ext[2];  // j3
   F[3] = m_ext[2];  // j4
 }
@@ -91,11 +91,11 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k5 = 3.7999999999999998;  // m3 + m4
   const double c_j2 = sin_cos(q[1]).c;
   const double t0 = c_j2*k2 + k3;
-  M[0] = k0 + c_j2*k1;  // (0, 0)
   M[1] = t0;  // (0, 1)
+  M[4] = t0;  // (1, 0)
+  M[0] = k0 + c_j2*k1;  // (0, 0)
   M[2] = 0.0;  // (0, 2)
   M[3] = -k_I4zz;  // (0, 3)
-  M[4] = t0;  // (1, 0)
   M[5] = k3;  // (1, 1)
   M[6] = 0.0;  // (1, 2)
   M[7] = -k_I4zz;  // (1, 3)

@@ -32,12 +32,12 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t6 = qd[1] + qd[0];
   const double t7 = t6*t6;
   const double t8 = qdd[0] - qdd[3] + qdd[1];
+  tau[3] = -t8*k_I4zz;  // j4
   const double t9 = t8*k_I4zz + t5*k7;
   tau[0] = t4 + k5*qdd[0] + t9 - k_l1*(-c_j2*(t0*k1 + t5*k4)
                                        + s_j2*(t7*k1 + (c_j2*t1 + t7*k_l2 - qdd[0]*k_l1*s_j2)*k4));  // j1
   tau[1] = t4 + t9;  // j2
   tau[2] = (-k_g + qdd[2])*k4;  // j3
-  tau[3] = -t8*k_I4zz;  // j4
 }
 
 // h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
@@ -57,11 +57,11 @@ void bias(const double* q, const double* qd, double* h) noexcept {
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const double t0 = qd[0]*qd[0];
   const double t1 = c_j2*t0;
-  const double t2 = qd[1] + qd[0];
-  const double t3 = t2*t2;
-  const double t4 = k5*t0*s_j2;
-  h[0] = -s_j2*k_l1*(t3*k1 - k0*t1 + k2*(k_l1*t1 + t3*k_l2)) + t4;
-  h[1] = t4;
+  const double t2 = k5*t0*s_j2;
+  h[1] = t2;
+  const double t3 = qd[1] + qd[0];
+  const double t4 = t3*t3;
+  h[0] = -s_j2*k_l1*(t4*k1 - k0*t1 + k2*(k_l1*t1 + t4*k_l2)) + t2;
   h[2] = k6;
   h[3] = 0.0;
 }
@@ -87,32 +87,32 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const double t0 = qd[0]*qd[0];
   const double t1 = c_j2*(k_l1*t0);
-  const double t2 = -s_j2*k_l1;
-  const double t3 = t2*qdd[0];
-  const double t4 = t1 + t3;
-  const double t5 = t4*k1;
-  const double t6 = qd[1] + qd[0];
-  const double t7 = t6*t6;
-  const double t8 = qdd[0] + qdd[1];
-  const double t9 = s_j2*t0 + c_j2*qdd[0];
+  const double t2 = s_j2*t0 + c_j2*qdd[0];
+  const double t3 = -s_j2*k_l1;
+  const double t4 = t3*qdd[0];
+  const double t5 = t1 + t4;
+  const double t6 = t5*k1;
+  dtau_dq[5] = t6;  // (1, 1)
+  const double t7 = qd[1] + qd[0];
+  dtau_dqd[1] = -k9*t7*s_j2;  // (0, 1)
+  const double t8 = t7*t7;
+  const double t9 = qdd[0] + qdd[1];
+  dtau_dq[1] = t6 - (c_j2*(t8*k2 - t5*k3 + (t1 + t8*k_l2 + t4)*k3) + s_j2*(t9*k2 - k5*t2 + k3*(t9*k_l2 + k_l1*t2)))*
+      k_l1;  // (0, 1)
   const double t10 = 2.0*qd[0];
   const double t11 = c_j2*t10;
   const double t12 = k8*t10*s_j2;
+  dtau_dqd[0] = t3*(t7*k6 - k5*t11 + (k7*t7 + k_l1*t11)*k3) + t12;  // (0, 0)
+  dtau_dqd[4] = t12;  // (1, 0)
   dtau_dq[0] = 0.0;  // (0, 0)
-  dtau_dq[1] = t5 - (c_j2*(t7*k2 - t4*k3 + (t1 + t7*k_l2 + t3)*k3) + s_j2*(t8*k2 - k5*t9 + k3*(t8*k_l2 + k_l1*t9)))*
-      k_l1;  // (0, 1)
   dtau_dq[2] = 0.0;  // (0, 2)
   dtau_dq[3] = 0.0;  // (0, 3)
   dtau_dq[4] = 0.0;  // (1, 0)
-  dtau_dq[5] = t5;  // (1, 1)
   for (int i = 6; i <= 13; ++i) dtau_dq[i] = 0.0;  // (1, 2) to (3, 1): zero
   dtau_dq[14] = 0.0;  // (3, 2)
   dtau_dq[15] = 0.0;  // (3, 3)
-  dtau_dqd[0] = t2*(t6*k6 - k5*t11 + (k7*t6 + k_l1*t11)*k3) + t12;  // (0, 0)
-  dtau_dqd[1] = -k9*t6*s_j2;  // (0, 1)
   dtau_dqd[2] = 0.0;  // (0, 2)
   dtau_dqd[3] = 0.0;  // (0, 3)
-  dtau_dqd[4] = t12;  // (1, 0)
   for (int i = 5; i <= 12; ++i) dtau_dqd[i] = 0.0;  // (1, 1) to (3, 0): zero
   dtau_dqd[13] = 0.0;  // (3, 1)
   dtau_dqd[14] = 0.0;  // (3, 2)

@@ -134,641 +134,641 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pair t21 = t17*t20;
   const Pair t22 = Pair{k0, k1};
   const Pair t23 = -2.0678806533688483e-06*t7;
-  const Pair t24 = Pair{k15, k16};
-  const Pair t25 = (t4*t5 + t6)*t7 + (t3*(Pair{k13, k14} - t23) + t24) + t22*t12 - t14*t21;
-  const Pair t26 = Pair{s_HL_HFE, s_HR_HFE};
-  const Pair t27 = t25*t26;
-  const Pair t28 = t17*t14;
-  const Pair t29 = (-t4 + t10*t5)*t3;
-  const Pair t30 = 0.0022644781431582876 + (k17 + 0.00053960922131716677*t7)*t7
-      + (-2.0678806533688483e-06*t3 + t22*t4)*t3 + t29*t5 - t14*t28;
-  const Pair t31 = -t27 + t30*t1;
-  const Pair t32 = t25*t1;
-  const Pair t33 = t3*t6 + t23*t7 + t22*(t18 + t9*t7) - t20*t21;
-  const Pair t34 = t32 - t33*t26;
+  const Pair t24 = t3*t6 + t23*t7 + t22*(t18 + t9*t7) - t20*t21;
+  const Pair t25 = Pair{k15, k16};
+  const Pair t26 = (t4*t5 + t6)*t7 + (t3*(Pair{k13, k14} - t23) + t25) + t22*t12 - t14*t21;
+  const Pair t27 = Pair{s_HL_HFE, s_HR_HFE};
+  const Pair t28 = t26*t27;
+  const Pair t29 = t17*t14;
+  const Pair t30 = (-t4 + t10*t5)*t3;
+  const Pair t31 = 0.0022644781431582876 + (k17 + 0.00053960922131716677*t7)*t7
+      + (-2.0678806533688483e-06*t3 + t22*t4)*t3 + t30*t5 - t14*t29;
+  const Pair t32 = -t28 + t31*t1;
+  const Pair t33 = t26*t1;
+  const Pair t34 = t33 - t24*t27;
   const Pair t35 = Pair{-k19, -k20};
   const Pair t36 = Pair{k21, k22};
   const Pair t37 = t36 + t11*t13;
   const Pair t38 = t17*t37;
-  const Pair t39 = -0.017712786984149999 + t15*Pair{-k23, -k24};
-  const Pair t40 = t11 - t38*t39;
-  const Pair t41 = t40*t26;
-  const Pair t42 = t10*t3 - t38*t37;
-  const Pair t43 = t40*t1;
-  const Pair t44 = t17*t39;
-  const Pair t45 = -0.027291773659330869*t15 - t44*t39;
-  const Pair t46 = (t41 + t42*t1)*t1 + t26*(t43 + t26*t45);
-  const Pair t47 = t18 - t44*t20;
-  const Pair t48 = -t20*t38 + (t4 + t22*t10)*t7;
-  const Pair t49 = t47*t26 + t48*t1;
-  const Pair t50 = t29 - t14*t38;
-  const Pair t51 = t12 - t44*t14;
-  const Pair t52 = t50*t1 + t26*t51;
-  const Pair t53 = -t49*t26 + t52*t1;
-  const Pair t54 = t35*t46 + t53;
-  const Pair t55 = t1*t31 + k18 - t26*t34 + t35*(t54 + t53);
-  const Pair t56 = 1.0/t55;
-  const Pair t57 = Pair{k25, 7.0200157841499987e-05};
-  const Pair t58 = -t44*t16 + t39;
-  const Pair t59 = t37 - t16*t38;
-  const Pair t60 = t58*t26 + t1*t59;
-  const Pair t61 = t57 + t35*t60;
-  const Pair t62 = t56*t61;
-  const Pair t63 = t62*t61;
-  const Pair t64 = Pair{s_HL_HAA, s_HR_HAA};
-  const Pair t65 = t58*t1 - t26*t59;
-  const Pair t66 = Pair{k19, k20};
-  const Pair t67 = -t42*t26 + t43;
-  const Pair t68 = -t41 + t45*t1;
-  const Pair t69 = t67*t1 + t26*t68;
-  const Pair t70 = t69*t66 + (t49*t1 + t52*t26);
-  const Pair t71 = -t48*t26 + t47*t1;
-  const Pair t72 = t1*t51 - t50*t26;
-  const Pair t73 = -t71*t26 + t72*t1;
-  const Pair t74 = t35*t70 + (t26*t31 + t1*t34 + t73*t66);
-  const Pair t75 = t65*t66 - t62*t74;
-  const Pair t76 = t64*t75;
-  const Pair t77 = (-t0*t63 + t76)*t0;
-  const Pair t78 = Pair{s_FL_HFE, s_FR_HFE};
-  const Pair t79 = Pair{-2.0453744564999998e-06, 2.0453744564999998e-06};
-  const Pair t80 = Pair{-k26, -k27};
-  const Pair t81 = Pair{s_FL_KFE, s_FR_KFE};
-  const Pair t82 = t79 + t80*t81;
-  const Pair t83 = Pair{c_FL_HFE, c_FR_HFE};
-  const Pair t84 = Pair{c_FL_KFE, c_FR_KFE};
-  const Pair t85 = 0.017712786984149999 + t80*t84;
-  const Pair t86 = -t78*t82 + t83*t85;
-  const Pair t87 = Pair{-k28, -k29};
-  const Pair t88 = t2*t84;
-  const Pair t89 = -0.027291773659330869*t81;
-  const Pair t90 = t89*t84;
-  const Pair t91 = Pair{-k30, -k31};
-  const Pair t92 = -t88*t81 + t90*t91;
-  const Pair t93 = Pair{k32, k33};
-  const Pair t94 = t87 + t92*t93;
-  const Pair t95 = t84*t84;
-  const Pair t96 = t95*Pair{k34, k35} + k8;
-  const Pair t97 = 1.0/t96;
-  const Pair t98 = (t88 + t84*Pair{-k36, -k37})*t84;
-  const Pair t99 = t98*t93 + t19;
-  const Pair t100 = t97*t99;
-  const Pair t101 = t2*t81;
-  const Pair t102 = Pair{0.00053960922131716677, k38};
-  const Pair t103 = t81*t102;
-  const Pair t104 = Pair{k39, k40};
-  const Pair t105 = Pair{k30, k31};
-  const Pair t106 = -t84*2.0678806533688483e-06;
-  const Pair t107 = (t101*t91 + t103)*t84 + (t104 + t81*(Pair{k41, k42} - t106)) + t92*t105 - t94*t100;
-  const Pair t108 = t83*t107;
-  const Pair t109 = t98*t105 + t81*t103 + t84*(t106 + t88*t105) - t99*t100;
-  const Pair t110 = t108 - t109*t78;
-  const Pair t111 = Pair{k43, k44};
-  const Pair t112 = t111 + t90*t93;
-  const Pair t113 = t97*t112;
-  const Pair t114 = (t101 + t89*t105)*t84 - t99*t113;
-  const Pair t115 = -0.017712786984149999 + Pair{-k45, -k46}*t95;
-  const Pair t116 = t97*t115;
-  const Pair t117 = t98 - t116*t99;
-  const Pair t118 = t83*t114 + t117*t78;
-  const Pair t119 = t81*(t89*t91 - t101);
-  const Pair t120 = t119 - t94*t113;
-  const Pair t121 = t92 - t116*t94;
-  const Pair t122 = t83*t120 + t78*t121;
-  const Pair t123 = -t78*t118 + t83*t122;
-  const Pair t124 = t90 - t115*t113;
-  const Pair t125 = t83*t124;
-  const Pair t126 = -0.027291773659330869*t95 - t116*t115;
-  const Pair t127 = -t113*t112 + t89*t81;
-  const Pair t128 = t78*t124;
-  const Pair t129 = t78*(t125 + t126*t78) + t83*(t83*t127 + t128);
-  const Pair t130 = Pair{-k47, -k48};
-  const Pair t131 = t123 + t129*t130;
-  const Pair t132 = Pair{0.0022644781431582876, k49};
-  const Pair t133 = t97*t94;
-  const Pair t134 = t81*(-t81*2.0678806533688483e-06 + t101*t105) + (t132 + t84*(t84*t102 + k17)) + t91*t119 - t94*t133;
-  const Pair t135 = t78*t107;
-  const Pair t136 = t83*t134 - t135;
-  const Pair t137 = k18 - t110*t78 + t83*t136 + (t123 + t131)*t130;
-  const Pair t138 = 1.0/t137;
-  const Pair t139 = t86*t138;
-  const Pair t140 = t86 - t137*t139;
-  const Pair t141 = Pair{s_FL_HAA, s_FR_HAA};
-  const Pair t142 = Pair{-0.0086740799087428981, 0.0086740799087428998};
-  const Pair t143 = t142 + t131;
-  const Pair t144 = t138*t143;
-  const Pair t145 = -t137*t144 + t143;
-  const Pair t146 = Pair{c_FL_HAA, c_FR_HAA};
-  const Pair t147 = t140*t141 - t145*t146;
-  const Pair t148 = Pair{k50, k51};
-  const Pair t149 = t139*t143;
-  const Pair t150 = -t141*t149;
-  const Pair t151 = -t144*t143 + t129;
-  const Pair t152 = t150 - t146*t151;
-  const Pair t153 = t139*t86;
-  const Pair t154 = t149*t146;
-  const Pair t155 = -t141*t153 + t154;
-  const Pair t156 = -t146*t152 + t155*t141;
-  const Pair t157 = t147 + t148*t156;
-  const Pair t158 = t157*t148;
-  const Pair t159 = t54 + t142;
-  const Pair t160 = t159*t56;
-  const Pair t161 = -t159*t160 + t46;
-  const Pair t162 = Pair{-k52, -k53};
-  const Pair t163 = 0.017712786984149999 + t162*t7;
-  const Pair t164 = t79 + t3*t162;
-  const Pair t165 = t1*t163 - t164*t26;
-  const Pair t166 = t165*t56;
-  const Pair t167 = t166*t159;
-  const Pair t168 = -t167*t64;
-  const Pair t169 = -t161*t0 + t168;
-  const Pair t170 = t166*t165;
-  const Pair t171 = t167*t0;
-  const Pair t172 = -t170*t64 + t171;
-  const Pair t173 = -t169*t0 + t172*t64;
-  const Pair t174 = Pair{k54, k55};
-  const Pair t175 = -t160*t55 + t159;
-  const Pair t176 = t165 - t166*t55;
-  const Pair t177 = -t175*t0 + t176*t64;
-  const Pair t178 = t173*t174 + t177;
-  const Pair t179 = t178*t174;
-  const Pair t180 = t174*t177;
-  const Pair t181 = t147*t148;
-  const double t182 = t158[0] + (t180[0] + k56 + t181[0] + (t181[1] + t180[1])) + t179[0] + (t179[1] + t158[1]);
-  const double t183 = 1.0/t182;
-  const Pair t184 = Pair{-k57, -k58};
-  const Pair t185 = t184*t157;
-  const Pair t186 = Pair{-k59, -k60};
-  const Pair t187 = t178*t186;
-  const Pair t188 = Pair{k47, k48};
-  const Pair t189 = t117*t83 - t114*t78;
-  const Pair t190 = -t78*t120 + t83*t121;
-  const Pair t191 = -t189*t78 + t83*t190;
-  const Pair t192 = t125 - t78*t127;
-  const Pair t193 = t126*t83 - t128;
-  const Pair t194 = t83*t192 + t193*t78;
-  const Pair t195 = t83*t118 + t122*t78 + t188*t194;
-  const Pair t196 = t110*t83 + t78*t136 + t188*t191 + t130*t195;
-  const Pair t197 = t83*t82 + t85*t78 - t139*t196;
-  const Pair t198 = t195 - t196*t144;
-  const Pair t199 = t141*t197 - t146*t198;
-  const Pair t200 = t115 - t116*t96;
-  const Pair t201 = -t96*t113 + t112;
-  const Pair t202 = t78*t200 + t83*t201;
-  const Pair t203 = Pair{0.00016362015784149997, -0.00016362015784149997};
-  const Pair t204 = t203 + t202*t130;
-  const Pair t205 = t202 - t144*t204;
-  const Pair t206 = t139*t204;
-  const Pair t207 = -t146*t205 - t141*t206;
-  const Pair t208 = t199*t141 + t146*t207;
-  const Pair t209 = t208*t148;
-  const Pair t210 = t60 - t61*t160;
-  const Pair t211 = t166*t61;
-  const Pair t212 = -t210*t0 - t211*t64;
-  const Pair t213 = t70 - t74*t160;
-  const Pair t214 = t26*t163 + t164*t1 - t166*t74;
-  const Pair t215 = -t213*t0 + t214*t64;
-  const Pair t216 = t212*t0 + t215*t64;
-  const Pair t217 = t216*t174;
-  const double t218 = t183*(t185[0] + t187[1] + t187[0] + (t209[1] + t217[0] + (t217[1] + t209[0]) + t185[1]));
-  const double t219 = t218*t182;
-  const Pair t220 = -t67*t26 + t68*t1;
-  const Pair t221 = t72*t26 + t71*t1;
-  const Pair t222 = t66*t220 + t221;
-  const Pair t223 = t56*t74;
-  const Pair t224 = t66*(t222 + t221) + ((t27 + t33*t1)*t1 + k61 + (t30*t26 + t32)*t26) - t223*t74;
-  const Pair t225 = t0*t75;
-  const Pair t226 = (t224*t64 + t225)*t64;
-  const Pair t227 = t216*t186;
-  const Pair t228 = t208 + t184*t156;
-  const Pair t229 = t228*t184;
-  const Pair t230 = t204*t138;
-  const Pair t231 = t230*t204;
-  const Pair t232 = -t78*t201 + t83*t200;
-  const Pair t233 = t188*t232 - t230*t196;
-  const Pair t234 = t141*t233;
-  const Pair t235 = (-t231*t146 + t234)*t146;
-  const Pair t236 = t208*t184;
-  const Pair t237 = t173*t186 + t216;
-  const Pair t238 = t237*t186;
-  const Pair t239 = t146*t233;
-  const Pair t240 = t196*t138;
-  const Pair t241 = t83*t193 - t192*t78;
-  const Pair t242 = t78*t190 + t189*t83;
-  const Pair t243 = t188*t241 + t242;
-  const Pair t244 = t83*(t83*t109 + t135) + k61 + (t78*t134 + t108)*t78 + t188*(t243 + t242) - t196*t240;
-  const Pair t245 = (t239 + t141*t244)*t141;
-  const double t246 = t77[0] + k62 + t77[1] + (t235[1] + t245[0]) + t236[1]
-      + (t226[1] + t226[0] + (t235[0] + t245[1]) + t227[1] + (t236[0] + t227[0])) + (t229[1] + t238[0])
-      + (t229[0] + t238[1]) - t218*t219;
-  const double t247 = 1.0/t246;
-  const Pair t248 = Pair{k63, k64};
-  const Pair t249 = t73 + t69*t35;
-  const Pair t250 = t56*t249;
-  const Pair t251 = t248 + t222 - t74*t250;
-  const Pair t252 = t65 - t61*t250;
-  const Pair t253 = t165*t250;
-  const Pair t254 = t69 - t159*t250;
-  const Pair t255 = -t253*t64 - t0*t254;
-  const Pair t256 = t251*t64 + t0*t252 + t186*t255;
-  const Pair t257 = t191 + t130*t194;
-  const Pair t258 = t257*t138;
-  const Pair t259 = t232 - t204*t258;
-  const Pair t260 = t243 + t248 - t196*t258;
-  const Pair t261 = -t258*t143 + t194;
-  const Pair t262 = t86*t258;
-  const Pair t263 = -t261*t146 - t141*t262;
-  const Pair t264 = t146*t259 + t141*t260 + t184*t263;
-  const Pair t265 = t249 - t250*t55 + t174*t255;
-  const Pair t266 = t257 - t137*t258 + t148*t263;
-  const double t267 = (t265[1] + t265[0] + (t266[0] + t266[1]))*t183;
-  const double t268 = t247*(t256[0] + t264[1] + (t264[0] + t256[1]) - t267*t219);
-  const double t269 = t268*t246;
-  const Pair t270 = t76 - t0*t224;
-  const Pair t271 = t270*t64;
-  const Pair t272 = Pair{k59, k60};
-  const Pair t273 = t172*t0 + t169*t64;
-  const Pair t274 = t175*t64 + t176*t0 + t174*t273;
-  const Pair t275 = t272*t274;
-  const Pair t276 = -t215*t0 + t212*t64;
-  const Pair t277 = t276*t174;
-  const Pair t278 = Pair{-k50, -k51};
-  const Pair t279 = t278*t266;
-  const Pair t280 = Pair{-k54, -k55};
-  const Pair t281 = t280*t265;
-  const Pair t282 = t155*t146 + t141*t152;
-  const Pair t283 = t145*t141 + t140*t146 + t148*t282;
-  const Pair t284 = Pair{k57, k58};
-  const Pair t285 = t283*t284;
-  const Pair t286 = -t199*t146 + t141*t207;
-  const Pair t287 = t148*t286;
-  const double t288 = (t275[1] + (t277[1] + t279[0] + (t279[1] + t281[0]))
-                       + (t285[0] + (t277[0] + t287[1] + (t281[1] + t287[0]))) + (t285[1] + t275[0]))*t183;
-  const Pair t289 = t184*t286;
-  const Pair t290 = t276*t186;
-  const Pair t291 = -t239 - t141*t231;
-  const Pair t292 = t291*t146;
-  const Pair t293 = -t146*t244 + t234;
-  const Pair t294 = t293*t141;
-  const Pair t295 = -t0*t211 + t210*t64;
-  const Pair t296 = t213*t64 + t214*t0;
-  const Pair t297 = t186*t273 + (t295*t0 + t296*t64);
-  const Pair t298 = t272*t297;
-  const Pair t299 = t278*t264;
-  const Pair t300 = -t63*t64 - t225;
-  const Pair t301 = t300*t0;
-  const Pair t302 = t256*t280;
-  const Pair t303 = t141*t198 + t146*t197;
-  const Pair t304 = t141*t205 - t146*t206;
-  const Pair t305 = t184*t282 + (t141*t303 + t146*t304);
-  const Pair t306 = t305*t284;
-  const double t307 = t271[1] + t271[0] + (t292[1] + t292[0]) + t289[0]
-      + (t290[1] + (t294[1] + t301[0] + (t294[0] + t301[1]))) + (t289[1] + t299[0]) + t306[0]
-      + (t290[0] + t299[1] + (t302[0] + t302[1]) + t298[1] + (t298[0] + t306[1])) - t288*t219;
-  const double t308 = t247*t307;
-  const double t309 = t308*t246;
-  const Pair t310 = t141*t259 - t146*t260;
-  const Pair t311 = -t257*t258 + t241;
-  const Pair t312 = -t146*t262 + t261*t141;
-  const Pair t313 = t310 + t278*t311 + t312*t284;
-  const double t314 = t288*t182;
-  const Pair t315 = t64*t252 - t251*t0;
-  const Pair t316 = -t249*t250 + t220;
-  const Pair t317 = t254*t64 - t253*t0;
-  const Pair t318 = t315 + t280*t316 + t272*t317;
-  const Pair t319 = t295*t64 - t296*t0;
-  const Pair t320 = (t161*t64 - t171)*t64 + (t168 - t170*t0)*t0;
-  const Pair t321 = t319 + t280*t317 + t272*t320;
-  const Pair t322 = t272*t321;
-  const Pair t323 = t278*t310;
-  const Pair t324 = t280*t318;
-  const Pair t325 = t270*t0;
-  const Pair t326 = t291*t141;
-  const Pair t327 = t141*t304 - t303*t146;
-  const Pair t328 = t327*t284;
-  const Pair t329 = t300*t64;
-  const Pair t330 = t319*t272;
-  const Pair t331 = t315*t280;
-  const Pair t332 = t278*t313;
-  const Pair t333 = t293*t146;
-  const Pair t334 = t146*(-t146*t153 + t150) + t141*(t141*t151 - t154);
-  const Pair t335 = t327 + t278*t312 + t334*t284;
-  const Pair t336 = t335*t284;
-  const double t337 = t322[1] + (t323[1] + k65 - t333[0] + (t323[0] + t326[1])
-                                 + (t324[1] + (t326[0] - t325[1] + (t329[0] - t325[0])))) + t322[0]
-      + (t328[0] + t330[1] + (t331[1] + t329[1] + (t331[0] - t333[1]) + t332[0])
-         + (t330[0] + t328[1] + (t332[1] + t324[0])) + (t336[0] + t336[1])) - t288*t314 - t308*t309;
-  const double t338 = 1.0/t337;
-  const double t339 = (t313[1] + t313[0] + (t318[1] + t318[0]) - t267*t314 - t268*t309)*t338;
-  const double t340 = t339*t337;
-  const double t341 = t267*t182;
-  const double t342 = t316[1] + k66 + t311[1] + (t316[0] + t311[0]) - t267*t341 - t269*t268 - t339*t340;
-  const double t343 = 1.0/t342;
-  const double t344 = (t178[0] + t157[0] + (t157[1] + t178[1]))*t183;
-  const double t345 = t247*(t228[1] + t237[1] + (t228[0] + t237[0]) - t344*t219);
-  const Pair t346 = t282*t284;
-  const Pair t347 = t272*t273;
-  const Pair t348 = t278*t263;
-  const Pair t349 = t280*t255;
-  const double t350 = t346[1] + t347[0] + (t276[0] + (t349[1] + t349[0]))
-      + (t347[1] + (t286[1] + t286[0]) + (t276[1] + (t348[1] + t348[0]) + t346[0])) - t344*t314 - t345*t309;
-  const double t351 = t350*t338;
-  const double t352 = t343*(t255[1] + t263[0] + (t255[0] + t263[1]) - t344*t341 - t345*t269 - t351*t340);
-  const double t353 = (t274[1] + t274[0] + (t283[1] + t283[0]))*t183;
-  const double t354 = (t305[1] + t297[0] + (t305[0] + t297[1]) - t353*t219)*t247;
-  const double t355 = t338*(t321[1] + t321[0] + (t335[1] + t335[0]) - t353*t314 - t354*t309);
-  const double t356 = t343*(t317[1] + t317[0] + (t312[0] + t312[1]) - t353*t341 - t354*t269 - t340*t355);
-  const double t357 = t356*t342;
-  const double t358 = t337*t355;
-  const double t359 = t353*t182;
-  const double t360 = t354*t246;
-  const double t361 = t334[1] + k66 + t320[0] + (t334[0] + t320[1]) - t353*t359 - t360*t354 - t358*t355 - t357*t356;
+  const Pair t39 = -t20*t38 + (t4 + t22*t10)*t7;
+  const Pair t40 = t10*t3 - t38*t37;
+  const Pair t41 = t30 - t14*t38;
+  const Pair t42 = -0.017712786984149999 + t15*Pair{-k23, -k24};
+  const Pair t43 = t11 - t38*t42;
+  const Pair t44 = t43*t27;
+  const Pair t45 = t43*t1;
+  const Pair t46 = t17*t42;
+  const Pair t47 = -0.027291773659330869*t15 - t46*t42;
+  const Pair t48 = t18 - t46*t20;
+  const Pair t49 = t12 - t46*t14;
+  const Pair t50 = (t44 + t40*t1)*t1 + t27*(t45 + t27*t47);
+  const Pair t51 = -t40*t27 + t45;
+  const Pair t52 = -t44 + t47*t1;
+  const Pair t53 = t48*t27 + t39*t1;
+  const Pair t54 = t41*t1 + t27*t49;
+  const Pair t55 = -t53*t27 + t54*t1;
+  const Pair t56 = t35*t50 + t55;
+  const Pair t57 = t1*t32 + k18 - t27*t34 + t35*(t56 + t55);
+  const Pair t58 = 1.0/t57;
+  const Pair t59 = Pair{k25, 7.0200157841499987e-05};
+  const Pair t60 = -t46*t16 + t42;
+  const Pair t61 = t37 - t16*t38;
+  const Pair t62 = t60*t27 + t1*t61;
+  const Pair t63 = t59 + t35*t62;
+  const Pair t64 = t58*t63;
+  const Pair t65 = t64*t63;
+  const Pair t66 = Pair{s_HL_HAA, s_HR_HAA};
+  const Pair t67 = t60*t1 - t27*t61;
+  const Pair t68 = Pair{k19, k20};
+  const Pair t69 = t51*t1 + t27*t52;
+  const Pair t70 = t69*t68 + (t53*t1 + t54*t27);
+  const Pair t71 = -t51*t27 + t52*t1;
+  const Pair t72 = -t39*t27 + t48*t1;
+  const Pair t73 = t1*t49 - t41*t27;
+  const Pair t74 = -t72*t27 + t73*t1;
+  const Pair t75 = t35*t70 + (t27*t32 + t1*t34 + t74*t68);
+  const Pair t76 = t73*t27 + t72*t1;
+  const Pair t77 = t74 + t69*t35;
+  const Pair t78 = t67*t68 - t64*t75;
+  const Pair t79 = t66*t78;
+  const Pair t80 = (-t0*t65 + t79)*t0;
+  const Pair t81 = Pair{s_FL_HFE, s_FR_HFE};
+  const Pair t82 = Pair{-2.0453744564999998e-06, 2.0453744564999998e-06};
+  const Pair t83 = Pair{-k26, -k27};
+  const Pair t84 = Pair{s_FL_KFE, s_FR_KFE};
+  const Pair t85 = t82 + t83*t84;
+  const Pair t86 = Pair{c_FL_HFE, c_FR_HFE};
+  const Pair t87 = Pair{c_FL_KFE, c_FR_KFE};
+  const Pair t88 = 0.017712786984149999 + t83*t87;
+  const Pair t89 = -t81*t85 + t86*t88;
+  const Pair t90 = Pair{-k28, -k29};
+  const Pair t91 = t2*t87;
+  const Pair t92 = -0.027291773659330869*t84;
+  const Pair t93 = t92*t87;
+  const Pair t94 = Pair{-k30, -k31};
+  const Pair t95 = -t91*t84 + t93*t94;
+  const Pair t96 = Pair{k32, k33};
+  const Pair t97 = t90 + t95*t96;
+  const Pair t98 = t87*t87;
+  const Pair t99 = t98*Pair{k34, k35} + k8;
+  const Pair t100 = 1.0/t99;
+  const Pair t101 = (t91 + t87*Pair{-k36, -k37})*t87;
+  const Pair t102 = t101*t96 + t19;
+  const Pair t103 = t100*t102;
+  const Pair t104 = t2*t84;
+  const Pair t105 = Pair{0.00053960922131716677, k38};
+  const Pair t106 = t84*t105;
+  const Pair t107 = Pair{k39, k40};
+  const Pair t108 = Pair{k30, k31};
+  const Pair t109 = -t87*2.0678806533688483e-06;
+  const Pair t110 = t101*t108 + t84*t106 + t87*(t109 + t91*t108) - t102*t103;
+  const Pair t111 = (t104*t94 + t106)*t87 + (t107 + t84*(Pair{k41, k42} - t109)) + t95*t108 - t97*t103;
+  const Pair t112 = t86*t111;
+  const Pair t113 = t112 - t110*t81;
+  const Pair t114 = Pair{k43, k44};
+  const Pair t115 = t114 + t93*t96;
+  const Pair t116 = t100*t115;
+  const Pair t117 = (t104 + t92*t108)*t87 - t102*t116;
+  const Pair t118 = -0.017712786984149999 + Pair{-k45, -k46}*t98;
+  const Pair t119 = t93 - t118*t116;
+  const Pair t120 = t100*t118;
+  const Pair t121 = t101 - t120*t102;
+  const Pair t122 = t95 - t120*t97;
+  const Pair t123 = -0.027291773659330869*t98 - t120*t118;
+  const Pair t124 = t86*t117 + t121*t81;
+  const Pair t125 = t84*(t92*t94 - t104);
+  const Pair t126 = -t116*t115 + t92*t84;
+  const Pair t127 = t125 - t97*t116;
+  const Pair t128 = t86*t127 + t81*t122;
+  const Pair t129 = -t81*t124 + t86*t128;
+  const Pair t130 = t86*t119;
+  const Pair t131 = t81*t119;
+  const Pair t132 = t81*(t130 + t123*t81) + t86*(t86*t126 + t131);
+  const Pair t133 = t130 - t81*t126;
+  const Pair t134 = t123*t86 - t131;
+  const Pair t135 = Pair{-k47, -k48};
+  const Pair t136 = t129 + t132*t135;
+  const Pair t137 = Pair{0.0022644781431582876, k49};
+  const Pair t138 = t100*t97;
+  const Pair t139 = t84*(-t84*2.0678806533688483e-06 + t104*t108) + (t137 + t87*(t87*t105 + k17)) + t94*t125 - t97*t138;
+  const Pair t140 = t81*t111;
+  const Pair t141 = t86*t139 - t140;
+  const Pair t142 = k18 - t113*t81 + t86*t141 + (t129 + t136)*t135;
+  const Pair t143 = 1.0/t142;
+  const Pair t144 = t89*t143;
+  const Pair t145 = t89 - t142*t144;
+  const Pair t146 = Pair{s_FL_HAA, s_FR_HAA};
+  const Pair t147 = Pair{-0.0086740799087428981, 0.0086740799087428998};
+  const Pair t148 = t147 + t136;
+  const Pair t149 = t56 + t147;
+  const Pair t150 = t143*t148;
+  const Pair t151 = -t150*t148 + t132;
+  const Pair t152 = -t142*t150 + t148;
+  const Pair t153 = Pair{c_FL_HAA, c_FR_HAA};
+  const Pair t154 = t145*t146 - t152*t153;
+  const Pair t155 = Pair{k50, k51};
+  const Pair t156 = t144*t148;
+  const Pair t157 = -t146*t156;
+  const Pair t158 = t157 - t153*t151;
+  const Pair t159 = t144*t89;
+  const Pair t160 = t156*t153;
+  const Pair t161 = t153*(-t153*t159 + t157) + t146*(t146*t151 - t160);
+  const Pair t162 = -t146*t159 + t160;
+  const Pair t163 = -t153*t158 + t162*t146;
+  const Pair t164 = t162*t153 + t146*t158;
+  const Pair t165 = t154 + t155*t163;
+  const Pair t166 = t154*t155;
+  const Pair t167 = t165*t155;
+  const Pair t168 = t149*t58;
+  const Pair t169 = -t149*t168 + t50;
+  const Pair t170 = t62 - t63*t168;
+  const Pair t171 = t70 - t75*t168;
+  const Pair t172 = Pair{-k52, -k53};
+  const Pair t173 = 0.017712786984149999 + t172*t7;
+  const Pair t174 = t82 + t3*t172;
+  const Pair t175 = t1*t173 - t174*t27;
+  const Pair t176 = t175*t58;
+  const Pair t177 = t176*t149;
+  const Pair t178 = -t177*t66;
+  const Pair t179 = -t169*t0 + t178;
+  const Pair t180 = t176*t175;
+  const Pair t181 = t177*t0;
+  const Pair t182 = (t169*t66 - t181)*t66 + (t178 - t180*t0)*t0;
+  const Pair t183 = -t180*t66 + t181;
+  const Pair t184 = -t179*t0 + t183*t66;
+  const Pair t185 = t183*t0 + t179*t66;
+  const Pair t186 = Pair{k54, k55};
+  const Pair t187 = -t168*t57 + t149;
+  const Pair t188 = t175 - t176*t57;
+  const Pair t189 = -t187*t0 + t188*t66;
+  const Pair t190 = t184*t186 + t189;
+  const Pair t191 = t186*t189;
+  const Pair t192 = t190*t186;
+  const double t193 = t167[0] + (t191[0] + k56 + t166[0] + (t166[1] + t191[1])) + t192[0] + (t192[1] + t167[1]);
+  const double t194 = 1.0/t193;
+  const Pair t195 = Pair{-k57, -k58};
+  const Pair t196 = t195*t165;
+  const double t197 = (t190[0] + t165[0] + (t165[1] + t190[1]))*t194;
+  const Pair t198 = Pair{-k59, -k60};
+  const Pair t199 = t190*t198;
+  const Pair t200 = Pair{k47, k48};
+  const Pair t201 = t121*t86 - t117*t81;
+  const Pair t202 = -t81*t127 + t86*t122;
+  const Pair t203 = -t201*t81 + t86*t202;
+  const Pair t204 = t81*t202 + t201*t86;
+  const Pair t205 = t86*t133 + t134*t81;
+  const Pair t206 = t86*t124 + t128*t81 + t200*t205;
+  const Pair t207 = t113*t86 + t81*t141 + t200*t203 + t135*t206;
+  const Pair t208 = t86*t134 - t133*t81;
+  const Pair t209 = t206 - t207*t150;
+  const Pair t210 = t203 + t135*t205;
+  const Pair t211 = t86*t85 + t88*t81 - t144*t207;
+  const Pair t212 = t146*t211 - t153*t209;
+  const Pair t213 = t118 - t120*t99;
+  const Pair t214 = -t99*t116 + t115;
+  const Pair t215 = t81*t213 + t86*t214;
+  const Pair t216 = Pair{0.00016362015784149997, -0.00016362015784149997};
+  const Pair t217 = t216 + t215*t135;
+  const Pair t218 = t215 - t150*t217;
+  const Pair t219 = t144*t217;
+  const Pair t220 = -t153*t218 - t146*t219;
+  const Pair t221 = t212*t146 + t153*t220;
+  const Pair t222 = -t212*t153 + t146*t220;
+  const Pair t223 = t221*t155;
+  const Pair t224 = t176*t63;
+  const Pair t225 = -t170*t0 - t224*t66;
+  const Pair t226 = t27*t173 + t174*t1 - t176*t75;
+  const Pair t227 = -t171*t0 + t226*t66;
+  const Pair t228 = t225*t0 + t227*t66;
+  const Pair t229 = -t227*t0 + t225*t66;
+  const Pair t230 = t228*t186;
+  const double t231 = t194*(t196[0] + t199[1] + t199[0] + (t223[1] + t230[0] + (t230[1] + t223[0]) + t196[1]));
+  const double t232 = t231*t193;
+  const Pair t233 = t68*t71 + t76;
+  const Pair t234 = t58*t75;
+  const Pair t235 = t68*(t233 + t76) + ((t28 + t24*t1)*t1 + k61 + (t31*t27 + t33)*t27) - t234*t75;
+  const Pair t236 = t79 - t0*t235;
+  const Pair t237 = t0*t78;
+  const Pair t238 = (t235*t66 + t237)*t66;
+  const Pair t239 = -t65*t66 - t237;
+  const Pair t240 = t228*t198;
+  const Pair t241 = t184*t198 + t228;
+  const Pair t242 = t221 + t195*t163;
+  const Pair t243 = t221*t195;
+  const Pair t244 = t242*t195;
+  const Pair t245 = t217*t143;
+  const Pair t246 = t245*t217;
+  const Pair t247 = -t81*t214 + t86*t213;
+  const Pair t248 = t200*t247 - t245*t207;
+  const Pair t249 = t146*t248;
+  const Pair t250 = (-t246*t153 + t249)*t153;
+  const Pair t251 = t241*t198;
+  const Pair t252 = t153*t248;
+  const Pair t253 = t207*t143;
+  const Pair t254 = t200*t208 + t204;
+  const Pair t255 = t86*(t86*t110 + t140) + k61 + (t81*t139 + t112)*t81 + t200*(t254 + t204) - t207*t253;
+  const Pair t256 = -t153*t255 + t249;
+  const Pair t257 = (t252 + t146*t255)*t146;
+  const double t258 = t80[0] + k62 + t80[1] + (t250[1] + t257[0]) + t243[1]
+      + (t238[1] + t238[0] + (t250[0] + t257[1]) + t240[1] + (t243[0] + t240[0])) + (t244[1] + t251[0])
+      + (t244[0] + t251[1]) - t231*t232;
+  const Pair t259 = -t252 - t146*t246;
+  const double t260 = 1.0/t258;
+  const double t261 = t260*(t242[1] + t241[1] + (t242[0] + t241[0]) - t197*t232);
+  const Pair t262 = Pair{k63, k64};
+  const Pair t263 = t58*t77;
+  const Pair t264 = t262 + t233 - t75*t263;
+  const Pair t265 = t67 - t63*t263;
+  const Pair t266 = t69 - t149*t263;
+  const Pair t267 = -t77*t263 + t71;
+  const Pair t268 = t175*t263;
+  const Pair t269 = -t268*t66 - t0*t266;
+  const Pair t270 = t264*t66 + t0*t265 + t198*t269;
+  const Pair t271 = t210*t143;
+  const Pair t272 = t247 - t217*t271;
+  const Pair t273 = t254 + t262 - t207*t271;
+  const Pair t274 = -t271*t148 + t205;
+  const Pair t275 = -t210*t271 + t208;
+  const Pair t276 = t89*t271;
+  const Pair t277 = -t274*t153 - t146*t276;
+  const Pair t278 = t153*t272 + t146*t273 + t195*t277;
+  const Pair t279 = t77 - t263*t57 + t186*t269;
+  const Pair t280 = t210 - t142*t271 + t155*t277;
+  const double t281 = (t279[1] + t279[0] + (t280[0] + t280[1]))*t194;
+  const double t282 = t260*(t270[0] + t278[1] + (t278[0] + t270[1]) - t281*t232);
+  const double t283 = t282*t258;
+  const Pair t284 = t236*t66;
+  const Pair t285 = t236*t0;
+  const Pair t286 = Pair{k59, k60};
+  const Pair t287 = t187*t66 + t188*t0 + t186*t185;
+  const Pair t288 = t286*t287;
+  const Pair t289 = t229*t186;
+  const Pair t290 = Pair{-k50, -k51};
+  const Pair t291 = t290*t280;
+  const Pair t292 = t290*t278;
+  const Pair t293 = Pair{-k54, -k55};
+  const Pair t294 = t293*t279;
+  const Pair t295 = t270*t293;
+  const Pair t296 = t152*t146 + t145*t153 + t155*t164;
+  const double t297 = (t287[1] + t287[0] + (t296[1] + t296[0]))*t194;
+  const Pair t298 = Pair{k57, k58};
+  const Pair t299 = t296*t298;
+  const Pair t300 = t155*t222;
+  const double t301 = (t288[1] + (t289[1] + t291[0] + (t291[1] + t294[0]))
+                       + (t299[0] + (t289[0] + t300[1] + (t294[1] + t300[0]))) + (t299[1] + t288[0]))*t194;
+  const Pair t302 = t195*t222;
+  const Pair t303 = t229*t198;
+  const Pair t304 = t259*t153;
+  const Pair t305 = t259*t146;
+  const Pair t306 = t256*t146;
+  const Pair t307 = t256*t153;
+  const Pair t308 = -t0*t224 + t170*t66;
+  const Pair t309 = t171*t66 + t226*t0;
+  const Pair t310 = t198*t185 + (t308*t0 + t309*t66);
+  const Pair t311 = t308*t66 - t309*t0;
+  const Pair t312 = t286*t310;
+  const Pair t313 = t239*t0;
+  const Pair t314 = t239*t66;
+  const Pair t315 = t146*t209 + t153*t211;
+  const Pair t316 = t146*t218 - t153*t219;
+  const Pair t317 = t195*t164 + (t146*t315 + t153*t316);
+  const Pair t318 = t146*t316 - t315*t153;
+  const double t319 = (t317[1] + t310[0] + (t317[0] + t310[1]) - t297*t232)*t260;
+  const Pair t320 = t317*t298;
+  const double t321 = t284[1] + t284[0] + (t304[1] + t304[0]) + t302[0]
+      + (t303[1] + (t306[1] + t313[0] + (t306[0] + t313[1]))) + (t302[1] + t292[0]) + t320[0]
+      + (t303[0] + t292[1] + (t295[0] + t295[1]) + t312[1] + (t312[0] + t320[1])) - t301*t232;
+  const double t322 = t260*t321;
+  const double t323 = t322*t258;
+  const Pair t324 = t146*t272 - t153*t273;
+  const Pair t325 = -t153*t276 + t274*t146;
+  const Pair t326 = t324 + t290*t275 + t325*t298;
+  const Pair t327 = t290*t324;
+  const double t328 = t301*t193;
+  const Pair t329 = t66*t265 - t264*t0;
+  const Pair t330 = t266*t66 - t268*t0;
+  const Pair t331 = t329 + t293*t267 + t286*t330;
+  const Pair t332 = t329*t293;
+  const Pair t333 = t311 + t293*t330 + t286*t182;
+  const Pair t334 = t311*t286;
+  const Pair t335 = t286*t333;
+  const Pair t336 = t293*t331;
+  const Pair t337 = t318*t298;
+  const Pair t338 = t318 + t290*t325 + t161*t298;
+  const Pair t339 = t290*t326;
+  const Pair t340 = t338*t298;
+  const double t341 = t335[1] + (t327[1] + k65 - t307[0] + (t327[0] + t305[1])
+                                 + (t336[1] + (t305[0] - t285[1] + (t314[0] - t285[0])))) + t335[0]
+      + (t337[0] + t334[1] + (t332[1] + t314[1] + (t332[0] - t307[1]) + t339[0])
+         + (t334[0] + t337[1] + (t339[1] + t336[0])) + (t340[0] + t340[1])) - t301*t328 - t322*t323;
+  const double t342 = 1.0/t341;
+  const double t343 = (t326[1] + t326[0] + (t331[1] + t331[0]) - t281*t328 - t282*t323)*t342;
+  const double t344 = t342*(t333[1] + t333[0] + (t338[1] + t338[0]) - t297*t328 - t319*t323);
+  const double t345 = t343*t341;
+  const double t346 = t281*t193;
+  const double t347 = t267[1] + k66 + t275[1] + (t267[0] + t275[0]) - t281*t346 - t283*t282 - t343*t345;
+  const double t348 = 1.0/t347;
+  const double t349 = t348*(t330[1] + t330[0] + (t325[0] + t325[1]) - t297*t346 - t319*t283 - t345*t344);
+  const Pair t350 = t164*t298;
+  const Pair t351 = t286*t185;
+  const Pair t352 = t290*t277;
+  const Pair t353 = t293*t269;
+  const double t354 = t350[1] + t351[0] + (t229[0] + (t353[1] + t353[0]))
+      + (t351[1] + (t222[1] + t222[0]) + (t229[1] + (t352[1] + t352[0]) + t350[0])) - t197*t328 - t261*t323;
+  const double t355 = t354*t342;
+  const double t356 = t348*(t269[1] + t277[0] + (t269[0] + t277[1]) - t197*t346 - t261*t283 - t355*t345);
+  const double t357 = t349*t347;
+  const double t358 = t341*t344;
+  const double t359 = t297*t193;
+  const double t360 = t319*t258;
+  const double t361 = t161[1] + k66 + t182[0] + (t161[0] + t182[1]) - t297*t359 - t360*t319 - t358*t344 - t357*t349;
   const double t362 = 1.0/t361;
-  const double t363 = (t273[0] + t282[1] + (t273[1] + t282[0]) - t344*t359 - t345*t360 - t358*t351 - t357*t352)*t362;
+  const double t363 = (t185[0] + t164[1] + (t185[1] + t164[0]) - t197*t359 - t261*t360 - t358*t355 - t357*t356)*t362;
   const double t364 = qd[1]*k66;
   const double t365 = k66*qd[0];
   const Pair t366 = Pair{qd[12], qd[15]};
   const Pair t367 = t366 + qd[3];
-  const Pair t368 = t367*t142;
-  const Pair t369 = qd[1] + qd[5]*t272;
-  const Pair t370 = qd[2] + qd[3]*t174 + qd[4]*t186;
-  const Pair t371 = t369*t64 - t370*t0;
-  const Pair t372 = t366*t371;
-  const Pair t373 = qd[4]*t64 - qd[5]*t0;
-  const Pair t374 = t373*t1 - t367*t26;
-  const Pair t375 = Pair{qd[13], qd[16]};
-  const Pair t376 = t374*t375;
-  const Pair t377 = t26*t373 + t367*t1;
-  const Pair t378 = t369*t0 + t370*t64;
-  const Pair t379 = qd[4]*t0 + qd[5]*t64;
-  const Pair t380 = t379 + t375;
-  const Pair t381 = t377*t24 + (t79*t378 + t380*t19);
-  const Pair t382 = qd[5]*t280 + qd[0];
-  const Pair t383 = t382 + t66*t373;
-  const Pair t384 = t367*t35 + t371;
-  const Pair t385 = -t26*t383 + t384*t1;
-  const Pair t386 = t79*t374 + t377*0.017712786984149999;
-  const Pair t387 = Pair{-k4, -k5};
-  const Pair t388 = Pair{qd[14], qd[17]};
-  const Pair t389 = t388 + t380;
-  const Pair t390 = -t389*0.0038482516772413004;
-  const Pair t391 = t374*t7 - t377*t3;
-  const Pair t392 = (t388*t162 - t390)*t391;
-  const Pair t393 = t377*t375;
-  const Pair t394 = t1*t383 + t384*t26;
-  const Pair t395 = t22*t374 + t380*t13 + t394;
-  const Pair t396 = t377*t5 + t385;
-  const Pair t397 = -t395*t3 + t396*t7;
-  const Pair t398 = t377*t7 + t374*t3;
-  const Pair t399 = t398*0.0038482516772413004;
-  const Pair t400 = Pair{-3.3497340042275575e-05, 3.3497340042275575e-05};
-  const Pair t401 = t389*t400;
-  const Pair t402 = t395*t7 + t3*t396;
-  const Pair t403 = t400*t391 + t389*Pair{k67, k68} - t402*0.0038482516772413004;
-  const Pair t404 = t397*t399 - t389*t401 + t391*(0.00053960922131716677*t388 + t403);
-  const Pair t405 = Pair{2.0453744564999998e-06, -2.0453744564999998e-06};
-  const Pair t406 = t405*t380;
-  const Pair t407 = Pair{0.00023756289850532605, -0.00023756289850532605};
-  const Pair t408 = Pair{tau[14], tau[17]};
-  const Pair t409 = t378 + t377*t387;
-  const Pair t410 = t409*t162 + t398*0.00053960922131716677;
-  const Pair t411 = -t391*t410 + t398*t401;
-  const Pair t412 = -t397*t390;
-  const Pair t413 = -(t411 + t412);
-  const Pair t414 = t408 + t413;
-  const Pair t415 = t399*t391 + t388*(-0.027291773659330869*t397 + t398*t407) + t414*k69;
-  const Pair t416 = t389*t390 - t398*t399;
-  const Pair t417 = t415*t7 - t3*t416;
-  const Pair t418 = -0.017712786984149999*t380;
-  const Pair t419 = t374*t24 + (t8*t380 + 0.017712786984149999*t378) + t377*0.0022644781431582876;
-  const Pair t420 = Pair{tau[13], tau[16]};
-  const Pair t421 = -(t406*t394 + t408 + (t381*t377 - t418*t385) - t374*t419 + t411 + t412 + t413 + t417*t13) + t420;
-  const Pair t422 = t375*t385;
-  const Pair t423 = t3*t415 + t416*t7;
-  const Pair t424 = t414*Pair{k70, k71} + (t409*t390 + t389*t410 + t397*(t2*t388) - t402*t399)
-      + t398*(t388*2.0678806533688483e-06 - t403);
-  const Pair t425 = t375*t394;
-  const Pair t426 = t380*k8 + t374*t19 + t377*t8 - 0.017712786984149999*t394 + t36*t385;
-  const Pair t427 = t30*t376 - t25*t393 + (t385*t386 - (t381*t380 + t406*t378) + t387*t392 + t374*t426)
-      + (t422*t51 - t50*t425) + t404*t7 - t424*t3 + t423*t5 + t28*t421;
-  const Pair t428 = t367*t57;
-  const Pair t429 = t382*t248 + k61*t373;
-  const Pair t430 = t374*t386 - t406*t380 - t40*t425 + t376*t51 + (t422*t45 - t47*t393) + t417 + t44*t421;
-  const Pair t431 = t38*t421 + (t423 + (t418*t380 - t377*t386 + t50*t376 + t40*t422 - (t48*t393 + t42*t425)));
-  const Pair t432 = t26*t430 + t431*t1;
-  const Pair t433 = t25*t376 - t33*t393 + (t380*t419 + (t418*t378 - t386*t394) - t377*t426) + (t47*t422 - t48*t425)
-      + t3*t404 + t424*t7 + t22*t417 + t421*t21;
-  const Pair t434 = Pair{tau[12], tau[15]} - (t427*t1 + (t428*t373 - t368*t378 - t379*t429) - t26*t433 + t35*t432);
-  const Pair t435 = Pair{0.0086740799087428981, -0.0086740799087428998};
-  const Pair t436 = t435*t373;
-  const Pair t437 = t366*t373;
-  const Pair t438 = t366*t379;
-  const Pair t439 = t366*t378;
-  const Pair t440 = t367*t368 - t373*t436 + t406*t377 - t418*t374 + (t376*t163 - t164*t393) + t392 + t170*t372
-      + (t437*t211 - t167*t439) + t214*t438 + t166*t434;
-  const Pair t441 = t434*t160 + (t432 + t379*t436 + t167*t372 + t161*t439) + (t213*t438 - t210*t437);
-  const Pair t442 = t440*t64 - t441*t0;
-  const Pair t443 = qd[4]*t146 + qd[5]*t141;
-  const Pair t444 = Pair{qd[6], qd[9]};
-  const Pair t445 = t443*t444;
-  const Pair t446 = -qd[5]*t146 + qd[4]*t141;
-  const Pair t447 = t444*t446;
-  const Pair t448 = qd[4]*t184 + qd[2] + t148*qd[3];
-  const Pair t449 = qd[1] + qd[5]*t284;
-  const Pair t450 = t141*t448 + t146*t449;
-  const Pair t451 = t444*t450;
-  const Pair t452 = t435*t446;
-  const Pair t453 = t444 + qd[3];
-  const Pair t454 = -t146*t448 + t141*t449;
-  const Pair t455 = t453*t130 + t454;
-  const Pair t456 = qd[0] + qd[5]*t278;
-  const Pair t457 = t456 + t188*t446;
-  const Pair t458 = t83*t455 - t457*t78;
-  const Pair t459 = Pair{qd[7], qd[10]};
-  const Pair t460 = t458*t459;
-  const Pair t461 = t443 + t459;
-  const Pair t462 = t405*t461;
-  const Pair t463 = t455*t78 + t457*t83;
-  const Pair t464 = t463*t459;
-  const Pair t465 = -t453*t78 + t83*t446;
-  const Pair t466 = t453*t83 + t78*t446;
-  const Pair t467 = t79*t465 + t466*0.017712786984149999;
-  const Pair t468 = t466*t459;
-  const Pair t469 = t459*t465;
-  const Pair t470 = Pair{tau[8], tau[11]};
-  const Pair t471 = Pair{-k32, -k33};
-  const Pair t472 = t471*t466 + t450;
-  const Pair t473 = t84*t466 + t81*t465;
-  const Pair t474 = t472*t80 + t473*t102;
-  const Pair t475 = t84*t465 - t81*t466;
-  const Pair t476 = -t474*t475;
-  const Pair t477 = t466*t91 + t458;
-  const Pair t478 = t463 + (t461*t93 + t105*t465);
-  const Pair t479 = t84*t477 - t81*t478;
-  const Pair t480 = Pair{qd[8], qd[11]};
-  const Pair t481 = t461 + t480;
-  const Pair t482 = -t481*0.0038482516772413004;
-  const Pair t483 = Pair{k72, 3.3497340042275575e-05};
-  const Pair t484 = t481*t483;
-  const Pair t485 = -t479*t482 + t473*t484;
-  const Pair t486 = -(t476 + t485);
-  const Pair t487 = t470 + t486;
-  const Pair t488 = t473*0.0038482516772413004;
-  const Pair t489 = k69*t487 + ((-0.027291773659330869*t479 + t473*t407)*t480 + t475*t488);
-  const Pair t490 = -t473*t488 + t481*t482;
-  const Pair t491 = t84*t489 - t81*t490;
-  const Pair t492 = 0.017712786984149999*t450 + t461*t87 + t104*t465 + t132*t466;
-  const Pair t493 = -0.017712786984149999*t461;
-  const Pair t494 = t79*t450 + t461*t19 + t104*t466;
-  const Pair t495 = Pair{tau[7], tau[10]};
-  const Pair t496 = -(t93*t491 + (t470 - t458*t493 - t492*t465 + (t463*t462 + t494*t466) + t476 + t485 + t486)) + t495;
-  const Pair t497 = t126*t460 + (t467*t465 - t461*t462) + t121*t469 - (t464*t124 + t117*t468) + t491 + t116*t496;
-  const Pair t498 = t84*t490 + t81*t489;
-  const Pair t499 = t461*t493 - t467*t466 - t114*t468 + t460*t124 + (t120*t469 - t464*t127) + t498 + t113*t496;
-  const Pair t500 = t78*t497 + t83*t499;
-  const Pair t501 = t444*t454;
-  const Pair t502 = t466*t87 + t461*k8 + t465*t19 - 0.017712786984149999*t463 + t111*t458;
-  const Pair t503 = t81*t477 + t84*t478;
-  const Pair t504 = t481*Pair{k73, k74} + t475*t483 - t503*0.0038482516772413004;
-  const Pair t505 = t479*t488 - t481*t484 + t475*(t480*t102 + t504);
-  const Pair t506 = Pair{k75, k71}*t487 + (t474*t481 + t472*t482 - t503*t488 + t2*t480*t479
-                                           + (t480*2.0678806533688483e-06 - t504)*t473);
-  const Pair t507 = t117*t460 - t464*t114 + (t492*t461 + (t450*t493 - t463*t467) - t466*t502) + (t107*t469 - t109*t468)
-      + t505*t81 + t84*t506 + t105*t491 + t496*t100;
-  const Pair t508 = t475*(-t482 + t80*t480);
-  const Pair t509 = t508*t471 + t467*t458 - (t494*t461 + t462*t450) + t502*t465 + (t134*t469 - t107*t468)
-      + (t460*t121 - t464*t120) + t505*t84 - t81*t506 + t498*t91 + t133*t496;
-  const Pair t510 = t453*t142;
-  const Pair t511 = k61*t446 + t248*t456;
-  const Pair t512 = t453*t203;
-  const Pair t513 = -(t512*t446 - t510*t450 - t511*t443 - t78*t507 + t83*t509 + t130*t500) + Pair{tau[6], tau[9]};
-  const Pair t514 = t445*t198 - t447*t205 + (t151*t451 + (t443*t452 + t500 + t501*t149)) + t513*t144;
-  const Pair t515 = t447*t206 + (t462*t466 - t493*t465 + (t510*t453 - t452*t446) + t508 + (t85*t469 - t82*t468))
-      + (t501*t153 - t149*t451) + t445*t197 + t513*t139;
-  const Pair t516 = -t514*t146 + t141*t515;
-  const Pair t517 = t175*t439;
-  const double t518 = qd[5]*k65;
-  const Pair t519 = t145*t451;
-  const Pair t520 = t516*t148;
-  const Pair t521 = t140*t501;
-  const Pair t522 = t442*t174;
-  const Pair t523 = t176*t372;
-  const double t524 = k62*qd[4];
-  const double t525 = qd[2]*k66;
-  const double t526 = tau[9] + tau[12] + tau[15] + (tau[6] - tau[3]) + (qd[4]*t518 - qd[2]*t364)
-      + (t525*qd[1] - qd[5]*t524) + t517[0] - t523[0] - (t523[1] + t521[1]) + (t519[1] - t521[0] + (t517[1] + t519[0]))
-      + t520[1] + t520[0] + (t522[0] + t522[1]);
-  const Pair t527 = t184*t516;
-  const double t528 = qd[3]*k56;
-  const Pair t529 = t1*t430 - t431*t26;
-  const Pair t530 = t57*t379 + t367*k18 + t142*t371;
-  const Pair t531 = t224*t438 + (t436*t378 - t367*t428 + t379*t530 + t433*t1 + t26*t427 + t66*t529) - t437*t75
-      + (t213*t439 - t372*t214 + t434*t223);
-  const Pair t532 = t531*t64;
-  const Pair t533 = t63*t437 + (t58*t422 + (t382*t368 + t420 - t436*t371 + t367*t429 - t373*t530) - t425*t59)
-      + t372*t211 + (t438*t75 + t210*t439) + t434*t62;
-  const Pair t534 = t533*t0;
-  const Pair t535 = t442*t186;
-  const Pair t536 = t142*t454 + t453*k18 + t443*t203;
-  const Pair t537 = t83*t497 - t78*t499;
-  const Pair t538 = t452*t450 - t453*t512 + t443*t536 + t83*t507 + t78*t509 + t537*t188 + t198*t451 + t445*t244
-      - (t501*t197 + t447*t233) + t513*t240;
-  const Pair t539 = t538*t141;
-  const Pair t540 = t513*t230 + (t445*t233 + t231*t447 + (t200*t460
-                                                          + (t453*t511 + (t510*t456 + t495 - t452*t454) - t446*t536)
-                                                          - t464*t201 + t501*t206 + t205*t451));
-  const Pair t541 = t540*t146;
-  const double t542 = t527[1] + t527[0] + (t532[1] + t541[0] + t539[0])
-      + (qd[5]*t528 - tau[4] - t525*qd[0] + (qd[2]*t365 - qd[3]*t518) + t532[0] + t541[1]
-         + (t534[0] + t534[1] + t539[1]) + (t535[0] + t535[1]));
-  const double t543 = -t542 + t526*t218;
-  const Pair t544 = t531*t0;
-  const Pair t545 = t537 - t510*t443 + t501*t262 - t447*t259 + (t261*t451 + t445*t260) + t513*t258;
-  const Pair t546 = t278*t545;
-  const Pair t547 = t514*t141 + t146*t515;
-  const Pair t548 = t547*t284;
-  const Pair t549 = t251*t438 - t437*t252 + (t253*t372 + (t529 - t379*t368) + t439*t254) + t434*t250;
-  const Pair t550 = t280*t549;
-  const Pair t551 = t533*t64;
-  const Pair t552 = t141*t540;
-  const Pair t553 = t538*t146;
-  const Pair t554 = t441*t64 + t440*t0;
-  const Pair t555 = t272*t554;
-  const double t556 = t364*qd[0] - tau[5] - qd[1]*t365 + (t524*qd[3] - qd[4]*t528) - t544[0] - t544[1]
-      + (t546[1] + t550[0] + (t551[0] + t552[1])) + (t548[0] + (t546[0] + t552[0] - t553[1]))
-      + (t555[1] + t555[0] + (t548[1] + (t550[1] + t551[1] - t553[0])));
-  const double t557 = t526*t288 - t556 - t543*t308;
-  const double t558 = t267*t526 - (t549[0] + (t525*qd[4] - (qd[5]*t364 + tau[0])) + t545[1] + (t545[0] + t549[1]))
-      - t543*t268 - t339*t557;
-  const double t559 = t353*t526 - (t547[0] + (qd[5]*t365 - (t525*qd[3] + tau[1])) + t547[1] + (t554[0] + t554[1]))
-      - t543*t354 - t355*t557 - t558*t356;
-  const double t560 = 1.0/(t173[0] + k66 + t156[0] + (t173[1] + t156[1]) - t344*t182*t344 - t345*t246*t345
-                           - t351*t337*t351 - t352*t342*t352 - t363*t361*t363)*
-      (t526*t344 - (t364*qd[3] - tau[2] - qd[4]*t365 + t442[0] + t516[0] + (t442[1] + t516[1])) - t345*t543 - t351*t557
-       - t558*t352 - t559*t363);
+  const Pair t368 = t367*t147;
+  const Pair t369 = qd[1] + qd[5]*t286;
+  const Pair t370 = qd[2] + qd[3]*t186 + qd[4]*t198;
+  const Pair t371 = t369*t66 - t370*t0;
+  const Pair t372 = t369*t0 + t370*t66;
+  const Pair t373 = t366*t371;
+  const Pair t374 = t188*t373;
+  const Pair t375 = qd[4]*t66 - qd[5]*t0;
+  const Pair t376 = t375*t1 - t367*t27;
+  const Pair t377 = Pair{qd[13], qd[16]};
+  const Pair t378 = t376*t377;
+  const Pair t379 = t27*t375 + t367*t1;
+  const Pair t380 = qd[4]*t0 + qd[5]*t66;
+  const Pair t381 = t380 + t377;
+  const Pair t382 = t379*t25 + (t82*t372 + t381*t19);
+  const Pair t383 = t376*t25 + (t8*t381 + 0.017712786984149999*t372) + t379*0.0022644781431582876;
+  const Pair t384 = qd[5]*t293 + qd[0];
+  const Pair t385 = t384 + t68*t375;
+  const Pair t386 = t367*t35 + t371;
+  const Pair t387 = -t27*t385 + t386*t1;
+  const Pair t388 = t1*t385 + t386*t27;
+  const Pair t389 = t381*k8 + t376*t19 + t379*t8 - 0.017712786984149999*t388 + t36*t387;
+  const Pair t390 = t82*t376 + t379*0.017712786984149999;
+  const Pair t391 = Pair{-k4, -k5};
+  const Pair t392 = Pair{qd[14], qd[17]};
+  const Pair t393 = t392 + t381;
+  const Pair t394 = -t393*0.0038482516772413004;
+  const Pair t395 = t376*t7 - t379*t3;
+  const Pair t396 = (t392*t172 - t394)*t395;
+  const Pair t397 = t379*t377;
+  const Pair t398 = t22*t376 + t381*t13 + t388;
+  const Pair t399 = t379*t5 + t387;
+  const Pair t400 = -t398*t3 + t399*t7;
+  const Pair t401 = t398*t7 + t3*t399;
+  const Pair t402 = t379*t7 + t376*t3;
+  const Pair t403 = t402*0.0038482516772413004;
+  const Pair t404 = Pair{-3.3497340042275575e-05, 3.3497340042275575e-05};
+  const Pair t405 = t393*t404;
+  const Pair t406 = t404*t395 + t393*Pair{k67, k68} - t401*0.0038482516772413004;
+  const Pair t407 = t400*t403 - t393*t405 + t395*(0.00053960922131716677*t392 + t406);
+  const Pair t408 = Pair{2.0453744564999998e-06, -2.0453744564999998e-06};
+  const Pair t409 = t408*t381;
+  const Pair t410 = Pair{0.00023756289850532605, -0.00023756289850532605};
+  const Pair t411 = Pair{tau[14], tau[17]};
+  const Pair t412 = t372 + t379*t391;
+  const Pair t413 = t412*t172 + t402*0.00053960922131716677;
+  const Pair t414 = -t395*t413 + t402*t405;
+  const Pair t415 = -t400*t394;
+  const Pair t416 = -(t414 + t415);
+  const Pair t417 = t411 + t416;
+  const Pair t418 = t417*Pair{k70, k71} + (t412*t394 + t393*t413 + t400*(t2*t392) - t401*t403)
+      + t402*(t392*2.0678806533688483e-06 - t406);
+  const Pair t419 = t393*t394 - t402*t403;
+  const Pair t420 = t403*t395 + t392*(-0.027291773659330869*t400 + t402*t410) + t417*k69;
+  const Pair t421 = t420*t7 - t3*t419;
+  const Pair t422 = t3*t420 + t419*t7;
+  const Pair t423 = -0.017712786984149999*t381;
+  const Pair t424 = Pair{tau[13], tau[16]};
+  const Pair t425 = -(t409*t388 + t411 + (t382*t379 - t423*t387) - t376*t383 + t414 + t415 + t416 + t421*t13) + t424;
+  const Pair t426 = t377*t387;
+  const Pair t427 = t377*t388;
+  const Pair t428 = t31*t378 - t26*t397 + (t387*t390 - (t382*t381 + t409*t372) + t391*t396 + t376*t389)
+      + (t426*t49 - t41*t427) + t407*t7 - t418*t3 + t422*t5 + t29*t425;
+  const Pair t429 = t26*t378 - t24*t397 + (t381*t383 + (t423*t372 - t390*t388) - t379*t389) + (t48*t426 - t39*t427)
+      + t3*t407 + t418*t7 + t22*t421 + t425*t21;
+  const Pair t430 = t376*t390 - t409*t381 - t43*t427 + t378*t49 + (t426*t47 - t48*t397) + t421 + t46*t425;
+  const Pair t431 = t38*t425 + (t422 + (t423*t381 - t379*t390 + t41*t378 + t43*t426 - (t39*t397 + t40*t427)));
+  const Pair t432 = t367*t59;
+  const Pair t433 = t59*t380 + t367*k18 + t147*t371;
+  const Pair t434 = t384*t262 + k61*t375;
+  const Pair t435 = t27*t430 + t431*t1;
+  const Pair t436 = t1*t430 - t431*t27;
+  const Pair t437 = Pair{tau[12], tau[15]} - (t428*t1 + (t432*t375 - t368*t372 - t380*t434) - t27*t429 + t35*t435);
+  const Pair t438 = Pair{0.0086740799087428981, -0.0086740799087428998};
+  const Pair t439 = t438*t375;
+  const Pair t440 = t366*t375;
+  const Pair t441 = t366*t380;
+  const Pair t442 = t366*t372;
+  const Pair t443 = t367*t368 - t375*t439 + t409*t379 - t423*t376 + (t378*t173 - t174*t397) + t396 + t180*t373
+      + (t440*t224 - t177*t442) + t226*t441 + t176*t437;
+  const Pair t444 = t65*t440 + (t60*t426 + (t384*t368 + t424 - t439*t371 + t367*t434 - t375*t433) - t427*t61)
+      + t373*t224 + (t441*t78 + t170*t442) + t437*t64;
+  const Pair t445 = t235*t441 + (t439*t372 - t367*t432 + t380*t433 + t429*t1 + t27*t428 + t68*t436) - t440*t78
+      + (t171*t442 - t373*t226 + t437*t234);
+  const Pair t446 = t437*t168 + (t435 + t380*t439 + t177*t373 + t169*t442) + (t171*t441 - t170*t440);
+  const Pair t447 = t264*t441 - t440*t265 + (t268*t373 + (t436 - t380*t368) + t442*t266) + t437*t263;
+  const Pair t448 = t187*t442;
+  const Pair t449 = t443*t66 - t446*t0;
+  const Pair t450 = t446*t66 + t443*t0;
+  const Pair t451 = qd[4]*t153 + qd[5]*t146;
+  const Pair t452 = Pair{qd[6], qd[9]};
+  const Pair t453 = t451*t452;
+  const Pair t454 = -qd[5]*t153 + qd[4]*t146;
+  const Pair t455 = t438*t454;
+  const Pair t456 = t452*t454;
+  const Pair t457 = qd[4]*t195 + qd[2] + t155*qd[3];
+  const Pair t458 = qd[1] + qd[5]*t298;
+  const Pair t459 = t146*t457 + t153*t458;
+  const Pair t460 = -t153*t457 + t146*t458;
+  const Pair t461 = t452*t459;
+  const Pair t462 = t152*t461;
+  const Pair t463 = t452 + qd[3];
+  const Pair t464 = t452*t460;
+  const Pair t465 = t145*t464;
+  const Pair t466 = t463*t135 + t460;
+  const Pair t467 = qd[0] + qd[5]*t290;
+  const Pair t468 = k61*t454 + t262*t467;
+  const Pair t469 = t467 + t200*t454;
+  const Pair t470 = t86*t466 - t469*t81;
+  const Pair t471 = t466*t81 + t469*t86;
+  const Pair t472 = Pair{qd[7], qd[10]};
+  const Pair t473 = t470*t472;
+  const Pair t474 = t451 + t472;
+  const Pair t475 = t408*t474;
+  const Pair t476 = t471*t472;
+  const Pair t477 = -t463*t81 + t86*t454;
+  const Pair t478 = t463*t86 + t81*t454;
+  const Pair t479 = 0.017712786984149999*t459 + t474*t90 + t107*t477 + t137*t478;
+  const Pair t480 = t478*t90 + t474*k8 + t477*t19 - 0.017712786984149999*t471 + t114*t470;
+  const Pair t481 = t82*t459 + t474*t19 + t107*t478;
+  const Pair t482 = t82*t477 + t478*0.017712786984149999;
+  const Pair t483 = t478*t472;
+  const Pair t484 = t472*t477;
+  const Pair t485 = Pair{tau[8], tau[11]};
+  const Pair t486 = Pair{-k32, -k33};
+  const Pair t487 = t486*t478 + t459;
+  const Pair t488 = t87*t478 + t84*t477;
+  const Pair t489 = t487*t83 + t488*t105;
+  const Pair t490 = t87*t477 - t84*t478;
+  const Pair t491 = -t489*t490;
+  const Pair t492 = t478*t94 + t470;
+  const Pair t493 = t471 + (t474*t96 + t108*t477);
+  const Pair t494 = t87*t492 - t84*t493;
+  const Pair t495 = t84*t492 + t87*t493;
+  const Pair t496 = Pair{qd[8], qd[11]};
+  const Pair t497 = t474 + t496;
+  const Pair t498 = -t497*0.0038482516772413004;
+  const Pair t499 = t490*(-t498 + t83*t496);
+  const Pair t500 = Pair{k72, 3.3497340042275575e-05};
+  const Pair t501 = t497*t500;
+  const Pair t502 = t497*Pair{k73, k74} + t490*t500 - t495*0.0038482516772413004;
+  const Pair t503 = -t494*t498 + t488*t501;
+  const Pair t504 = -(t491 + t503);
+  const Pair t505 = t485 + t504;
+  const Pair t506 = t488*0.0038482516772413004;
+  const Pair t507 = Pair{k75, k71}*t505 + (t489*t497 + t487*t498 - t495*t506 + t2*t496*t494
+                                           + (t496*2.0678806533688483e-06 - t502)*t488);
+  const Pair t508 = t494*t506 - t497*t501 + t490*(t496*t105 + t502);
+  const Pair t509 = k69*t505 + ((-0.027291773659330869*t494 + t488*t410)*t496 + t490*t506);
+  const Pair t510 = -t488*t506 + t497*t498;
+  const Pair t511 = t87*t509 - t84*t510;
+  const Pair t512 = t87*t510 + t84*t509;
+  const Pair t513 = -0.017712786984149999*t474;
+  const Pair t514 = Pair{tau[7], tau[10]};
+  const Pair t515 = -(t96*t511 + (t485 - t470*t513 - t479*t477 + (t471*t475 + t481*t478) + t491 + t503 + t504)) + t514;
+  const Pair t516 = t499*t486 + t482*t470 - (t481*t474 + t475*t459) + t480*t477 + (t139*t484 - t111*t483)
+      + (t473*t122 - t476*t127) + t508*t87 - t84*t507 + t512*t94 + t138*t515;
+  const Pair t517 = t121*t473 - t476*t117 + (t479*t474 + (t459*t513 - t471*t482) - t478*t480) + (t111*t484 - t110*t483)
+      + t508*t84 + t87*t507 + t108*t511 + t515*t103;
+  const Pair t518 = t123*t473 + (t482*t477 - t474*t475) + t122*t484 - (t476*t119 + t121*t483) + t511 + t120*t515;
+  const Pair t519 = t474*t513 - t482*t478 - t117*t483 + t473*t119 + (t127*t484 - t476*t126) + t512 + t116*t515;
+  const Pair t520 = t81*t518 + t86*t519;
+  const Pair t521 = t86*t518 - t81*t519;
+  const Pair t522 = t463*t147;
+  const Pair t523 = t147*t460 + t463*k18 + t451*t216;
+  const Pair t524 = t463*t216;
+  const Pair t525 = -(t524*t454 - t522*t459 - t468*t451 - t81*t517 + t86*t516 + t135*t520) + Pair{tau[6], tau[9]};
+  const Pair t526 = t456*t219 + (t475*t478 - t513*t477 + (t522*t463 - t455*t454) + t499 + (t88*t484 - t85*t483))
+      + (t464*t159 - t156*t461) + t453*t211 + t525*t144;
+  const Pair t527 = t525*t245 + (t453*t248 + t246*t456 + (t213*t473
+                                                          + (t463*t468 + (t522*t467 + t514 - t455*t460) - t454*t523)
+                                                          - t476*t214 + t464*t219 + t218*t461));
+  const Pair t528 = t455*t459 - t463*t524 + t451*t523 + t86*t517 + t81*t516 + t521*t200 + t209*t461 + t453*t255
+      - (t464*t211 + t456*t248) + t525*t253;
+  const Pair t529 = t453*t209 - t456*t218 + (t151*t461 + (t451*t455 + t520 + t464*t156)) + t525*t150;
+  const Pair t530 = t521 - t522*t451 + t464*t276 - t456*t272 + (t274*t461 + t453*t273) + t525*t271;
+  const Pair t531 = -t529*t153 + t146*t526;
+  const Pair t532 = t529*t146 + t153*t526;
+  const double t533 = qd[5]*k65;
+  const Pair t534 = t531*t155;
+  const Pair t535 = t449*t186;
+  const double t536 = k62*qd[4];
+  const double t537 = qd[2]*k66;
+  const double t538 = tau[9] + tau[12] + tau[15] + (tau[6] - tau[3]) + (qd[4]*t533 - qd[2]*t364)
+      + (t537*qd[1] - qd[5]*t536) + t448[0] - t374[0] - (t374[1] + t465[1]) + (t462[1] - t465[0] + (t448[1] + t462[0]))
+      + t534[1] + t534[0] + (t535[0] + t535[1]);
+  const Pair t539 = t195*t531;
+  const double t540 = qd[3]*k56;
+  const Pair t541 = t445*t66;
+  const Pair t542 = t445*t0;
+  const Pair t543 = t444*t0;
+  const Pair t544 = t444*t66;
+  const Pair t545 = t449*t198;
+  const Pair t546 = t528*t146;
+  const Pair t547 = t528*t153;
+  const Pair t548 = t527*t153;
+  const double t549 = t539[1] + t539[0] + (t541[1] + t548[0] + t546[0])
+      + (qd[5]*t540 - tau[4] - t537*qd[0] + (qd[2]*t365 - qd[3]*t533) + t541[0] + t548[1]
+         + (t543[0] + t543[1] + t546[1]) + (t545[0] + t545[1]));
+  const double t550 = -t549 + t538*t231;
+  const Pair t551 = t146*t527;
+  const Pair t552 = t290*t530;
+  const Pair t553 = t532*t298;
+  const Pair t554 = t293*t447;
+  const Pair t555 = t286*t450;
+  const double t556 = t364*qd[0] - tau[5] - qd[1]*t365 + (t536*qd[3] - qd[4]*t540) - t542[0] - t542[1]
+      + (t552[1] + t554[0] + (t544[0] + t551[1])) + (t553[0] + (t552[0] + t551[0] - t547[1]))
+      + (t555[1] + t555[0] + (t553[1] + (t554[1] + t544[1] - t547[0])));
+  const double t557 = t538*t301 - t556 - t550*t322;
+  const double t558 = t281*t538 - (t447[0] + (t537*qd[4] - (qd[5]*t364 + tau[0])) + t530[1] + (t530[0] + t447[1]))
+      - t550*t282 - t343*t557;
+  const double t559 = t297*t538 - (t532[0] + (qd[5]*t365 - (t537*qd[3] + tau[1])) + t532[1] + (t450[0] + t450[1]))
+      - t550*t319 - t344*t557 - t558*t349;
+  const double t560 = 1.0/(t184[0] + k66 + t163[0] + (t184[1] + t163[1]) - t197*t193*t197 - t261*t258*t261
+                           - t355*t341*t355 - t356*t347*t356 - t363*t361*t363)*
+      (t538*t197 - (t364*qd[3] - tau[2] - qd[4]*t365 + t449[0] + t531[0] + (t449[1] + t531[1])) - t261*t550 - t355*t557
+       - t558*t356 - t559*t363);
   const double t561 = -t363*t560 + t559*t362;
-  const double t562 = t558*t343 - t352*t560 - t356*t561;
-  const double t563 = t338*t557 - t351*t560 - t561*t355 - t339*t562;
-  const double t564 = t247*t543 - t345*t560 - t561*t354 - t562*t268 - t563*t308;
-  const double t565 = -(t218*t564 + (t526*t183 + t344*t560 + t353*t561 + t267*t562 + t563*t288));
-  const Pair t566 = t563*t141 - t447 + t146*t564;
-  const Pair t567 = t561 + t563*t284;
-  const Pair t568 = t184*t564 + t560 + t148*t565;
-  const Pair t569 = t567*t141 + t451 - t146*t568;
-  const Pair t570 = t445 - t563*t146 + t141*t564;
-  const Pair t571 = t278*t563 + t562;
-  const Pair t572 = (t513 - t571*t257 - t137*t565 - (t566*t204 + t196*t570) - t569*t143
-                     - t86*(t567*t146 - t501 + t141*t568))*t138;
-  const Pair t573 = t572 + t565;
-  const Pair t574 = t130*t573 + t569;
-  const Pair t575 = t571 + t188*t570;
-  const Pair t576 = t83*t574 - (t464 + t78*t575);
-  const Pair t577 = t460 + t83*t575 + t78*t574;
-  const Pair t578 = t83*t573 + (t78*t570 + t469);
-  const Pair t579 = t83*t570 - t468 - t78*t573;
-  const Pair t580 = t97*(t496 - t96*t566 - t94*t578 - t99*t579 - t576*t112 - t115*t577);
-  const Pair t581 = t580 + t566;
-  const Pair t582 = (t579*t84 - t473*t480 - t578*t81)*Pair{k80, -3.3497340042275575e-05} + t487
-      + t581*Pair{-k73, -k74} + (t81*(t576 + t578*t91) + t479*t480 + t84*(t577 + t579*t105 + t93*t581))*
-      0.0038482516772413004;
-  const Pair t583 = Pair{k78, k79}*t582;
-  const Pair t584 = t563*t280 + t562;
-  const Pair t585 = t186*t564 + t560 + t565*t174;
-  const Pair t586 = t563*t272 + t561;
-  const Pair t587 = t564*t64 + (t438 - t563*t0);
-  const Pair t588 = t586*t64 + t439 - t0*t585;
-  const Pair t589 = t564*t0 + (t563*t64 - t437);
-  const Pair t590 = (t434 - t249*t584 - t565*t55 - (t587*t74 + t589*t61) - t165*(t585*t64 + (t586*t0 - t372))
-                     - t159*t588)*t56;
-  const Pair t591 = t590 + t565;
-  const Pair t592 = t587*t1 - t393 - t591*t26;
-  const Pair t593 = t591*t1 + (t26*t587 + t376);
-  const Pair t594 = t584 + t66*t587;
-  const Pair t595 = t591*t35 + t588;
-  const Pair t596 = t1*t594 + t422 + t26*t595;
-  const Pair t597 = t595*t1 - (t425 + t26*t594);
-  const Pair t598 = t17*(t421 - t16*t589 - t20*t592 - t14*t593 - t596*t39 - t37*t597);
-  const Pair t599 = t598 + t589;
-  const Pair t600 = t414 + Pair{3.3497340042275575e-05, -3.3497340042275575e-05}*(t592*t7 - t398*t388 - t3*t593)
-      + Pair{-k67, -k68}*t599 + ((t22*t592 + t596 + t599*t13)*t7 + (t3*(t597 + t5*t593) + t397*t388))*
-      0.0038482516772413004;
-  const Pair t601 = Pair{k81, k82}*t600;
-  qdd[0] = t562 + (q[5]*q[3] - q[6]*q[4])*k76;  // base_vx
-  qdd[1] = t561 + k76*(q[6]*q[3] + q[5]*q[4]);  // base_vy
+  const double t562 = t558*t348 - t356*t560 - t349*t561;
+  const double t563 = t342*t557 - t355*t560 - t561*t344 - t343*t562;
+  const double t564 = t260*t550 - t261*t560 - t561*t319 - t562*t282 - t563*t322;
+  const double t565 = -(t231*t564 + (t538*t194 + t197*t560 + t297*t561 + t281*t562 + t563*t301));
+  const Pair t566 = t195*t564 + t560 + t155*t565;
+  const Pair t567 = t198*t564 + t560 + t565*t186;
   qdd[2] = t560 - k77*(-1.0 + (q[4]*q[4] + q[3]*q[3])*2.0);  // base_vz
-  qdd[3] = t565;  // base_wx
+  const Pair t568 = t563*t146 - t456 + t153*t564;
+  const Pair t569 = t561 + t563*t298;
+  const Pair t570 = t569*t146 + t461 - t153*t566;
+  const Pair t571 = t453 - t563*t153 + t146*t564;
+  const Pair t572 = t290*t563 + t562;
+  const Pair t573 = (t525 - t572*t210 - t142*t565 - (t568*t217 + t207*t571) - t570*t148
+                     - t89*(t569*t153 - t464 + t146*t566))*t143;
+  const Pair t574 = t572 + t200*t571;
+  const Pair t575 = t563*t293 + t562;
+  qdd[0] = t562 + (q[5]*q[3] - q[6]*q[4])*k76;  // base_vx
+  const Pair t576 = t563*t286 + t561;
+  qdd[1] = t561 + k76*(q[6]*q[3] + q[5]*q[4]);  // base_vy
+  const Pair t577 = t564*t66 + (t441 - t563*t0);
+  const Pair t578 = t576*t66 + t442 - t0*t567;
+  const Pair t579 = t564*t0 + (t563*t66 - t440);
+  const Pair t580 = (t437 - t77*t575 - t565*t57 - (t577*t75 + t579*t63) - t175*(t567*t66 + (t576*t0 - t373))
+                     - t149*t578)*t58;
+  const Pair t581 = t575 + t68*t577;
   qdd[4] = t564;  // base_wy
   qdd[5] = t563;  // base_wz
-  qdd[6] = t572[0];  // FL_HAA
-  qdd[7] = t580[0];  // FL_HFE
-  qdd[8] = t583[0];  // FL_KFE
-  qdd[9] = t572[1];  // FR_HAA
-  qdd[10] = t580[1];  // FR_HFE
-  qdd[11] = t583[1];  // FR_KFE
-  qdd[12] = t590[0];  // HL_HAA
+  qdd[3] = t565;  // base_wx
+  qdd[6] = t573[0];  // FL_HAA
+  qdd[9] = t573[1];  // FR_HAA
+  const Pair t582 = t573 + t565;
+  const Pair t583 = t135*t582 + t570;
+  const Pair t584 = t86*t583 - (t476 + t81*t574);
+  const Pair t585 = t473 + t86*t574 + t81*t583;
+  const Pair t586 = t86*t582 + (t81*t571 + t484);
+  const Pair t587 = t86*t571 - t483 - t81*t582;
+  const Pair t588 = t100*(t515 - t99*t568 - t97*t586 - t102*t587 - t584*t115 - t118*t585);
+  const Pair t589 = t588 + t568;
+  const Pair t590 = (t587*t87 - t488*t496 - t586*t84)*Pair{k80, -3.3497340042275575e-05} + t505
+      + t589*Pair{-k73, -k74} + (t84*(t584 + t586*t94) + t494*t496 + t87*(t585 + t587*t108 + t96*t589))*
+      0.0038482516772413004;
+  const Pair t591 = Pair{k78, k79}*t590;
+  const Pair t592 = t580 + t565;
+  const Pair t593 = t592*t35 + t578;
+  const Pair t594 = t577*t1 - t397 - t592*t27;
+  const Pair t595 = t592*t1 + (t27*t577 + t378);
+  const Pair t596 = t1*t581 + t426 + t27*t593;
+  const Pair t597 = t593*t1 - (t427 + t27*t581);
+  const Pair t598 = t17*(t425 - t16*t579 - t20*t594 - t14*t595 - t596*t42 - t37*t597);
+  const Pair t599 = t598 + t579;
+  const Pair t600 = t417 + Pair{3.3497340042275575e-05, -3.3497340042275575e-05}*(t594*t7 - t402*t392 - t3*t595)
+      + Pair{-k67, -k68}*t599 + ((t22*t594 + t596 + t599*t13)*t7 + (t3*(t597 + t5*t595) + t400*t392))*
+      0.0038482516772413004;
+  const Pair t601 = Pair{k81, k82}*t600;
+  qdd[7] = t588[0];  // FL_HFE
+  qdd[10] = t588[1];  // FR_HFE
+  qdd[8] = t591[0];  // FL_KFE
+  qdd[11] = t591[1];  // FR_KFE
+  qdd[12] = t580[0];  // HL_HAA
+  qdd[15] = t580[1];  // HR_HAA
   qdd[13] = t598[0];  // HL_HFE
-  qdd[14] = t601[0];  // HL_KFE
-  qdd[15] = t590[1];  // HR_HAA
   qdd[16] = t598[1];  // HR_HFE
+  qdd[14] = t601[0];  // HL_KFE
   qdd[17] = t601[1];  // HR_KFE
 }
 
@@ -996,6638 +996,6678 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pair t16 = Pair{k8, k9};
   const Pair t17 = t16 + t4*t6;
   const Pair t18 = t2*t15 - t5*t17;
-  const Pair t19 = Pair{k12, k13};
-  const Pair t20 = Pair{k10, k11} + t3*t19;
-  const Pair t21 = Pair{k0, k1};
-  const Pair t22 = t21*t7;
-  const Pair t23 = t20*t21;
-  const Pair t24 = k14 + Pair{k15, k16}*t3;
-  const Pair t25 = -t20*t23 + t24;
-  const Pair t26 = 1.0/t25;
-  const Pair t27 = (t18 + t20*t22)*t26;
-  const Pair t28 = Pair{k5, k6};
-  const Pair t29 = t2*t17;
-  const Pair t30 = t5*t15;
-  const Pair t31 = t29 + t30;
+  const Pair t19 = t2*t17;
+  const Pair t20 = t5*t15;
+  const Pair t21 = Pair{k12, k13};
+  const Pair t22 = Pair{k10, k11} + t3*t21;
+  const Pair t23 = Pair{k0, k1};
+  const Pair t24 = t23*t7;
+  const Pair t25 = t22*t23;
+  const Pair t26 = k14 + Pair{k15, k16}*t3;
+  const Pair t27 = -t22*t25 + t26;
+  const Pair t28 = 1.0/t27;
+  const Pair t29 = (t18 + t22*t24)*t28;
+  const Pair t30 = Pair{k5, k6};
+  const Pair t31 = t19 + t20;
   const Pair t32 = Pair{k4, k17};
   const Pair t33 = Pair{k18, k19};
   const Pair t34 = t3*t32 + t33;
   const Pair t35 = Pair{k20, k21};
   const Pair t36 = t4*t32 + t35;
-  const Pair t37 = t28*t31 + (t34*t5 + t2*t36);
-  const Pair t38 = t0*t14;
-  const Pair t39 = t26*(-t37 + t38*t20);
-  const Pair t40 = t25*t39;
-  const Pair t41 = Pair{1.0, -1.0};
-  const Pair t42 = Pair{k25, k26};
-  const Pair t43 = t41*(t3*Pair{-k22, k16} + Pair{k23, k24} + t3*t3*t42);
-  const Pair t44 = Pair{k27, k28};
-  const Pair t45 = Pair{k29, k26};
-  const Pair t46 = t44 + t4*(t45*t3 + t19);
-  const Pair t47 = t5*t46;
-  const Pair t48 = t2*t43 + t47;
-  const Pair t49 = t48*t2;
-  const Pair t50 = t4*t4;
-  const Pair t51 = t5*t42*t50 + t41*t46*t2;
-  const Pair t52 = (-t49 + k30) - t5*(t41*t51);
-  const Pair t53 = t21*t14;
-  const Pair t54 = t52 - t53*t14 - t40*t39;
-  const Pair t55 = 1.0/t54;
-  const Pair t56 = (-t0*t7*t14 - t27*t40)*t55;
-  const double t57 = t56[0];
-  const double t58 = qd[2]*qd[3];
-  const double t59 = -qd[4]*k32;
-  const double t60 = qd[3]*k31 + t59;
-  const double t61 = qd[5]*qd[0];
-  const double t62 = (t58 + qd[3]*t60) - t61;
-  const double t63 = qd[5]*qd[5];
-  const double t64 = q[6]*q[3] + q[5]*q[4];
-  const double t65 = k31*t63 + k33*t64;
-  const double t66 = (t62 + t65)*s_FL_HAA;
-  const double t67 = qd[5]*qd[3];
-  const double t68 = qd[5]*qd[4];
-  const double t69 = k32*t67 + t68*k31;
-  const double t70 = (k34*(-1.0 + (q[4]*q[4] + q[3]*q[3])*2.0) - qd[4]*qd[0]) + qd[1]*qd[3];
-  const double t71 = c_FL_HAA*(t69 + t70);
-  const Pair t72 = Pair{c_FL_HAA, c_FR_HAA};
-  const Pair t73 = qd[4]*t72;
-  const Pair t74 = Pair{qd[7], qd[10]};
-  const Pair t75 = t73 + t74;
-  const Pair t76 = Pair{s_FL_HAA, s_FR_HAA};
-  const Pair t77 = qd[5]*t76;
-  const Pair t78 = t75 + t77;
-  const Pair t79 = t78*t78;
-  const Pair t80 = k7*t79;
-  const Pair t81 = Pair{qd[8], qd[11]};
-  const Pair t82 = t75 + (t81 + t77);
+  const Pair t37 = t30*t31 + (t34*t5 + t2*t36);
+  const Pair t38 = t34*t2 - t5*t36 + t30*t18;
+  const Pair t39 = t0*t14;
+  const Pair t40 = t28*(-t37 + t39*t22);
+  const Pair t41 = t27*t40;
+  const Pair t42 = Pair{1.0, -1.0};
+  const Pair t43 = Pair{k25, k26};
+  const Pair t44 = t42*(t3*Pair{-k22, k16} + Pair{k23, k24} + t3*t3*t43);
+  const Pair t45 = Pair{k27, k28};
+  const Pair t46 = Pair{k29, k26};
+  const Pair t47 = t45 + t4*(t46*t3 + t21);
+  const Pair t48 = t5*t47;
+  const Pair t49 = t2*t44 + t48;
+  const Pair t50 = t2*t47 - t5*t44;
+  const Pair t51 = t49*t2;
+  const Pair t52 = t4*t4;
+  const Pair t53 = t5*t43*t52 + t42*t47*t2;
+  const Pair t54 = t2*t46*t52 + t48;
+  const Pair t55 = (-t51 + k30) - t5*(t42*t53);
+  const Pair t56 = t23*t14;
+  const Pair t57 = t55 - t56*t14 - t41*t40;
+  const Pair t58 = 1.0/t57;
+  const Pair t59 = (-t0*t7*t14 - t29*t41)*t58;
+  const double t60 = t59[0];
+  const double t61 = qd[2]*qd[3];
+  const double t62 = -qd[4]*k32;
+  const double t63 = qd[3]*k31 + t62;
+  const double t64 = qd[5]*qd[0];
+  const double t65 = (t61 + qd[3]*t63) - t64;
+  const double t66 = qd[5]*qd[5];
+  const double t67 = q[6]*q[3] + q[5]*q[4];
+  const double t68 = (-k33*t67 + t64) - t61;
+  const double t69 = k31*t66 + k33*t67;
+  const double t70 = (t65 + t69)*s_FL_HAA;
+  const double t71 = qd[5]*qd[3];
+  const double t72 = qd[5]*qd[4];
+  const double t73 = k32*t71 + t72*k31;
+  const double t74 = (k34*(-1.0 + (q[4]*q[4] + q[3]*q[3])*2.0) - qd[4]*qd[0]) + qd[1]*qd[3];
+  const double t75 = c_FL_HAA*(t73 + t74);
+  const Pair t76 = Pair{c_FL_HAA, c_FR_HAA};
+  const Pair t77 = qd[4]*t76;
+  const Pair t78 = Pair{qd[7], qd[10]};
+  const Pair t79 = t77 + t78;
+  const Pair t80 = Pair{s_FL_HAA, s_FR_HAA};
+  const Pair t81 = qd[5]*t80;
+  const Pair t82 = t79 + t81;
   const Pair t83 = t82*t82;
-  const Pair t84 = Pair{s_FL_KFE, -s_FR_KFE};
-  const Pair t85 = qd[5]*t72;
-  const Pair t86 = qd[4]*t76;
-  const Pair t87 = t85 - t86;
-  const Pair t88 = Pair{qd[6], qd[9]};
-  const Pair t89 = t88 + qd[3];
-  const Pair t90 = t87*t2 + t89*t5;
-  const Pair t91 = -t87*t5 + t89*t2;
-  const Pair t92 = t41*t91;
-  const Pair t93 = t84*t90 - t3*t92;
-  const Pair t94 = (t83 + t93*t93)*t6;
-  const Pair t95 = t94*t3;
-  const Pair t96 = Pair{-k8, k9};
-  const Pair t97 = Pair{k7, k36};
-  const Pair t98 = t96*t90 + t97*t91;
-  const Pair t99 = t98*t92;
-  const Pair t100 = t87*t88;
-  const Pair t101 = t3*t90 + t4*t91;
-  const Pair t102 = t101*t93;
-  const Pair t103 = Pair{-k2, k3};
-  const Pair t104 = t100*t6 + t102*t103;
-  const Pair t105 = t4*t104;
-  const Pair t106 = t80 + t100*t16 + t99 + t95 + t105;
-  const Pair t107 = Pair{c_FL_HFE, -c_FR_HFE};
-  const Pair t108 = t106*t107;
-  const Pair t109 = t98*t90;
-  const Pair t110 = Pair{c_FL_KFE, -c_FR_KFE};
-  const Pair t111 = t79*t96;
-  const Pair t112 = t109 + (t100*t97 + t111) + t110*t104 - t41*t94*t4;
-  const Pair t113 = t5*t112;
-  const double t114 = qd[3] + qd[6];
-  const double t115 = qd[5]*c_FL_HAA - qd[4]*s_FL_HAA;
-  const double t116 = c_FL_HFE*t114 - s_FL_HFE*t115;
-  const double t117 = t116*c_FL_KFE;
-  const double t118 = s_FL_HFE*t114;
-  const double t119 = c_FL_HFE*t115;
-  const double t120 = t118 + t119;
-  const double t121 = s_FL_KFE*t120;
-  const double t122 = -t117 + t121;
-  const double t123 = t116*s_FL_KFE;
-  const double t124 = t123 + c_FL_KFE*t120;
-  const double t125 = t122*t124;
-  const double t126 = -k2*t125;
-  const double t127 = t115*qd[6];
-  const double t128 = qd[5]*s_FL_HAA;
-  const double t129 = qd[7] + t128;
-  const double t130 = qd[4]*c_FL_HAA;
-  const double t131 = t129 + (t130 + qd[8]);
-  const double t132 = -s_FL_KFE*(k2*(t122*t122 + t131*t131));
-  const double t133 = t129 + t130;
-  const double t134 = k27*t120 + t133*k20 + t116*k23;
-  const double t135 = k18*t133;
-  const double t136 = k27*t116;
-  const double t137 = t135 + t136;
-  const double t138 = t134*t120 - t137*t116;
-  const double t139 = t116*qd[7];
-  const double t140 = t128 + t130;
-  const double t141 = qd[6]*t140;
-  const double t142 = t139 - c_FL_HFE*t141;
-  const double t143 = k5*t140;
-  const double t144 = qd[2]*qd[4];
-  const double t145 = qd[5]*qd[1];
-  const double t146 = qd[4]*t60;
-  const double t147 = q[5]*q[3] - q[6]*q[4];
-  const double t148 = (-t63*k32 + ((t143*t114 + t144) + (-t145 + t146))) - k33*t147;
-  const double t149 = t148 + t143*qd[6];
-  const double t150 = c_FL_HFE*t149;
-  const double t151 = t115*t143;
-  const double t152 = t66 + t71 + t151;
-  const double t153 = s_FL_HFE*t152;
-  const double t154 = t149*s_FL_HFE;
-  const double t155 = c_FL_HFE*t152;
-  const double t156 = -qd[7]*t120;
-  const double t157 = s_FL_HFE*t141 + t156;
-  const double t158 = t23[0];
-  const double t159 = k39*t133;
-  const double t160 = k37*t120;
-  const double t161 = t116*t159 + t116*t160;
-  const double t162 = -k39*t120;
-  const double t163 = t162 + k37*t133;
-  const double t164 = -t133*t163 - t116*t116*k37;
-  const double t165 = t131*k40;
-  const double t166 = k29*t125 + t122*t165;
-  const double t167 = -t122*qd[8];
-  const double t168 = (k2*(-(t150 + (t161 - t142*k39 + (k37*t127 - t153)))*c_FL_KFE
-                           + s_FL_KFE*(t154 + (k39*t157 + t155 + t164))) + t166)
-      + k40*(t142*c_FL_KFE + t167 + s_FL_KFE*t157);
-  const double t169 = tau[8] - k10*t127 + t168;
-  const double t170 = t138 + (k38*t127 + tau[7] + t142*k18 + t157*k20) - k37*((t126 + t127*k2)*c_FL_KFE + t132)
-      + (k7*(-t150 + t153) + (t154 + t155)*k8) + t168 - t158*t169;
-  const double t171 = t39[0];
-  const Pair t172 = Pair{k23, k41};
-  const Pair t173 = t73 + t77;
-  const Pair t174 = t173*t88;
-  const Pair t175 = -t74*t90 + t174*t5;
-  const Pair t176 = Pair{k39, k42};
-  const Pair t177 = k43*t78 + t91*t35 + t90*t33;
-  const Pair t178 = t177*t90;
-  const Pair t179 = Pair{-k10, k11};
-  const Pair t180 = k40*t101 + t82*t179;
-  const Pair t181 = t41*t93;
-  const Pair t182 = t180*t181;
-  const Pair t183 = Pair{k25, k44};
-  const Pair t184 = t183*t93;
-  const Pair t185 = t82*t184;
-  const Pair t186 = t100*k40 - t182 + t185;
-  const Pair t187 = t78*t33 + t44*t91;
-  const Pair t188 = t187*t78;
-  const Pair t189 = Pair{k31, -k45};
-  const double t190 = -qd[2];
-  const Pair t191 = Pair{qd[2], t190};
-  const Pair t192 = Pair{-k32, k46};
-  const Pair t193 = t189*qd[3];
-  const Pair t194 = qd[4]*t192 + t193;
-  const Pair t195 = t191 + t194;
-  const Pair t196 = Pair{k33, -k33};
-  const Pair t197 = Pair{qd[5], -qd[5]};
-  const Pair t198 = t41*(t189*t63 - qd[0]*t197 + t196*t64 + t195*qd[3]);
-  const Pair t199 = t198*t72;
-  const Pair t200 = Pair{k31, k45};
-  const Pair t201 = Pair{k32, k46};
-  const Pair t202 = qd[4]*t200 + qd[3]*t201;
-  const Pair t203 = qd[5]*t202 + t70;
-  const Pair t204 = t89*t89;
-  const Pair t205 = t204*t28;
-  const Pair t206 = t87*t87;
-  const Pair t207 = t28*t206;
-  const Pair t208 = (-t203*t76 + t205) + t207;
-  const Pair t209 = t199 + t208;
-  const Pair t210 = -t174*t2 + t91*t74;
-  const Pair t211 = k47*t83;
-  const Pair t212 = t180*t101;
-  const Pair t213 = Pair{k2, -k3};
-  const Pair t214 = t91*t91;
-  const Pair t215 = t214*t176;
-  const Pair t216 = Pair{-k39, -k42};
-  const Pair t217 = Pair{k37, k48};
-  const Pair t218 = t216*t90 + t78*t217;
-  const Pair t219 = t218*t90;
-  const Pair t220 = t101*t81;
-  const Pair t221 = t210*t4 - t3*t175 + t220;
-  const Pair t222 = t41*(t211 + t212 + t213*(t215 + (t199 + t208) - t219 + t217*t175) + t42*t221);
-  const Pair t223 = t82*t6;
-  const Pair t224 = t223*t101;
-  const Pair t225 = t6*t221;
-  const Pair t226 = t172*t175 + t100*t35 + t210*t44 + (t188 + k36*t209 - t178) + t84*t186 + t217*(t224 + t225)
-      + (t95 + t105)*t176 - t3*t222;
-  const double t227 = t38[0];
-  const Pair t228 = t91*t172 + t78*t35 + t44*t90;
-  const Pair t229 = t78*t228;
-  const Pair t230 = t91*t177;
-  const Pair t231 = -t4*t94 + t3*t104;
-  const Pair t232 = t3*(t41*t186) + (t16*t209 + t100*t33 + t44*t175 + (t230 - t229)) + t231*t176 + t4*t222;
-  const double t233 = k50*t140;
-  const double t234 = k51*t114;
-  const double t235 = k49*qd[6] + t234 + t233;
-  const double t236 = (t66 + t71)*k35 + tau[6] + t115*t235 + (t108[0] + t113[0])*k5 + t226[0]*c_FL_HFE
-      + (t169*t227 + s_FL_HFE*t232[0]) - t170*t171;
-  const Pair t237 = t12*t76;
-  const Pair t238 = t21*t237;
-  const Pair t239 = t26*(t76*t31 - t238*t20);
-  const double t240 = t239[1];
-  const double t241 = k46*t67 + t68*k45;
-  const double t242 = t241 + t70;
-  const double t243 = c_FR_HAA*t242;
-  const double t244 = (-k33*t64 + t61) - t58;
-  const double t245 = k46*qd[4];
-  const double t246 = t245 - qd[3]*k45;
-  const double t247 = qd[3]*t246 - k45*t63;
-  const double t248 = t244 + t247;
-  const double t249 = -t248*s_FR_HAA;
-  const double t250 = qd[5]*s_FR_HAA;
-  const double t251 = c_FR_HAA*qd[4];
-  const double t252 = t250 + t251;
-  const double t253 = qd[5]*c_FR_HAA - qd[4]*s_FR_HAA;
-  const double t254 = k6*t252*t253;
-  const double t255 = t243 + t249 + t254;
-  const double t256 = t255*c_FR_HFE;
-  const double t257 = -k6*t252;
-  const double t258 = -t144 + (t145 + t147*k33);
-  const double t259 = qd[9] + qd[3];
-  const double t260 = qd[4]*t246 + k46*t63;
-  const double t261 = t259*t257 + t260;
-  const double t262 = qd[9]*t257 + t258 + t261;
-  const double t263 = t262*s_FR_HFE;
-  const double t264 = t255*s_FR_HFE;
-  const double t265 = t262*c_FR_HFE;
-  const double t266 = c_FR_HFE*t259 - s_FR_HFE*t253;
-  const double t267 = t266*qd[10];
-  const double t268 = t252*qd[9];
-  const double t269 = t267 - c_FR_HFE*t268;
-  const double t270 = qd[9]*t253;
-  const double t271 = t266*s_FR_KFE;
-  const double t272 = c_FR_HFE*t253;
-  const double t273 = t259*s_FR_HFE;
-  const double t274 = t272 + t273;
-  const double t275 = t274*c_FR_KFE;
-  const double t276 = t271 + t275;
-  const double t277 = c_FR_KFE*t266;
-  const double t278 = t277 - t274*s_FR_KFE;
-  const double t279 = t276*t278;
-  const double t280 = t279*k3;
-  const double t281 = t270*k3 + t280;
-  const double t282 = t281*c_FR_KFE;
-  const double t283 = t252 + (qd[10] + qd[11]);
-  const double t284 = t283*t283;
-  const double t285 = (t284 + t278*t278)*k3;
-  const double t286 = t285*s_FR_KFE;
-  const double t287 = -t286;
-  const double t288 = t282 + t287;
-  const double t289 = t252 + qd[10];
-  const double t290 = k28*t274 + t289*k21 + t266*k41;
-  const double t291 = t274*t290;
-  const double t292 = -t274*qd[10];
-  const double t293 = s_FR_HFE*t268 + t292;
-  const double t294 = t289*k19;
-  const double t295 = k28*t266;
-  const double t296 = t294 + t295;
-  const double t297 = t289*k48;
-  const double t298 = -t274*k42 + t297;
-  const double t299 = t266*t266;
-  const double t300 = t289*t298 + k48*t299;
-  const double t301 = k48*t274;
-  const double t302 = t289*k42;
-  const double t303 = t301*t266 + t302*t266;
-  const double t304 = t278*qd[11];
-  const double t305 = t283*k47;
-  const double t306 = ((t263 - (k42*t293 + t256) + t300)*s_FR_KFE
-                       + c_FR_KFE*(t303 + (k48*t270 - t264) - (t269*k42 + t265)))*k3
-      + (k40*(t269*c_FR_KFE + t304 + s_FR_KFE*t293) + t305*t278);
-  const double t307 = t306 + t279*k26;
-  const double t308 = -(t270*k11 + t307) + tau[11];
-  const double t309 = t23[1];
-  const double t310 = tau[10] - (t296*t266 - k21*t293 - (t256 - t263)*k9
-                                 + ((t264 + t265)*k36 + (k52*t269 + t270*k53 - t291)) + k48*t288 + t307) - t308*t309;
-  const Pair t311 = Pair{c_HL_KFE, c_HR_KFE};
-  const Pair t312 = k14 + Pair{k54, k55}*t311;
-  const Pair t313 = Pair{k56, k57};
-  const Pair t314 = Pair{k58, k59};
-  const Pair t315 = t313 + t314*t311;
-  const Pair t316 = Pair{k60, k61};
-  const Pair t317 = t315*t316;
-  const Pair t318 = t312 - t317*t315;
-  const Pair t319 = 1.0/t318;
-  const Pair t320 = Pair{k62, k63};
-  const Pair t321 = Pair{k64, k65};
-  const Pair t322 = Pair{s_HL_KFE, s_HR_KFE};
-  const Pair t323 = Pair{k66, k67};
-  const Pair t324 = t321 + t322*t323;
-  const Pair t325 = Pair{c_HL_HFE, c_HR_HFE};
-  const Pair t326 = t324*t325;
-  const Pair t327 = k7 + t323*t311;
-  const Pair t328 = Pair{s_HL_HFE, s_HR_HFE};
-  const Pair t329 = t327*t328;
-  const Pair t330 = t326 + t329;
-  const Pair t331 = t32*t311 + t33;
-  const Pair t332 = Pair{k68, k69};
-  const Pair t333 = t332 + t32*t322;
-  const Pair t334 = t320*t330 + (t331*t328 + t333*t325);
-  const Pair t335 = t322*t325 + t328*t311;
-  const Pair t336 = t323*t335;
-  const Pair t337 = Pair{k4, -k4};
-  const Pair t338 = t320*t336 + t337*t322*t325;
-  const Pair t339 = Pair{s_HL_HFE, -s_HR_HFE};
-  const Pair t340 = k17*t311;
-  const Pair t341 = -t339*t340;
-  const Pair t342 = t338 + t341;
-  const Pair t343 = t342*t316;
-  const Pair t344 = t319*(-t334 + t315*t343);
-  const Pair t345 = t318*t344;
-  const Pair t346 = Pair{k70, k71};
-  const Pair t347 = t322*(t314 + k29*t311) + t346;
-  const Pair t348 = k23 + Pair{-k72, -k73}*t311 + t311*t311*k25;
-  const Pair t349 = t328*t347 + t348*t325;
-  const Pair t350 = t349*t325;
-  const Pair t351 = t322*t322;
-  const Pair t352 = t351*(t328*k25) + t325*t347;
-  const Pair t353 = t328*t352;
-  const Pair t354 = (k30 - t350) - t353;
-  const Pair t355 = t354 - t342*t343 - t345*t344;
-  const Pair t356 = 1.0/t355;
-  const Pair t357 = Pair{s_HL_HAA, s_HR_HAA};
-  const Pair t358 = t336*t357;
-  const Pair t359 = t358*t316;
-  const Pair t360 = t319*(-t315*t359 + t330*t357);
-  const Pair t361 = Pair{k74, k75};
-  const Pair t362 = t361*t357;
-  const Pair t363 = Pair{c_HL_HAA, -c_HR_HAA};
-  const Pair t364 = t339*t324 - t41*t327*t325;
-  const Pair t365 = t362 - t363*t364;
-  const Pair t366 = t356*(t359*t342 - t365 - t360*t345);
-  const double t367 = t366[1];
-  const double t368 = qd[4]*s_HR_HAA;
-  const double t369 = qd[5]*c_HR_HAA;
-  const double t370 = t368 - t369;
-  const double t371 = t370*qd[15];
-  const double t372 = qd[3] + qd[15];
-  const double t373 = s_HR_HFE*t372;
-  const double t374 = c_HR_HFE*t370;
-  const double t375 = t373 - t374;
-  const double t376 = t375*c_HR_KFE;
-  const double t377 = s_HR_HFE*t370 + c_HR_HFE*t372;
-  const double t378 = s_HR_KFE*t377;
-  const double t379 = t376 + t378;
-  const double t380 = t377*c_HR_KFE;
-  const double t381 = t380 - s_HR_KFE*t375;
-  const double t382 = t379*t381;
-  const double t383 = k67*t382;
-  const double t384 = -k67*t371 + t383;
-  const double t385 = t384*c_HR_KFE;
-  const double t386 = qd[4]*c_HR_HAA;
-  const double t387 = t386 + qd[16];
-  const double t388 = qd[5]*s_HR_HAA;
-  const double t389 = qd[17] + t388 + t387;
-  const double t390 = t389*t389;
-  const double t391 = k67*(t390 + t381*t381);
-  const double t392 = s_HR_KFE*t391;
-  const double t393 = -t385 + t392;
-  const double t394 = t68*k77 + t67*k78;
-  const double t395 = t394 + t70;
-  const double t396 = t395*s_HR_HAA;
-  const double t397 = -k77*qd[3] + qd[4]*k78;
-  const double t398 = qd[3]*t397 - k77*t63;
-  const double t399 = t244 + t398;
-  const double t400 = c_HR_HAA*t399;
-  const double t401 = t370*t370;
-  const double t402 = t372*t372;
-  const double t403 = -k63*t401 - k63*t402;
-  const double t404 = t396 + t400 + t403;
-  const double t405 = t386 + t388;
-  const double t406 = t405*qd[15];
-  const double t407 = -t375*qd[16];
-  const double t408 = t406*s_HR_HFE + t407;
-  const double t409 = k40*t379 + t389*k57;
-  const double t410 = t409*t381;
-  const double t411 = t389*k25*t381 + t410;
-  const double t412 = t411 + k47*t371;
-  const double t413 = -t409*t379 + k40*t390;
-  const double t414 = qd[17]*t379;
-  const double t415 = t377*qd[16];
-  const double t416 = -c_HR_HFE*t406 + t415;
-  const double t417 = t414 - t408*c_HR_KFE + t416*s_HR_KFE;
-  const double t418 = t387 + t388;
-  const double t419 = t375*k76;
-  const double t420 = -t418*k79 + t419;
-  const double t421 = t377*t377;
-  const double t422 = t375*t420 + ((t421*k76 + k63*t402) + k63*t401);
-  const double t423 = t413 + t417*k25 + k67*(t422 + (t408*k79 - (t400 + t396)));
-  const double t424 = t375*k19 + t418*k43 + k69*t377;
-  const double t425 = -t424*t377;
-  const double t426 = t375*k71 + t418*k69;
-  const double t427 = t426 + k23*t377;
-  const double t428 = t425 + t418*t427;
-  const double t429 = t395*c_HR_HAA;
-  const double t430 = t399*s_HR_HAA;
-  const double t431 = k71*t377;
-  const double t432 = t418*k19;
-  const double t433 = t431 + t432;
-  const double t434 = t418*t433 - t375*t424;
-  const double t435 = s_HR_KFE*t384;
-  const double t436 = t391*c_HR_KFE;
-  const double t437 = k67*t389;
-  const double t438 = t437*t379;
-  const double t439 = t389*k47;
-  const double t440 = t382*k29 + t439*t381;
-  const double t441 = -k63*t405;
-  const double t442 = t441*t372;
-  const double t443 = k78*t63 + qd[4]*t397;
-  const double t444 = t442 + (t258 + t443) + t441*qd[15];
-  const double t445 = s_HR_HFE*t444;
-  const double t446 = t370*t405;
-  const double t447 = t446*k63;
-  const double t448 = t430 - t429 + t447;
-  const double t449 = c_HR_HFE*t448;
-  const double t450 = k79*t421 - t418*t420;
-  const double t451 = t418*k76;
-  const double t452 = t375*k79*t377 + t377*t451;
-  const double t453 = -c_HR_HFE*t444;
-  const double t454 = s_HR_HFE*t448;
-  const double t455 = qd[17]*t381;
-  const double t456 = k67*(s_HR_KFE*(t449 - t408*k76 + t445 + t450)
-                           + c_HR_KFE*(t452 - t416*k76 + (t454 - k79*t371 + t453)))
-      + (s_HR_KFE*t408 + t455 + t416*c_HR_KFE)*k40;
-  const double t457 = -(t440 - k57*t371 + t456) + tau[17];
-  const double t458 = t317[1];
-  const double t459 = (-t375*t427 + t433*t377) + t440;
-  const double t460 = tau[16] - (t459 + k7*(t453 + t454) + (k38*t371 - k69*t408 + t416*k52 + k65*(t445 + t449))
-                                 - k79*t393 + t456) - t457*t458;
-  const double t461 = t344[1];
-  const double t462 = k81*qd[15] + t372*k82 + k83*t405;
-  const double t463 = t343[1];
-  const double t464 = k7*t377;
-  const double t465 = -t375*k65 + t464;
-  const double t466 = t377*t465;
-  const double t467 = t418*t418;
-  const double t468 = (t466 + k7*t467) + t436;
-  const double t469 = -t392;
-  const double t470 = (t469 + t375*t465) - k65*t467;
-  const double t471 = (t429 - t430)*k80 + tau[15] + t462*t370
-      - s_HR_HFE*(t393*k76 + (k65*t404 + k19*t371 - k71*t408 + t428) + t412*c_HR_KFE - s_HR_KFE*t423)
-      + (c_HR_HFE*(t434 + (t416*k71 - k69*t371 + (t408*k23 + k7*t404)) - s_HR_KFE*t412 - c_HR_KFE*t423
-                   + ((t435 + t436)*k76 + (k67*t417 + t438)*k79)) + k63*
-         (c_HR_HFE*(t435 - k65*t371 + t468) + s_HR_HFE*(t470 + (t385 + k36*t371)))) + t457*t463 - t460*t461;
-  const Pair t472 = t12*t72;
-  const Pair t473 = t21*t472;
-  const Pair t474 = t72*t31;
-  const Pair t475 = t26*(t20*t473 - t474);
-  const double t476 = t475[0];
-  const Pair t477 = Pair{qd[12], qd[15]};
-  const Pair t478 = qd[4]*t357;
-  const Pair t479 = Pair{c_HL_HAA, c_HR_HAA};
-  const Pair t480 = qd[5]*t479;
-  const Pair t481 = t478 - t480;
-  const Pair t482 = t477*t481;
-  const Pair t483 = t477 + qd[3];
-  const Pair t484 = t483*t328;
-  const Pair t485 = t481*t325;
-  const Pair t486 = t484 - t485;
-  const Pair t487 = Pair{s_HL_KFE, -s_HR_KFE};
-  const Pair t488 = t486*t487;
-  const Pair t489 = t328*t481 + t483*t325;
-  const Pair t490 = t41*t489;
-  const Pair t491 = t490*t311;
-  const Pair t492 = t488 - t491;
-  const Pair t493 = Pair{qd[13], qd[16]};
-  const Pair t494 = qd[5]*t357;
-  const Pair t495 = t493 + t494;
-  const Pair t496 = qd[4]*t479;
-  const Pair t497 = Pair{qd[14], qd[17]};
-  const Pair t498 = t495 + (t496 + t497);
-  const Pair t499 = Pair{k84, k47};
-  const Pair t500 = Pair{k25, k29};
-  const Pair t501 = t489*t322;
-  const Pair t502 = t501 + t486*t311;
-  const Pair t503 = t41*t492*t497;
-  const Pair t504 = t489*t493;
-  const Pair t505 = t496 + t494;
-  const Pair t506 = t477*t505;
-  const Pair t507 = t504 - t325*t506;
-  const Pair t508 = t486*t493;
-  const Pair t509 = -t508 + t328*t506;
-  const Pair t510 = t507*t311 + t509*t322 - t503;
-  const Pair t511 = Pair{k84, k40};
-  const Pair t512 = Pair{k85, k77};
-  const Pair t513 = t68*t512;
-  const Pair t514 = Pair{k86, k78};
-  const Pair t515 = t514*t67;
-  const Pair t516 = t513 + t515 + t70;
-  const Pair t517 = t516*t363;
-  const Pair t518 = Pair{-k85, -k77};
-  const Pair t519 = t518*t63;
-  const Pair t520 = t514*qd[4];
-  const Pair t521 = t518*qd[3];
-  const Pair t522 = t520 + t521;
-  const Pair t523 = qd[3]*t522;
-  const Pair t524 = t519 + t523 + t244;
-  const Pair t525 = t41*t524*t357;
-  const Pair t526 = t505*t481;
-  const Pair t527 = Pair{-k62, k63};
-  const Pair t528 = t526*t527;
-  const Pair t529 = t517 - t525 + t528;
-  const Pair t530 = t529*t325;
-  const Pair t531 = t495 + t496;
-  const Pair t532 = t41*t531;
-  const Pair t533 = Pair{-k87, -k79};
-  const Pair t534 = t531*t533;
-  const Pair t535 = Pair{k88, k76};
-  const Pair t536 = t534 + t535*t486;
-  const Pair t537 = t532*t536;
-  const Pair t538 = Pair{-k62, -k63};
-  const Pair t539 = t483*t538*t505;
-  const Pair t540 = t514*t63;
-  const Pair t541 = qd[4]*t522;
-  const Pair t542 = t540 + t541;
-  const Pair t543 = t539 + (t258 + t542) + t538*t506;
-  const Pair t544 = t339*t543;
-  const Pair t545 = -t544;
-  const Pair t546 = t489*t489;
-  const Pair t547 = Pair{-k87, k79}*t546;
-  const Pair t548 = Pair{k88, -k76};
-  const Pair t549 = t325*t543;
-  const Pair t550 = t339*t529;
-  const Pair t551 = t535*t531*t489;
-  const Pair t552 = Pair{k87, k79};
-  const Pair t553 = t486*t552;
-  const Pair t554 = t489*t553;
-  const Pair t555 = Pair{-k88, -k76};
-  const Pair t556 = (t530 + t545 + t547 + (t537 + t509*t548))*t322
-      - t41*(t533*t482 + t551 - t549 + (t554 - t550) + t507*t555)*t311;
-  const Pair t557 = Pair{-k66, k67};
-  const Pair t558 = -(Pair{-k56, -k57}*t482 + t492*(t498*t499 + t500*t502) + t510*t511 + t556*t557)
+  const Pair t84 = k7*t83;
+  const Pair t85 = Pair{qd[8], qd[11]};
+  const Pair t86 = t79 + (t85 + t81);
+  const Pair t87 = t86*t86;
+  const Pair t88 = Pair{s_FL_KFE, -s_FR_KFE};
+  const Pair t89 = qd[5]*t76;
+  const Pair t90 = qd[4]*t80;
+  const Pair t91 = t89 - t90;
+  const Pair t92 = -t89 + t90;
+  const Pair t93 = Pair{qd[6], qd[9]};
+  const Pair t94 = t93 + qd[3];
+  const Pair t95 = t91*t2 + t94*t5;
+  const Pair t96 = -t91*t5 + t94*t2;
+  const Pair t97 = t42*t96;
+  const Pair t98 = t88*t95 - t3*t97;
+  const Pair t99 = (t87 + t98*t98)*t6;
+  const Pair t100 = k47*t87;
+  const Pair t101 = t99*t3;
+  const Pair t102 = Pair{-k8, k9};
+  const Pair t103 = t83*t102;
+  const Pair t104 = Pair{k7, k36};
+  const Pair t105 = t102*t95 + t104*t96;
+  const Pair t106 = t105*t97;
+  const Pair t107 = t91*t93;
+  const Pair t108 = t3*t95 + t4*t96;
+  const Pair t109 = t108*t98;
+  const Pair t110 = Pair{-k2, k3};
+  const Pair t111 = t107*t6 + t109*t110;
+  const Pair t112 = t4*t111;
+  const Pair t113 = t84 + t107*t16 + t106 + t101 + t112;
+  const double t114 = t106[0];
+  const Pair t115 = Pair{c_FL_HFE, -c_FR_HFE};
+  const Pair t116 = t113*t115;
+  const Pair t117 = t105*t95;
+  const Pair t118 = Pair{c_FL_KFE, -c_FR_KFE};
+  const Pair t119 = t117 + (t107*t104 + t103) + t118*t111 - t42*t99*t4;
+  const Pair t120 = -t4*t99 + t3*t111;
+  const Pair t121 = t5*t119;
+  const Pair t122 = t2*t119;
+  const double t123 = qd[3] + qd[6];
+  const double t124 = qd[2] + t62 + t63 + c_FL_HAA*((qd[6] + t123)*k5);
+  const double t125 = qd[5]*c_FL_HAA - qd[4]*s_FL_HAA;
+  const double t126 = c_FL_HFE*t123 - s_FL_HFE*t125;
+  const double t127 = t126*c_FL_KFE;
+  const double t128 = s_FL_HFE*t123;
+  const double t129 = c_FL_HFE*t125;
+  const double t130 = t128 + t129;
+  const double t131 = -t128 - t129;
+  const double t132 = s_FL_KFE*t130;
+  const double t133 = -t127 + t132;
+  const double t134 = t127 - t132;
+  const double t135 = t131*s_FL_KFE + t127;
+  const double t136 = t126*s_FL_KFE;
+  const double t137 = t136 + c_FL_KFE*t130;
+  const double t138 = -t131*c_FL_KFE + t136;
+  const double t139 = t133*t137;
+  const double t140 = -k2*t139;
+  const double t141 = t125*qd[6];
+  const double t142 = qd[5]*s_FL_HAA;
+  const double t143 = qd[7] + t142;
+  const double t144 = qd[4]*c_FL_HAA;
+  const double t145 = t143 + (t144 + qd[8]);
+  const double t146 = t143 + t144;
+  const double t147 = -s_FL_KFE*(k2*(t133*t133 + t145*t145));
+  const double t148 = k27*t130 + t146*k20 + t126*k23;
+  const double t149 = k18*t146;
+  const double t150 = k27*t126;
+  const double t151 = t149 + t150;
+  const double t152 = t148*t130 - t151*t126;
+  const double t153 = t126*qd[7];
+  const double t154 = t142 + t144;
+  const double t155 = -t142 - t144;
+  const double t156 = qd[6]*t154;
+  const double t157 = t153 - c_FL_HFE*t156;
+  const double t158 = k5*t154;
+  const double t159 = qd[2]*qd[4];
+  const double t160 = qd[5]*qd[1];
+  const double t161 = qd[4]*t63;
+  const double t162 = q[5]*q[3] - q[6]*q[4];
+  const double t163 = (-t66*k32 + ((t158*t123 + t159) + (-t160 + t161))) - k33*t162;
+  const double t164 = -t159 + (t160 + t162*k33);
+  const double t165 = t163 + t158*qd[6];
+  const double t166 = t125*t158;
+  const double t167 = c_FL_HFE*t165;
+  const double t168 = t165*s_FL_HFE;
+  const double t169 = t70 + t75 + t166;
+  const double t170 = s_FL_HFE*t169;
+  const double t171 = c_FL_HFE*t169;
+  const double t172 = -qd[7]*t130;
+  const double t173 = s_FL_HFE*t156 + t172;
+  const double t174 = t25[0];
+  const double t175 = k39*t146;
+  const double t176 = k37*t130;
+  const double t177 = t126*t175 + t126*t176;
+  const double t178 = -k39*t130;
+  const double t179 = t178 + k37*t146;
+  const double t180 = -t146*t179 - t126*t126*k37;
+  const double t181 = t145*k40;
+  const double t182 = k29*t139 + t133*t181;
+  const double t183 = k115*t139;
+  const double t184 = -t133*qd[8];
+  const double t185 = (k2*(-(t167 + (t177 - t157*k39 + (k37*t141 - t170)))*c_FL_KFE
+                           + s_FL_KFE*(t168 + (k39*t173 + t171 + t180))) + t182)
+      + k40*(t157*c_FL_KFE + t184 + s_FL_KFE*t173);
+  const double t186 = tau[8] - k10*t141 + t185;
+  const double t187 = t152 + (k38*t141 + tau[7] + t157*k18 + t173*k20) - k37*((t140 + t141*k2)*c_FL_KFE + t147)
+      + (k7*(-t167 + t170) + (t168 + t171)*k8) + t185 - t174*t186;
+  const double t188 = t40[0];
+  const Pair t189 = Pair{k23, k41};
+  const Pair t190 = t77 + t81;
+  const Pair t191 = -t77 - t81;
+  const Pair t192 = t190*t93;
+  const Pair t193 = -t78*t95 + t192*t5;
+  const Pair t194 = Pair{k39, k42};
+  const Pair t195 = k43*t82 + t96*t35 + t95*t33;
+  const Pair t196 = t195*t95;
+  const Pair t197 = Pair{-k10, k11};
+  const Pair t198 = k40*t108 + t86*t197;
+  const Pair t199 = t42*t98;
+  const Pair t200 = t198*t199;
+  const Pair t201 = Pair{k25, k44};
+  const Pair t202 = t201*t98;
+  const Pair t203 = t86*t202;
+  const Pair t204 = t107*k40 - t200 + t203;
+  const Pair t205 = t82*t33 + t45*t96;
+  const Pair t206 = t205*t82;
+  const Pair t207 = Pair{k31, -k45};
+  const double t208 = -qd[2];
+  const Pair t209 = Pair{qd[2], t208};
+  const Pair t210 = Pair{-k32, k46};
+  const Pair t211 = t207*qd[3];
+  const Pair t212 = qd[4]*t210 + t211;
+  const Pair t213 = t209 + t211 + t212;
+  const Pair t214 = t209 + t212;
+  const Pair t215 = Pair{k33, -k33};
+  const Pair t216 = Pair{qd[5], -qd[5]};
+  const Pair t217 = t42*(t207*t66 - qd[0]*t216 + t215*t67 + t214*qd[3]);
+  const Pair t218 = t217*t76;
+  const Pair t219 = t217*t80;
+  const Pair t220 = Pair{k31, k45};
+  const Pair t221 = Pair{k32, k46};
+  const Pair t222 = qd[4]*t220 + qd[3]*t221;
+  const Pair t223 = qd[5]*t222 + t74;
+  const Pair t224 = t94*t94;
+  const Pair t225 = t224*t30;
+  const Pair t226 = t91*t91;
+  const Pair t227 = t30*t226;
+  const Pair t228 = (-t223*t80 + t225) + t227;
+  const double t229 = t225[0] + t227[0];
+  const Pair t230 = t223*t76;
+  const Pair t231 = t218 + t228;
+  const Pair t232 = -t192*t2 + t96*t78;
+  const Pair t233 = t198*t108;
+  const Pair t234 = Pair{k2, -k3};
+  const Pair t235 = t96*t96;
+  const Pair t236 = t235*t194;
+  const Pair t237 = Pair{-k39, -k42};
+  const Pair t238 = Pair{k37, k48};
+  const Pair t239 = t237*t95 + t82*t238;
+  const Pair t240 = t239*t95;
+  const Pair t241 = t108*t85;
+  const Pair t242 = t232*t4 - t3*t193 + t241;
+  const Pair t243 = t42*(t100 + t233 + t234*(t236 + (t218 + t228) - t240 + t238*t193) + t43*t242);
+  const Pair t244 = t6*t242;
+  const double t245 = t241[0];
+  const double t246 = t233[0];
+  const Pair t247 = t86*t6;
+  const Pair t248 = t247*t108;
+  const Pair t249 = t189*t193 + t107*t35 + t232*t45 + (t206 + k36*t231 - t196) + t88*t204 + t238*(t248 + t244)
+      + (t101 + t112)*t194 - t3*t243;
+  const double t250 = t101[0];
+  const Pair t251 = t247*t11;
+  const double t252 = t39[0];
+  const Pair t253 = t96*t189 + t82*t35 + t45*t95;
+  const Pair t254 = t82*t253;
+  const Pair t255 = t96*t195;
+  const Pair t256 = t3*(t42*t204) + (t16*t231 + t107*t33 + t45*t193 + (t255 - t254)) + t120*t194 + t4*t243;
+  const double t257 = t255[0];
+  const double t258 = k50*t154;
+  const double t259 = k51*t123;
+  const double t260 = k49*qd[6] + t259 + t258;
+  const double t261 = (t70 + t75)*k35 + tau[6] + t125*t260 + (t116[0] + t121[0])*k5 + t249[0]*c_FL_HFE
+      + (t186*t252 + s_FL_HFE*t256[0]) - t187*t188;
+  const Pair t262 = t12*t80;
+  const Pair t263 = t23*t262;
+  const Pair t264 = t28*(t80*t31 - t263*t22);
+  const double t265 = t264[1];
+  const double t266 = k46*t71 + t72*k45;
+  const double t267 = t266 + t74;
+  const double t268 = c_FR_HAA*t267;
+  const double t269 = k46*qd[4];
+  const double t270 = t269 - qd[3]*k45;
+  const double t271 = t269 + t270;
+  const double t272 = qd[3]*t270 - k45*t66;
+  const double t273 = qd[4]*t270 + k46*t66;
+  const double t274 = t68 + t272;
+  const double t275 = -t274*s_FR_HAA;
+  const double t276 = -c_FR_HAA*t274;
+  const double t277 = qd[5]*s_FR_HAA;
+  const double t278 = c_FR_HAA*qd[4];
+  const double t279 = t277 + t278;
+  const double t280 = -t278 - t277;
+  const double t281 = qd[5]*c_FR_HAA - qd[4]*s_FR_HAA;
+  const double t282 = k6*t279*t281;
+  const double t283 = t268 + t275 + t282;
+  const double t284 = t283*c_FR_HFE;
+  const double t285 = t283*s_FR_HFE;
+  const double t286 = -k6*t279;
+  const double t287 = qd[9] + qd[3];
+  const double t288 = t287*t286 + t273;
+  const double t289 = qd[9]*t286 + t164 + t288;
+  const double t290 = t289*s_FR_HFE;
+  const double t291 = t289*c_FR_HFE;
+  const double t292 = c_FR_HFE*t287 - s_FR_HFE*t281;
+  const double t293 = t292*qd[10];
+  const double t294 = t279*qd[9];
+  const double t295 = t293 - c_FR_HFE*t294;
+  const double t296 = qd[9]*t281;
+  const double t297 = t292*s_FR_KFE;
+  const double t298 = c_FR_HFE*t281;
+  const double t299 = t287*s_FR_HFE;
+  const double t300 = t298 + t299;
+  const double t301 = -t298 - t299;
+  const double t302 = t300*c_FR_KFE;
+  const double t303 = t297 + t302;
+  const double t304 = -t297;
+  const double t305 = -t302 + t304;
+  const double t306 = t301*c_FR_KFE + t304;
+  const double t307 = c_FR_KFE*t292;
+  const double t308 = t307 - t300*s_FR_KFE;
+  const double t309 = t301*s_FR_KFE + t307;
+  const double t310 = t303*t308;
+  const double t311 = t310*k3;
+  const double t312 = t296*k3 + t311;
+  const double t313 = t312*c_FR_KFE;
+  const double t314 = t312*s_FR_KFE;
+  const double t315 = t279 + (qd[10] + qd[11]);
+  const double t316 = t315*t315;
+  const double t317 = (t316 + t308*t308)*k3;
+  const double t318 = t317*s_FR_KFE;
+  const double t319 = t317*c_FR_KFE;
+  const double t320 = -t318;
+  const double t321 = t313 + t320;
+  const double t322 = t279 + qd[10];
+  const double t323 = k28*t300 + t322*k21 + t292*k41;
+  const double t324 = t300*t323;
+  const double t325 = -t300*qd[10];
+  const double t326 = s_FR_HFE*t294 + t325;
+  const double t327 = t322*k19;
+  const double t328 = k28*t292;
+  const double t329 = t327 + t328;
+  const double t330 = t322*k48;
+  const double t331 = -t300*k42 + t330;
+  const double t332 = (k42*t300 + t330 + t331)*s_FR_KFE;
+  const double t333 = t292*t292;
+  const double t334 = t322*t331 + k48*t333;
+  const double t335 = -t300*t331 + k42*t333;
+  const double t336 = k48*t300;
+  const double t337 = t322*k42;
+  const double t338 = t336*t292 + t337*t292;
+  const double t339 = t308*qd[11];
+  const double t340 = t315*k47;
+  const double t341 = ((t290 - (k42*t326 + t284) + t334)*s_FR_KFE
+                       + c_FR_KFE*(t338 + (k48*t296 - t285) - (t295*k42 + t291)))*k3
+      + (k40*(t295*c_FR_KFE + t339 + s_FR_KFE*t326) + t340*t308);
+  const double t342 = t341 + t310*k26;
+  const double t343 = -(t296*k11 + t342) + tau[11];
+  const double t344 = t25[1];
+  const double t345 = tau[10] - (t329*t292 - k21*t326 - (t284 - t290)*k9
+                                 + ((t285 + t291)*k36 + (k52*t295 + t296*k53 - t324)) + k48*t321 + t342) - t343*t344;
+  const Pair t346 = Pair{c_HL_KFE, c_HR_KFE};
+  const Pair t347 = k14 + Pair{k54, k55}*t346;
+  const Pair t348 = Pair{k56, k57};
+  const Pair t349 = Pair{k58, k59};
+  const Pair t350 = t348 + t349*t346;
+  const Pair t351 = Pair{k60, k61};
+  const Pair t352 = t350*t351;
+  const Pair t353 = t347 - t352*t350;
+  const Pair t354 = 1.0/t353;
+  const Pair t355 = Pair{k62, k63};
+  const Pair t356 = Pair{k64, k65};
+  const Pair t357 = Pair{s_HL_KFE, s_HR_KFE};
+  const Pair t358 = Pair{k66, k67};
+  const Pair t359 = t356 + t357*t358;
+  const Pair t360 = Pair{c_HL_HFE, c_HR_HFE};
+  const Pair t361 = t359*t360;
+  const Pair t362 = k7 + t358*t346;
+  const Pair t363 = Pair{s_HL_HFE, s_HR_HFE};
+  const Pair t364 = t362*t363;
+  const double t365 = t19[1] + t361[1] + (t19[0] + t364[0]) + (t20[0] + t364[1] + (t20[1] + t361[0]));
+  const Pair t366 = t361 + t364;
+  const Pair t367 = t32*t346 + t33;
+  const Pair t368 = Pair{k68, k69};
+  const Pair t369 = t368 + t32*t357;
+  const Pair t370 = t355*t366 + (t367*t363 + t369*t360);
+  const Pair t371 = t357*t360 + t363*t346;
+  const Pair t372 = t358*t371;
+  const Pair t373 = Pair{k4, -k4};
+  const Pair t374 = t5*(t373*t4) - t8*t115 + t30*t7;
+  const Pair t375 = t355*t372 + t373*t357*t360;
+  const Pair t376 = Pair{s_HL_HFE, -s_HR_HFE};
+  const Pair t377 = t376*t359 - t42*t362*t360;
+  const Pair t378 = t355*t377 + (t376*t369 - t42*t367*t360);
+  const Pair t379 = k17*t346;
+  const Pair t380 = -t376*t379;
+  const Pair t381 = t375 + t380;
+  const Pair t382 = t381*t351;
+  const Pair t383 = t354*(-t370 + t350*t382);
+  const Pair t384 = t353*t383;
+  const Pair t385 = Pair{k70, k71};
+  const Pair t386 = t357*(t349 + k29*t346) + t385;
+  const Pair t387 = k23 + Pair{-k72, -k73}*t346 + t346*t346*k25;
+  const Pair t388 = t363*t386 + t387*t360;
+  const Pair t389 = t387*t42*t363 - t42*t386*t360;
+  const Pair t390 = t388*t360;
+  const Pair t391 = t357*t357;
+  const Pair t392 = t391*(t363*k25) + t360*t386;
+  const Pair t393 = -t388*t376 + t42*t392*t360;
+  const Pair t394 = t363*t392;
+  const Pair t395 = (k30 - t390) - t394;
+  const Pair t396 = t395 - t381*t382 - t384*t383;
+  const Pair t397 = 1.0/t396;
+  const Pair t398 = Pair{s_HL_HAA, s_HR_HAA};
+  const Pair t399 = t372*t398;
+  const Pair t400 = t399*t351;
+  const Pair t401 = t354*(-t350*t400 + t366*t398);
+  const Pair t402 = Pair{k74, k75};
+  const Pair t403 = t402*t398;
+  const Pair t404 = Pair{c_HL_HAA, -c_HR_HAA};
+  const Pair t405 = t403 - t404*t377;
+  const Pair t406 = t397*(t400*t381 - t405 - t401*t384);
+  const double t407 = t406[1];
+  const double t408 = qd[4]*s_HR_HAA;
+  const double t409 = qd[5]*c_HR_HAA;
+  const double t410 = t408 - t409;
+  const double t411 = -t408 + t409;
+  const double t412 = t410*qd[15];
+  const double t413 = qd[3] + qd[15];
+  const double t414 = s_HR_HFE*t413;
+  const double t415 = c_HR_HFE*t410;
+  const double t416 = t414 - t415;
+  const double t417 = -t414 + t415;
+  const double t418 = t416*c_HR_KFE;
+  const double t419 = s_HR_HFE*t410 + c_HR_HFE*t413;
+  const double t420 = s_HR_KFE*t419;
+  const double t421 = t418 + t420;
+  const double t422 = -t420;
+  const double t423 = -t418 + t422;
+  const double t424 = t422 + t417*c_HR_KFE;
+  const double t425 = t419*c_HR_KFE;
+  const double t426 = t425 - s_HR_KFE*t416;
+  const double t427 = t425 + s_HR_KFE*t417;
+  const double t428 = t421*t426;
+  const double t429 = k67*t428;
+  const double t430 = -k67*t412 + t429;
+  const double t431 = t430*c_HR_KFE;
+  const double t432 = s_HR_KFE*t430;
+  const double t433 = qd[4]*c_HR_HAA;
+  const double t434 = t433 + qd[16];
+  const double t435 = qd[5]*s_HR_HAA;
+  const double t436 = qd[17] + t435 + t434;
+  const double t437 = t434 + t435;
+  const double t438 = t436*t436;
+  const double t439 = k67*(t438 + t426*t426);
+  const double t440 = s_HR_KFE*t439;
+  const double t441 = t439*c_HR_KFE;
+  const double t442 = -t431 + t440;
+  const double t443 = t72*k77 + t71*k78;
+  const double t444 = t443 + t74;
+  const double t445 = t444*s_HR_HAA;
+  const double t446 = t444*c_HR_HAA;
+  const double t447 = -k77*qd[3] + qd[4]*k78;
+  const double t448 = qd[3]*t447 - k77*t66;
+  const double t449 = k78*t66 + qd[4]*t447;
+  const double t450 = t68 + t448;
+  const double t451 = c_HR_HAA*t450;
+  const double t452 = t450*s_HR_HAA;
+  const double t453 = t410*t410;
+  const double t454 = t413*t413;
+  const double t455 = -k63*t453 - k63*t454;
+  const double t456 = t445 + t451 + t455;
+  const double t457 = t433 + t435;
+  const double t458 = t457*qd[15];
+  const double t459 = -t416*qd[16];
+  const double t460 = t458*s_HR_HFE + t459;
+  const double t461 = k40*t421 + t436*k57;
+  const double t462 = -t461*t421 + k40*t438;
+  const double t463 = t461*t426;
+  const double t464 = t436*k25*t426 + t463;
+  const double t465 = t464 + k47*t412;
+  const double t466 = qd[17]*t421;
+  const double t467 = t419*qd[16];
+  const double t468 = -c_HR_HFE*t458 + t467;
+  const double t469 = t466 - t460*c_HR_KFE + t468*s_HR_KFE;
+  const double t470 = t416*k76;
+  const double t471 = -t437*k79 + t470;
+  const double t472 = s_HR_KFE*(t470 + t437*k79 - t471);
+  const double t473 = t419*t419;
+  const double t474 = t416*t471 + ((t473*k76 + k63*t454) + k63*t453);
+  const double t475 = t462 + t469*k25 + k67*(t474 + (t460*k79 - (t451 + t445)));
+  const double t476 = k79*t473 - t437*t471;
+  const double t477 = t416*k19 + t437*k43 + k69*t419;
+  const double t478 = -t477*t419;
+  const double t479 = t416*k71 + t437*k69;
+  const double t480 = t479 + k23*t419;
+  const double t481 = t478 + t437*t480;
+  const double t482 = k71*t419;
+  const double t483 = t437*k19;
+  const double t484 = t482 + t483;
+  const double t485 = t437*t484 - t416*t477;
+  const double t486 = k67*t436;
+  const double t487 = t486*t421;
+  const double t488 = t486*t427;
+  const double t489 = t436*k47;
+  const double t490 = t428*k29 + t489*t426;
+  const double t491 = -k63*t457;
+  const double t492 = t491*t413;
+  const double t493 = t492 + (t164 + t449) + t491*qd[15];
+  const double t494 = s_HR_HFE*t493;
+  const double t495 = -c_HR_HFE*t493;
+  const double t496 = t410*t457;
+  const double t497 = t496*k63;
+  const double t498 = t452 - t446 + t497;
+  const double t499 = c_HR_HFE*t498;
+  const double t500 = s_HR_HFE*t498;
+  const double t501 = t437*k76;
+  const double t502 = t416*k79*t419 + t419*t501;
+  const double t503 = qd[17]*t426;
+  const double t504 = k67*(s_HR_KFE*(t499 - t460*k76 + t494 + t476)
+                           + c_HR_KFE*(t502 - t468*k76 + (t500 - k79*t412 + t495)))
+      + (s_HR_KFE*t460 + t503 + t468*c_HR_KFE)*k40;
+  const double t505 = -(t490 - k57*t412 + t504) + tau[17];
+  const double t506 = (-t416*t480 + t484*t419) + t490;
+  const double t507 = t352[1];
+  const double t508 = tau[16] - (t506 + k7*(t495 + t500) + (k38*t412 - k69*t460 + t468*k52 + k65*(t494 + t499))
+                                 - k79*t442 + t504) - t505*t507;
+  const double t509 = t383[1];
+  const double t510 = k81*qd[15] + t413*k82 + k83*t457;
+  const double t511 = t382[1];
+  const double t512 = k7*t419;
+  const double t513 = -t416*k65 + t512;
+  const double t514 = t419*t513;
+  const double t515 = t437*t437;
+  const double t516 = (t514 + k7*t515) + t441;
+  const double t517 = -t440;
+  const double t518 = (t517 + t416*t513) - k65*t515;
+  const double t519 = (t446 - t452)*k80 + tau[15] + t510*t410
+      - s_HR_HFE*(t442*k76 + (k65*t456 + k19*t412 - k71*t460 + t481) + t465*c_HR_KFE - s_HR_KFE*t475)
+      + (c_HR_HFE*(t485 + (t468*k71 - k69*t412 + (t460*k23 + k7*t456)) - s_HR_KFE*t465 - c_HR_KFE*t475
+                   + ((t432 + t441)*k76 + (k67*t469 + t487)*k79)) + k63*
+         (c_HR_HFE*(t432 - k65*t412 + t516) + s_HR_HFE*(t518 + (t431 + k36*t412)))) + t505*t511 - t508*t509;
+  const Pair t520 = t12*t76;
+  const Pair t521 = t207*t520 + t9 + t13;
+  const Pair t522 = t22 + t12*t221;
+  const Pair t523 = t207*qd[4] + t10*t190;
+  const Pair t524 = t23*t520;
+  const Pair t525 = t76*t31;
+  const Pair t526 = t28*(t22*t524 - t525);
+  const double t527 = t526[0];
+  const Pair t528 = Pair{qd[12], qd[15]};
+  const Pair t529 = qd[4]*t398;
+  const Pair t530 = Pair{c_HL_HAA, c_HR_HAA};
+  const Pair t531 = qd[5]*t530;
+  const Pair t532 = t529 - t531;
+  const Pair t533 = t528*t532;
+  const Pair t534 = t528 + qd[3];
+  const Pair t535 = t534*t363;
+  const Pair t536 = t532*t360;
+  const Pair t537 = t535 - t536;
+  const double t538 = -t535[0] + t536[0];
+  const Pair t539 = Pair{s_HL_KFE, -s_HR_KFE};
+  const Pair t540 = t537*t539;
+  const Pair t541 = t363*t532 + t534*t360;
+  const Pair t542 = t42*t541;
+  const Pair t543 = t542*t346;
+  const Pair t544 = t540 - t543;
+  const double t545 = t543[0];
+  const double t546 = -t540[0] + t545;
+  const double t547 = s_HL_KFE*t538 + t545;
+  const Pair t548 = Pair{qd[13], qd[16]};
+  const Pair t549 = qd[5]*t398;
+  const Pair t550 = t548 + t549;
+  const Pair t551 = qd[4]*t530;
+  const Pair t552 = Pair{qd[14], qd[17]};
+  const Pair t553 = t550 + (t551 + t552);
+  const Pair t554 = t550 + t551;
+  const Pair t555 = Pair{k84, k47};
+  const Pair t556 = Pair{k25, k29};
+  const Pair t557 = t556*t360*t391 - t376*t386;
+  const Pair t558 = t541*t357;
+  const Pair t559 = t558 + t537*t346;
+  const double t560 = -t538*c_HL_KFE + t558[0];
+  const Pair t561 = t42*t544*t552;
+  const Pair t562 = t541*t548;
+  const Pair t563 = t551 + t549;
+  const Pair t564 = t528*t563;
+  const Pair t565 = t562 - t360*t564;
+  const double t566 = t562[0];
+  const Pair t567 = t537*t548;
+  const Pair t568 = -t567 + t363*t564;
+  const Pair t569 = t565*t346 + t568*t357 - t561;
+  const Pair t570 = Pair{k84, k40};
+  const Pair t571 = Pair{k85, k77};
+  const Pair t572 = t72*t571;
+  const Pair t573 = Pair{k86, k78};
+  const Pair t574 = t573*t71;
+  const Pair t575 = t572 + t574 + t74;
+  const Pair t576 = t575*t404;
+  const Pair t577 = Pair{-k85, -k77};
+  const Pair t578 = t577*t66;
+  const Pair t579 = t573*qd[4];
+  const Pair t580 = t577*qd[3];
+  const Pair t581 = t579 + t580;
+  const Pair t582 = t208 + t580 + t581;
+  const Pair t583 = qd[3]*t581;
+  const Pair t584 = t578 + t583 + t68;
+  const Pair t585 = t42*t584*t398;
+  const Pair t586 = t563*t532;
+  const Pair t587 = Pair{-k62, k63};
+  const Pair t588 = t586*t587;
+  const Pair t589 = t576 - t585 + t588;
+  const Pair t590 = t589*t360;
+  const Pair t591 = t42*t554;
+  const Pair t592 = Pair{-k87, -k79};
+  const Pair t593 = t554*t592;
+  const Pair t594 = Pair{k88, k76};
+  const Pair t595 = t593 + t594*t537;
+  const Pair t596 = t591*t595;
+  const Pair t597 = Pair{-k62, -k63};
+  const Pair t598 = t534*t597*t563;
+  const Pair t599 = t573*t66;
+  const Pair t600 = qd[4]*t581;
+  const Pair t601 = t599 + t600;
+  const Pair t602 = t598 + (t164 + t601) + t597*t564;
+  const Pair t603 = t376*t602;
+  const Pair t604 = -t603;
+  const Pair t605 = t541*t541;
+  const Pair t606 = Pair{-k87, k79}*t605;
+  const Pair t607 = t594*t605;
+  const Pair t608 = Pair{k88, -k76};
+  const Pair t609 = t360*t602;
+  const Pair t610 = t376*t589;
+  const Pair t611 = t594*t554*t541;
+  const Pair t612 = Pair{k87, k79};
+  const Pair t613 = t537*t612;
+  const Pair t614 = t541*t613;
+  const Pair t615 = Pair{-k88, -k76};
+  const Pair t616 = (t590 + t604 + t606 + (t596 + t568*t608))*t357
+      - t42*(t592*t533 + t611 - t609 + (t614 - t610) + t565*t615)*t346;
+  const Pair t617 = Pair{-k66, k67};
+  const Pair t618 = -(Pair{-k56, -k57}*t533 + t544*(t553*t555 + t556*t559) + t569*t570 + t616*t617)
       + Pair{tau[14], tau[17]};
-  const Pair t559 = t336*(t316*t479);
-  const Pair t560 = t558*t559;
-  const double t561 = t475[1];
-  const Pair t562 = t361*t479;
-  const Pair t563 = Pair{s_HL_HAA, -s_HR_HAA};
-  const Pair t564 = t562 + t563*t364;
-  const Pair t565 = (t315*t559 - t330*t479)*t319;
-  const Pair t566 = t356*(t564 - t342*t559 - t565*t345);
-  const double t567 = t566[1];
-  const double t568 = -t38[1];
-  const double t569 = k36*t266 + t274*k9;
-  const double t570 = t569*t266;
-  const double t571 = t285*c_FR_KFE;
-  const double t572 = t289*t289;
-  const double t573 = (-t570 + t571) + k7*t572;
-  const double t574 = t281*s_FR_KFE;
-  const double t575 = (t286 + k9*t572) + t274*t569;
-  const double t576 = -c_FR_HAA*t248;
-  const double t577 = k6*(t259*t259) + k6*(t253*t253);
-  const double t578 = -s_FR_HAA*t242 + t577;
-  const double t579 = t576 + t578;
-  const double t580 = t274*k19 + t289*k43 + k21*t266;
-  const double t581 = -t274*t580 + t289*t296;
-  const double t582 = t276*k40 + t283*k11;
-  const double t583 = t276*t582 + t284*k47;
-  const double t584 = t276*qd[11];
-  const double t585 = t269*s_FR_KFE - c_FR_KFE*t293 + t584;
-  const double t586 = -t274*t298 + k42*t299;
-  const double t587 = t583 + t585*k26 - (k48*t293 + (t576 + t578) + t586)*k3;
-  const double t588 = t278*k44;
-  const double t589 = t582*t278;
-  const double t590 = t283*t588 + t589;
-  const double t591 = t590 + t270*k40;
-  const double t592 = t283*k3;
-  const double t593 = t276*t592;
-  const double t594 = k89*t259;
-  const double t595 = k90*qd[9];
-  const double t596 = t580*t266;
-  const double t597 = t596 - t289*t290;
-  const double t598 = k6*(-c_FR_HFE*(t270*k9 + t574 + t573) + (t270*k36 - t282 + t575)*s_FR_HFE)
-      + ((t243 + t249)*k75 + (t252*k83 + (t594 + t595))*t253) - (c_FR_HFE*
-      (k36*t579 + k28*t269 + (t270*k21 + k41*t293) + t581 + k42*(t574 + t571) + c_FR_KFE*t587
-       + (k48*(t585*k3 + t593) - t591*s_FR_KFE)) + s_FR_HFE*(t597 + (k9*t579 + (t270*k19 + k28*t293)) + k42*t288
-      - t591*c_FR_KFE - t587*s_FR_KFE));
-  const double t599 = t39[1];
-  const double t600 = tau[9] - t308*t568 - t598 - t599*t310;
-  const Pair t601 = t361*t72;
-  const Pair t602 = t76*t18;
-  const Pair t603 = t601 - t602;
-  const Pair t604 = t55*(t603 - t0*t472*t14 - t40*t475);
-  const double t605 = t604[1];
-  const double t606 = t565[0];
-  const double t607 = t502[0];
-  const double t608 = t492[0];
-  const double t609 = t607*t608;
-  const double t610 = t609*k66;
-  const double t611 = t481[0];
-  const double t612 = t611*qd[12];
-  const double t613 = t498[0];
-  const double t614 = s_HL_KFE*((t608*t608 + t613*t613)*k66);
-  const double t615 = t317[0];
-  const double t616 = t558[0];
-  const double t617 = t531[0];
-  const double t618 = t617*k18;
-  const double t619 = t489[0];
-  const double t620 = t619*k70;
-  const double t621 = t618 + t620;
-  const double t622 = k91*t613;
-  const double t623 = t486[0];
-  const double t624 = k23*t619 + k68*t617 + t623*k70;
-  const double t625 = t607*k29;
-  const double t626 = (-t621*t619 + t622*t608) + (t623*t624 + t608*t625);
-  const double t627 = k7*(t549[0] + t550[0]) + t509[0]*k68 + (t612*k14 + tau[13] + t507[0]*k18
-      + (-t544[0] + t530[0])*k64) + t626 + k91*t510[0] + ((t610 + t612*k66)*c_HL_KFE + t614)*k87 + t556[0]*k66
-      - t615*t616;
-  const Pair t628 = t5*(t337*t4) - t8*t107 + t28*t7;
-  const Pair t629 = t20 + t12*t201;
-  const Pair t630 = t200*t7 + t72*t628 + t76*t629;
-  const Pair t631 = t473*t630;
-  const Pair t632 = t21*t630;
-  const Pair t633 = t76*t24;
-  const Pair t634 = t34*t2 - t5*t36 + t28*t18;
-  const Pair t635 = t634*t72;
-  const Pair t636 = -t635;
-  const Pair t637 = t26*(Pair{-k31, -k45}*t18 + t633 + t76*t201*t31 + t636 - t20*t632);
-  const Pair t638 = t25*t637;
-  const Pair t639 = t638*t475;
-  const Pair t640 = Pair{k66, -k67};
-  const Pair t641 = t325*t557*t311 + t328*t640*t322;
-  const Pair t642 = t41*(t340*t325 + t328*(t322*k4) + t320*t641);
-  const Pair t643 = t315 + t514*t336;
-  const Pair t644 = Pair{k85, -k77};
-  const Pair t645 = t642*t479 + (t643*t357 + t644*t641);
-  const Pair t646 = t645*t316;
-  const Pair t647 = t514*t330;
-  const Pair t648 = t320*t364 + (t339*t333 - t41*t331*t325);
-  const Pair t649 = t41*t648;
-  const Pair t650 = t649*t479;
-  const Pair t651 = t312*t357;
-  const Pair t652 = (t647*t357 + t651 + t644*t364 + t650 - t315*t646)*t319;
-  const Pair t653 = Pair{k92, k82} + t334;
-  const Pair t654 = t653*t357;
-  const Pair t655 = t514*t365;
-  const Pair t656 = t348*t41*t328 - t41*t347*t325;
-  const Pair t657 = t500*t325*t351 - t339*t347;
-  const Pair t658 = -t656*t325 + t657*t328;
-  const Pair t659 = t356*(t342*t646 - (t654 + t655 + t658*t363) - t652*t345);
-  const Pair t660 = t355*t659;
-  const Pair t661 = t660*t566;
-  const Pair t662 = Pair{k49, k89};
-  const Pair t663 = t37 + t662;
-  const Pair t664 = t663*t76;
-  const Pair t665 = t72*t18;
-  const Pair t666 = t361*t76;
-  const Pair t667 = t665 + t666;
-  const Pair t668 = t667*t201;
-  const Pair t669 = t2*t46 - t5*t43;
-  const Pair t670 = t2*t45*t50 + t47;
-  const Pair t671 = t2*t669 - t5*t670;
-  const Pair t672 = (t41*t14*t632 - (t664 + t668 + t671*t72) - t40*t637)*t55;
-  const Pair t673 = t672*t54;
-  const Pair t674 = t673*t604;
-  const Pair t675 = t318*t652;
-  const Pair t676 = t565*t675;
-  const Pair t677 = t645*t559;
-  const Pair t678 = t632*t630;
-  const Pair t679 = t649*t357;
-  const Pair t680 = k83 - t325*(t41*t657) - t339*t656;
-  const Pair t681 = t479*(t679 + t680*t479);
-  const Pair t682 = t672*t673;
-  const Pair t683 = t660*t659;
-  const Pair t684 = t2*t670 + k83 + t669*t5;
-  const Pair t685 = t72*(-t72*(t41*t684) + t76*(t634*t41));
-  const Pair t686 = t645*t646;
-  const Pair t687 = (t633 + t636)*t76;
-  const Pair t688 = t652*t675;
-  const Pair t689 = (t650 + t651)*t357;
-  const Pair t690 = t564*Pair{k93, k94};
-  const Pair t691 = Pair{k95, k96}*t603;
-  const double t692 = (t690[0] + t691[0]) + (t691[1] + t690[1]);
-  const Pair t693 = t638*t637;
-  const Pair t694 = Pair{k98, k99};
-  const Pair t695 = t694*t330;
-  const Pair t696 = Pair{k100, k101};
-  const Pair t697 = t31*t696;
-  const double t698 = (t695[1] + t697[1]) + (t695[0] + t697[0]);
-  const double t699 = t687[1] - t678[0] - t678[1] + (t687[0] + (k97 + t698) - t686[1] + t689[0])
-      + (t692 - t686[0] + t689[1]) + (t681[1] + t685[1]) - t693[1] + (t681[0] - t685[0] - t688[1] - (t693[0] + t688[0]))
-      - t682[0] - t682[1] - (t683[1] + t683[0]);
-  const double t700 = 1.0/t699;
-  const double t701 = (t631[1] + t677[1] + (t677[0] + t631[0]) - t639[0] - t676[1] - (t676[0] + t639[1]) - t661[0]
-                       - t674[0] - (t674[1] + t661[1]))*t700;
-  const double t702 = t652[0];
-  const double t703 = t637[0];
-  const Pair t704 = t558*t646;
-  const Pair t705 = t502*t323;
-  const Pair t706 = t498*t705;
-  const Pair t707 = t321*t531;
-  const Pair t708 = t489*t707;
-  const Pair t709 = t481*t481;
-  const Pair t710 = Pair{k35, k80};
-  const Pair t711 = t709*t710;
-  const Pair t712 = t483*t483;
-  const Pair t713 = t710*t712;
-  const Pair t714 = k7*t486;
-  const Pair t715 = t531*t714;
-  const Pair t716 = t502*t497;
-  const Pair t717 = t716 - t509*t311 + t507*t322;
-  const Pair t718 = t717*t323;
-  const Pair t719 = t706 + t509*k36 + (t708 + (t711 + t713) + t715 + t321*t507) + t718;
-  const Pair t720 = t719*t479;
-  const Pair t721 = t492*t705 + t482*t640;
-  const Pair t722 = Pair{-k64, -k65};
-  const Pair t723 = t486*t722 + k7*t489;
-  const Pair t724 = t41*t486;
-  const Pair t725 = t723*t724;
-  const Pair t726 = t498*t498;
-  const Pair t727 = (t492*t492 + t726)*t323;
-  const Pair t728 = Pair{k64, -k65};
-  const Pair t729 = t531*t531;
-  const Pair t730 = t728*t729;
-  const Pair t731 = t721*t311 + (t97*t482 + t730 - t725) + t727*t487;
-  const Pair t732 = t339*t731;
-  const Pair t733 = t727*t311;
-  const Pair t734 = k7*t729;
-  const Pair t735 = t489*t723;
-  const Pair t736 = t722*t482 + t734 + t735 - t721*t487 + t733;
-  const Pair t737 = t736*t325;
-  const Pair t738 = t361*t526;
-  const Pair t739 = t738 - t732 + t737;
-  const Pair t740 = t739*t357;
-  const Pair t741 = t514*(t720 + t740);
-  const double t742 = qd[3]*k102;
-  const double t743 = qd[4]*k103;
-  const Pair t744 = Pair{k50, k83};
-  const Pair t745 = Pair{k74, k80};
-  const Pair t746 = t736*t41;
-  const Pair t747 = t325*t731;
-  const Pair t748 = t531*k43 + t486*t33 + t489*t332;
-  const Pair t749 = t486*t748;
-  const Pair t750 = t538*t712;
-  const Pair t751 = t516*t357;
-  const Pair t752 = t524*t479;
-  const Pair t753 = t538*t709;
-  const Pair t754 = t750 + t752 + t751 + t753;
-  const Pair t755 = t489*t346 + t531*t33;
-  const Pair t756 = t755*t531;
-  const Pair t757 = Pair{-k68, -k69};
-  const Pair t758 = t511*t502 + t498*t313;
-  const Pair t759 = t758*t502;
-  const Pair t760 = t535*t546;
-  const Pair t761 = t486*t536;
-  const Pair t762 = t320*t712;
-  const Pair t763 = t709*t320;
-  const Pair t764 = t511*t726;
-  const Pair t765 = t764 - t759 + t323*(t760 + (t762 - t752 - t751 + t763) + t761 + t509*t552) + t717*k25;
-  const Pair t766 = t492*(t498*k25);
-  const Pair t767 = t758*t492;
-  const Pair t768 = t499*t482 + t766 + t767;
-  const Pair t769 = Pair{-k88, k76};
-  const Pair t770 = k7*t754 + t757*t482 + t756 - t749 + (t507*t346 + t509*k23) + (t706 + t718)*t552 + t322*(t41*t768)
-      - t765*t311 + (-t41*t727*t311 + t322*t721)*t769;
-  const Pair t771 = k82*t712;
-  const Pair t772 = Pair{k82, k81};
-  const Pair t773 = t505*t772 + t483*k30;
-  const Pair t774 = t773*(t41*t505);
-  const Pair t775 = t727*t322 + t41*t721*t311;
-  const Pair t776 = Pair{k104, k19};
-  const Pair t777 = Pair{-k64, k65};
-  const Pair t778 = t41*t748;
-  const Pair t779 = t489*t778;
-  const Pair t780 = Pair{k70, -k71};
-  const Pair t781 = t486*t346 + t531*t332 + t489*k23;
-  const Pair t782 = t781*t532;
-  const Pair t783 = t765*t487 + (t768*t311 + (t776*t482 + t777*t754 + t509*t780 - t782 + t779)) + t775*t769;
-  const Pair t784 = t744*t506 + (t745*(t258 + t542) + t771) - t774 + (t746*t328 + t747)*t320 - t783*t325 + t339*t770;
-  const Pair t785 = t479*t784;
-  const Pair t786 = Pair{-k37, -k48};
-  const Pair t787 = t198*t76;
-  const Pair t788 = t203*t72;
-  const Pair t789 = t87*t173;
-  const Pair t790 = t787 + t788 + t28*t789;
-  const Pair t791 = t89 + t88;
-  const Pair t792 = t173*t791;
-  const Pair t793 = Pair{-k33, k33};
-  const Pair t794 = t192*t63 - qd[1]*t197 + t147*t793 + t195*qd[4] + t10*t792;
-  const Pair t795 = t82*k40*t93;
-  const Pair t796 = Pair{k40, k47};
-  const Pair t797 = t87*(t89*k83);
-  const Pair t798 = t107*t794;
-  const Pair t799 = t790*t5;
-  const Pair t800 = Pair{k29, k44};
-  const Pair t801 = t800*t102;
-  const Pair t802 = Pair{k39, -k42};
-  const Pair t803 = t41*t218;
-  const Pair t804 = -t3*((t91*(t217*t90 + t78*t176) - t799 + (t100*t217 + t798 + t210*t216))*t41)
-      + (t790*t107 + Pair{-k37, k48}*t214 + t5*t794 + t175*t802 - t803*t78)*t4;
-  const Pair t805 = t187*t91;
-  const Pair t806 = Pair{k105, k30};
-  const Pair t807 = Pair{k49, k90}*t173 + t806*t89;
-  const Pair t808 = t807*(t87*t41);
-  const Pair t809 = t100*Pair{k38, k38} + t797 + t808 + t210*t33 + t795 + (t175*t35 - t805) + t801
-      + (t16*(t2*t790 + t41*t794*t5) + (t228*t90 + k7*(-t798 + t799))) + t796*(t4*t175 + t210*t3 - t81*t181) + t786*t231
-      + t213*t804;
-  const Pair t810 = t76*t809;
-  const Pair t811 = t755*t41;
-  const Pair t812 = t483*t481;
-  const Pair t813 = t744*t812;
-  const Pair t814 = Pair{k91, k40};
-  const Pair t815 = Pair{k68, -k69};
-  const Pair t816 = Pair{k18, k52};
-  const Pair t817 = Pair{k91, k47};
-  const Pair t818 = t773*(t41*t481);
-  const Pair t819 = Pair{k87, -k79};
-  const Pair t820 = Pair{k14, k38};
-  const Pair t821 = t816*t507 - t489*t811 + t781*t724 + k7*(t325*(t41*t543) + t328*t529)
-      + (t813 + t820*t482 + t818 + t509*t815 + t321*(t530 + t545) + t492*(t502*k29 + t498*t817)) + t510*t814 + t556*t323
-      + t775*t819;
-  const Pair t822 = t821*t357;
-  const Pair t823 = Pair{k35, k75};
-  const Pair t824 = t823*t789;
-  const Pair t825 = t824 + t108 + t113;
-  const Pair t826 = Pair{s_FL_HAA, -s_FR_HAA};
-  const Pair t827 = t16*t78*t91;
-  const Pair t828 = k7*t90;
-  const Pair t829 = t78*t828;
-  const Pair t830 = t204*t710;
-  const Pair t831 = t206*t710;
-  const Pair t832 = t224 + (t827 + (t830 + t831) + t829) + (t16*t210 + t175*k36) + t225;
-  const Pair t833 = t72*t832;
-  const Pair t834 = (t825*t826 + t833)*t201;
-  const Pair t835 = Pair{-k31, k45};
-  const Pair t836 = t2*t112;
-  const Pair t837 = Pair{s_FL_HFE, -s_FR_HFE};
-  const Pair t838 = -t106*t837;
-  const Pair t839 = t835*(t745*t792 + t836 + t838);
-  const Pair t840 = t63*t201;
-  const Pair t841 = Pair{qd[4], -qd[4]};
-  const Pair t842 = t204*t662;
-  const Pair t843 = t173*(t807*t41);
-  const Pair t844 = (t840 - t841*t194 + t258)*t710 + t842 + t174*k83 - t843 + t10*(t836 + t838) + t2*t232 - t5*t226;
-  const Pair t845 = t72*t844;
-  const Pair t846 = t736*t328;
-  const Pair t847 = t483*t361;
-  const Pair t848 = t505*t847;
-  const Pair t849 = t361*t506;
-  const Pair t850 = t518*(t848 + t849 - t846 - t41*t731*t325);
-  const double t851 = t741[0] + (qd[4]*t742 - t743*qd[3] - t810[0] + t822[1]) + (t850[1] - t810[1] + t839[1]) + t834[1]
-      + t785[0] + (t850[0] - t822[0] + t839[0] + t741[1] + t834[0] - t785[1] - (t845[0] + t845[1]));
-  const double t852 = t659[1];
-  const double t853 = t632[0];
-  const double t854 = t632[1];
-  const double t855 = t637[1];
-  const double t856 = t659[0];
-  const double t857 = k81*qd[12];
-  const double t858 = t505[0];
-  const double t859 = t483[0];
-  const double t860 = t859*k82;
-  const double t861 = t343[0];
-  const double t862 = t344[0];
-  const double t863 = tau[12] + t861*t616 - (t611*(t857 + t860 + k50*t858) + k74*(t517[0] - t525[0])
-                                             + k62*(t732[0] - t737[0]) - s_HL_HFE*t783[0] - t770[0]*c_HL_HFE)
-      - t627*t862;
-  const double t864 = t672[1];
-  const double t865 = t672[0];
-  const double t866 = t652[1];
-  const double t867 = tau[5] - t704[1] - t704[0] - t627*t702 - t170*t703 - t852*t471 - t600*t864 - t851
-      - (t853*t169 + t308*t854 + t460*t866 + t855*t310 + t856*t863 + t865*t236);
-  const double t868 = t565[1];
-  const Pair t869 = t72*t24;
-  const Pair t870 = t72*t629 - t76*t628;
-  const Pair t871 = t21*t870;
-  const Pair t872 = t634*t76;
-  const Pair t873 = (t474*t201 + t869 + t872 - t20*t871)*t26;
-  const Pair t874 = t663*t72;
-  const Pair t875 = t603*t201;
-  const Pair t876 = t55*(t0*t870*t14 - (t874 + t875 - t671*t76) - t40*t873);
-  const Pair t877 = t54*t876;
-  const Pair t878 = t877*t604;
-  const Pair t879 = t643*t479 - t642*t357;
-  const Pair t880 = t879*t316;
-  const Pair t881 = -t679;
-  const Pair t882 = t312*t479;
-  const Pair t883 = t319*(t881 + (t647*t479 + t882) - t315*t880);
-  const Pair t884 = t318*t883;
-  const Pair t885 = t565*t884;
-  const Pair t886 = t870*t473;
-  const Pair t887 = t514*t564;
-  const Pair t888 = t653*t479;
-  const Pair t889 = t356*(t880*t342 - (t887 + t888 - t563*t658) - t883*t345);
-  const Pair t890 = t889*t355;
-  const Pair t891 = t566*t890;
-  const Pair t892 = t25*t873;
-  const Pair t893 = t892*t475;
-  const Pair t894 = t879*t559;
-  const Pair t895 = t645*t880;
-  const Pair t896 = t673*t876;
-  const Pair t897 = t871*t630;
-  const Pair t898 = t883*t675;
-  const Pair t899 = t660*t889;
-  const Pair t900 = t638*t873;
-  const Pair t901 = -t41*t680*t357 + t648*t479;
-  const Pair t902 = t901*t479;
-  const Pair t903 = t365*t512;
-  const Pair t904 = t667*t200;
-  const Pair t905 = t869 + t872;
-  const Pair t906 = t76*t905;
-  const Pair t907 = t881 + t882;
-  const Pair t908 = t907*t357;
-  const Pair t909 = t76*t684 + t635;
-  const Pair t910 = t72*t909;
-  const double t911 = -(t895[0] + t895[1] + (t897[0] + t897[1]) + t898[0] + t898[1] + (t900[0] + t900[1])
-                        + (t902[1] + (t903[0] + (t904[0] + t904[1]) + t903[1] - (t906[0] + t906[1]) - t908[0] - t908[1]
-                                      + (t910[1] + t910[0])) - t902[0]) + t896[1] + t899[0] + (t896[0] + t899[1]));
-  const double t912 = t911*t700;
-  const double t913 = t699*t912;
-  const double t914 = t29[1] + t326[1] + (t29[0] + t329[0]) + (t30[0] + t329[1] + (t30[1] + t326[0]));
-  const double t915 = t886[0] - t914 + t886[1] + (t894[1] + t894[0]) - t893[1] - t885[1] - (t885[0] + t893[0]) - t878[0]
-      - t891[0] - (t891[1] + t878[1]) - t701*t913;
-  const Pair t916 = t870*t871;
-  const Pair t917 = t901*t357;
-  const Pair t918 = t892*t873;
-  const Pair t919 = t76*t909;
-  const Pair t920 = t880*t879;
-  const Pair t921 = t877*t876;
-  const Pair t922 = t907*t479;
-  const Pair t923 = t889*t890;
-  const Pair t924 = t883*t884;
-  const Pair t925 = t72*t905;
-  const double t926 = k106 + t698 - t916[1] + t925[0] - t920[1] + t922[1] + t919[0] - t918[1] - t924[0]
-      + (t925[1] - t916[0] - t920[0] + t922[0] + t919[1] - t918[0] - t917[0] + (t917[1] - t924[1])) - t921[1] - t921[0]
-      - (t923[1] + t923[0]) - t912*t913;
-  const double t927 = 1.0/t926;
-  const double t928 = t915*t927;
-  const Pair t929 = Pair{c_FL_HAA, -c_FR_HAA};
-  const Pair t930 = t76*t832;
-  const Pair t931 = -t825*t929 + t930;
-  const Pair t932 = t931*t201;
-  const Pair t933 = t784*t357;
-  const Pair t934 = t558*t880;
-  const Pair t935 = Pair{-k86, k78};
-  const Pair t936 = -t41*t719*t357 + t739*t363;
-  const Pair t937 = t935*t936;
-  const double t938 = t883[0];
-  const double t939 = t871[1];
-  const Pair t940 = t76*t844;
-  const double t941 = t871[0];
-  const Pair t942 = t479*t821;
-  const Pair t943 = t72*t809;
-  const double t944 = t889[0];
-  const double t945 = t876[1];
-  const double t946 = t873[0];
-  const double t947 = t883[1];
-  const double t948 = t876[0];
-  const double t949 = t873[1];
-  const double t950 = t889[1];
-  const double t951 = tau[4] + qd[5]*(t742 + qd[3]*k97) - t934[0] - t942[1] + (t942[0] - t934[1] + (t943[0] + t943[1]))
-      - t460*t947 + (t932[0] + (t937[1] - t938*t627)) - t950*t471 + (t933[0] - t933[1] - (t940[1] + t940[0]))
-      + (t937[0] - (t308*t939 + t941*t169) + t932[1] - (t946*t170 + t949*t310) - t944*t863 - (t600*t945 + t236*t948))
-      - t867*t912;
-  const double t952 = t473[1];
-  const Pair t953 = t479*t512;
-  const Pair t954 = t953*t336 + t341 + t338;
-  const Pair t955 = t954*t316;
-  const Pair t956 = t879*t955;
-  const Pair t957 = t189*t472 + t9 + t13;
-  const Pair t958 = t0*t957;
-  const Pair t959 = t26*(t20*t958 - (t37 + t474*t200));
-  const Pair t960 = t959*t892;
-  const Pair t961 = t21*t957;
-  const Pair t962 = t630*t961;
-  const Pair t963 = (-(t330*t953 + t334) + t315*t955)*t319;
-  const Pair t964 = t675*t963;
-  const Pair t965 = t55*(t200*t603 - t961*t14 + t52 - t959*t40);
-  const Pair t966 = t673*t965;
-  const Pair t967 = t645*t955;
-  const Pair t968 = t356*(t354 + (t564*t512 - t342*t955) - t345*t963);
-  const Pair t969 = t660*t968;
-  const Pair t970 = -t349*t339 + t41*t352*t325;
-  const Pair t971 = t970*t479;
-  const Pair t972 = t2*t51 - t48*t837;
-  const Pair t973 = t972*t72;
-  const Pair t974 = t959*t638;
-  const double t975 = t962[0] + t967[1] + (t967[0] - t962[1])
-      - (t664[0] + t654[1] + t664[1] - t971[1] + (t668[1] + t668[0] + t654[0] + (t655[1] + t655[0]) + t971[0])
-         + (t973[0] - t973[1])) - t964[1] - t974[0] - (t974[1] + t964[0]) - t966[1] - t969[0] - (t969[1] + t966[0]);
-  const double t976 = t975*t700;
-  const Pair t977 = t884*t963;
-  const Pair t978 = t968*t890;
-  const Pair t979 = t877*t965;
-  const Pair t980 = t870*t961;
-  const Pair t981 = t330*t512;
-  const Pair t982 = t972*t76;
-  const Pair t983 = t970*t357;
-  const Pair t984 = t200*t31;
-  const double t985 = t981[1] + t984[1] + (t984[0] + t981[0]) + t875[0] + t875[1] + (t874[1] + t888[0]) + t982[1]
-      + (t983[1] - t983[0]) + (t874[0] + t887[1] + (t888[1] + t887[0]) - t982[0]);
-  const double t986 = t956[0] + t956[1] + (t980[0] - t980[1]) - t960[1] - (t960[0] + t985) - (t977[0] + t977[1])
-      - t978[0] - t978[1] - (t979[0] + t979[1]) - t976*t913;
-  const double t987 = t986*t927;
-  const Pair t988 = Pair{-k5, k6};
-  const Pair t989 = t988*(t108 + t113);
-  const Pair t990 = t361*(t479*t516 - t524*t357);
-  const Pair t991 = t2*t226;
-  const Pair t992 = Pair{k62, -k63};
-  const Pair t993 = t992*(-t746*t325 + t328*t731);
-  const Pair t994 = k50*t526;
-  const Pair t995 = t931*t200;
-  const Pair t996 = t361*(t787 + t788);
-  const Pair t997 = t812*t772;
-  const Pair t998 = t783*t328;
-  const Pair t999 = Pair{k81, k82};
-  const Pair t1000 = t482*t999;
-  const Pair t1001 = t89*t662;
-  const Pair t1002 = t87*t1001;
-  const Pair t1003 = t770*t325;
-  const Pair t1004 = k83*t789;
-  const Pair t1005 = Pair{k51, k90};
-  const Pair t1006 = t100*t1005;
-  const Pair t1007 = t232*t5;
-  const Pair t1008 = Pair{-k85, k77};
-  const Pair t1009 = t1008*t936;
-  const double t1010 = t989[1] + (t990[1] + t1002[0] + (t990[0] + t996[0]) + (t994[1] + t996[1] + (t997[0] + t1000[1]))
-                                  + (t1002[1] + qd[5]*(qd[4]*k97 + t743) + t1004[0] + (t1004[1] + t1006[1])
-                                     + (t1000[0] + t1006[0] + (t997[1] + t994[0])))) + t993[1]
-      + (t989[0] + t993[0] - t991[0]) + t1009[1] + (t995[0] + (t998[1] - t998[0] - t991[1] - (t1003[1] + t1007[1])))
-      + (t995[1] + (t1009[0] - (t1003[0] + t1007[0])));
-  const double t1011 = t959[1];
-  const double t1012 = t965[1];
-  const double t1013 = t965[0];
-  const double t1014 = t959[0];
-  const double t1015 = t963[0];
-  const Pair t1016 = t558*t955;
-  const double t1017 = t958[0];
-  const double t1018 = t968[1];
-  const double t1019 = t963[1];
-  const double t1020 = -t958[1];
-  const double t1021 = t968[0];
-  const double t1022 = tau[3] + t1016[1] + t1016[0] - t1015*t627 - t1011*t310
-      + (t1017*t169 - t1020*t308 - t1019*t460 - t170*t1014) - t600*t1012 - (t1018*t471 + t863*t1021)
-      - (t1010 + t1013*t236) - t976*t867 - t951*t987;
-  const Pair t1023 = t5*t51;
-  const Pair t1024 = t54*t965;
-  const Pair t1025 = t965*t1024;
-  const Pair t1026 = t959*t25;
-  const Pair t1027 = t1026*t959;
-  const double t1028 = t926*t987;
-  const Pair t1029 = t955*t954;
-  const Pair t1030 = t968*t355;
-  const Pair t1031 = t1030*t968;
-  const Pair t1032 = t318*t963;
-  const Pair t1033 = t963*t1032;
-  const double t1034 = t976*t699;
-  const Pair t1035 = t957*t961;
-  const double t1036 = k107 - t350[0] + t1023[1] - (t1023[0] + t49[0])
-      - (t1029[0] + (t49[1] + t353[0]) + (t1029[1] + (t350[1] + t353[1]))) + (t692 - (t1035[1] + t1035[0])) - t1033[1]
-      - t1033[0] - (t1027[0] + t1027[1]) - t1025[0] - t1031[0] - (t1025[1] + t1031[1]) - t1034*t976 - t1028*t987;
-  const double t1037 = 1.0/t1036;
-  const Pair t1038 = t559*t954;
-  const Pair t1039 = t604*t1024;
-  const Pair t1040 = t566*t1030;
-  const Pair t1041 = t565*t1032;
-  const Pair t1042 = t357*t364;
-  const double t1043 = t601[1] + t562[0] + (t601[0] + t562[1]) - t602[0] - t602[1] + (t1042[0] - t1042[1]);
-  const Pair t1044 = t1026*t475;
-  const Pair t1045 = t957*t473;
-  const double t1046 = t1043 - (t1038[1] + t1038[0]) + (t1045[1] - t1045[0]) - t1041[1] - t1041[0]
-      - (t1044[0] + t1044[1]) - t1039[0] - t1039[1] - (t1040[1] + t1040[0]) - t1034*t701 - t1028*t928;
-  const double t1047 = t1037*t1046;
-  const double t1048 = t473[0];
-  const Pair t1049 = t825*t72;
-  const Pair t1050 = t719*t357;
-  const Pair t1051 = t739*t479;
-  const double t1052 = t566[0];
-  const double t1053 = t604[0];
-  const double t1054 = t560[0] + tau[2] + t560[1] - t606*t627
-      - (t1050[1] + k108*t70 + t930[1] + (t1050[0] + t930[0]) - t1051[1] + t1049[1] - (t1049[0] + t1051[0]))
-      + (t308*t952 + t1048*t169 - t868*t460) - t863*t1052 - t236*t1053 - (t170*t476 + t561*t310 + t567*t471 + t600*t605)
-      - t701*t867 - t928*t951 - t1022*t1047;
-  const Pair t1055 = t360*t1032;
-  const Pair t1056 = t638*t239;
-  const Pair t1057 = t660*t366;
-  const Pair t1058 = t360*t675;
-  const Pair t1059 = (t0*t237*t14 - t667 - t40*t239)*t55;
-  const Pair t1060 = t1059*t673;
-  const Pair t1061 = t238*t630;
-  const Pair t1062 = t645*t359;
-  const double t1063 = t914 - t1061[0] - t1062[1] - (t1061[1] + t1062[0]) - t1056[1] - t1056[0] - (t1058[1] + t1058[0])
-      - t1057[0] - t1060[0] - (t1060[1] + t1057[1]);
-  const double t1064 = t1063*t700;
-  const Pair t1065 = t238*t957;
-  const Pair t1066 = t1059*t1024;
-  const Pair t1067 = t359*t954;
-  const Pair t1068 = t1026*t239;
-  const Pair t1069 = t1030*t366;
-  const Pair t1070 = t479*t364;
-  const double t1071 = t666[0] + t362[1] + (t362[0] + t666[1]) + t665[0] + t665[1] + (t1070[1] - t1070[0]);
-  const Pair t1072 = t238*t870;
-  const Pair t1073 = t359*t879;
-  const Pair t1074 = t892*t239;
-  const Pair t1075 = t1059*t877;
-  const Pair t1076 = t890*t366;
-  const Pair t1077 = t360*t884;
-  const double t1078 = -(t1072[0] + t1072[1] + t1073[1] + t1073[0] + t1074[0] + t1074[1] + (t1077[1] + t1077[0])
-                         + t1075[1] + t1076[0] + (t1076[1] + t1075[0]) + t1064*t913);
-  const double t1079 = t1078*t927;
-  const double t1080 = t1065[0] + (t1067[1] + t1067[0]) - (t1065[1] + t1071) - t1055[1] - t1055[0]
-      - (t1068[1] + t1068[0]) - t1066[0] - t1066[1] - (t1069[1] + t1069[0]) - t1034*t1064 - t1028*t1079;
-  const double t1081 = t1080*t1037;
-  const double t1082 = t1036*t1047;
-  const Pair t1083 = t54*t604;
-  const Pair t1084 = t1083*t1059;
-  const Pair t1085 = t318*t565;
-  const Pair t1086 = t360*t1085;
-  const double t1087 = t926*t928;
-  const Pair t1088 = t238*t472;
-  const Pair t1089 = t25*t475;
-  const Pair t1090 = t1089*t239;
-  const Pair t1091 = t566*t355;
-  const Pair t1092 = t1091*t366;
-  const double t1093 = t701*t699;
-  const Pair t1094 = t336*t479;
-  const Pair t1095 = t359*t1094;
-  const double t1096 = t1088[0] + t1088[1] + (t1095[1] + t1095[0]) - t1086[1] - t1090[1] - (t1090[0] + t1086[0])
-      - t1084[1] - t1092[0] - (t1084[0] + t1092[1]) - t1093*t1064 - t1087*t1079 - t1081*t1082;
-  const Pair t1097 = t473*t472;
-  const Pair t1098 = t566*t1091;
-  const Pair t1099 = t1085*t565;
-  const Pair t1100 = t475*t1089;
-  const Pair t1101 = t1083*t604;
-  const Pair t1102 = t559*t1094;
-  const double t1103 = k108 - t1102[0] - t1097[1] - (t1097[0] + t1102[1]) - t1099[0] - t1100[0] - (t1100[1] + t1099[1])
-      - t1098[0] - t1101[0] - (t1098[1] + t1101[1]) - t1093*t701 - t928*t1087 - t1047*t1082;
-  const double t1104 = 1.0/t1103;
-  const double t1105 = t1096*t1104;
-  const Pair t1106 = t825*t76;
-  const double t1107 = t1059[0];
-  const Pair t1108 = t558*t359;
-  const double t1109 = t366[0];
-  const double t1110 = t1059[1];
-  const double t1111 = t238[0];
-  const double t1112 = t238[1];
-  const double t1113 = t239[0];
-  const double t1114 = t360[0];
-  const double t1115 = t360[1];
-  const double t1116 = tau[1] - t1108[0] - t1108[1] - t1114*t627
-      - (t833[1] + t244*k108 + t720[0] + (t720[1] + t833[0]) + t740[0] + t740[1] + (t1106[0] - t1106[1])) - t1113*t170
-      - t863*t1109 - t600*t1110 - (t240*t310 + (t1111*t169 + t308*t1112 + t1115*t460) + t367*t471 + t1107*t236)
-      - t1064*t867 - t951*t1079 - t1081*t1022 - t1054*t1105;
-  const Pair t1117 = t360*t318;
-  const Pair t1118 = t641*Pair{k60, -k61};
-  const Pair t1119 = (t315*t1118 - t41*t364)*t319;
-  const Pair t1120 = t1117*t1119;
-  const Pair t1121 = t641*t316;
-  const Pair t1122 = t356*(-t1119*t345 - t1121*(t41*t342));
-  const Pair t1123 = t355*t366;
-  const Pair t1124 = t1122*t1123;
-  const Pair t1125 = t27*t892;
-  const Pair t1126 = t22*t870;
-  const Pair t1127 = t890*t1122;
-  const Pair t1128 = t645*t1121;
-  const Pair t1129 = t27*t638;
-  const Pair t1130 = t660*t1122;
-  const Pair t1131 = t1119*t675;
-  const Pair t1132 = t22*t630;
-  const Pair t1133 = t56*t673;
-  const double t1134 = t1128[0] - t1043 - t1128[1] + (t1132[1] + t1132[0]) - t1129[0] - t1129[1] - (t1131[1] + t1131[0])
-      - t1130[0] - t1133[0] - (t1130[1] + t1133[1]);
-  const double t1135 = t1134*t700;
-  const Pair t1136 = t877*t56;
-  const Pair t1137 = t1121*t879;
-  const Pair t1138 = t1119*t884;
-  const double t1139 = t1071 + t1126[0] + t1126[1] + (t1137[0] - t1137[1]) - t1125[1] - t1125[0] - (t1138[0] + t1138[1])
-      - t1127[1] - t1136[0] - (t1136[1] + t1127[0]) - t1135*t913;
-  const double t1140 = t1139*t927;
-  const double t1141 = t926*t1079;
-  const Pair t1142 = t1121*t358;
-  const double t1143 = t1081*t1036;
-  const Pair t1144 = t957*t22;
-  const Pair t1145 = t1121*t954;
-  const Pair t1146 = t1030*t1122;
-  const Pair t1147 = t56*t1024;
-  const Pair t1148 = t1026*t27;
-  const Pair t1149 = t1119*t1032;
-  const double t1150 = t1144[1] + (t1145[1] - t1145[0]) - t1144[0] - t1149[1] - t1149[0] - (t1148[0] + t1148[1])
-      - t1146[1] - t1147[1] - (t1147[0] + t1146[0]) - t1034*t1135 - t1140*t1028;
-  const double t1151 = t1150*t1037;
-  const Pair t1152 = t1059*t54;
-  const Pair t1153 = t56*t1152;
-  const Pair t1154 = t25*t239;
-  const Pair t1155 = t27*t1154;
-  const double t1156 = t1064*t699;
-  const Pair t1157 = t22*t237;
-  const double t1158 = t1103*t1105;
-  const Pair t1159 = t1091*t1122;
-  const Pair t1160 = t1121*t1094;
-  const Pair t1161 = t22*t472;
-  const Pair t1162 = t1119*t1085;
-  const Pair t1163 = t27*t1089;
-  const Pair t1164 = t1083*t56;
-  const double t1165 = t1160[1] - t1161[1] - (t1160[0] + t1161[0]) - t1162[1] - t1162[0] - (t1163[1] + t1163[0])
-      - t1159[1] - t1164[0] - (t1159[0] + t1164[1]) - t1093*t1135 - t1140*t1087 - t1151*t1082;
-  const double t1166 = t1165*t1104;
-  const double t1167 = t1142[0] - t1142[1] + (t1157[1] + t1157[0]) - t1120[0] - t1155[1] - (t1120[1] + t1155[0])
-      - t1124[1] - t1153[1] - (t1153[0] + t1124[0]) - t1156*t1135 - t1140*t1141 - t1143*t1151 - t1158*t1166;
-  const Pair t1168 = t366*t1123;
-  const Pair t1169 = t360*t1117;
-  const Pair t1170 = t238*t237;
-  const Pair t1171 = t239*t1154;
-  const Pair t1172 = t359*t358;
-  const Pair t1173 = t1059*t1152;
-  const double t1174 = k108 - t1170[1] - t1170[0] - (t1172[1] + t1172[0]) - t1169[1] - t1171[0] - (t1171[1] + t1169[0])
-      - t1168[1] - t1168[0] - (t1173[0] + t1173[1]) - t1064*t1156 - t1141*t1079 - t1081*t1143 - t1158*t1105;
-  const double t1175 = 1.0/t1174;
-  const double t1176 = t1167*t1175;
-  const double t1177 = t27[0];
-  const double t1178 = t1119[0];
-  const double t1179 = t27[1];
-  const double t1180 = t1122[1];
-  const Pair t1181 = t89*t361;
-  const Pair t1182 = t173*t1181;
-  const Pair t1183 = t106*t5;
-  const Pair t1184 = t174*t361;
-  const double t1185 = t848[1] + k109*t258 + t848[0] + t849[1] + (t1182[0] + t1182[1] + t1184[1] + (t849[0] + t1184[0]))
-      + t747[1] - t846[0] - (t747[0] + t846[1]) + (t836[0] - t1183[1] - (t1183[0] + t836[1]));
-  const double t1186 = t56[1];
-  const double t1187 = t1122[0];
-  const Pair t1188 = t558*t1121;
-  const double t1189 = t22[0];
-  const double t1190 = t22[1];
-  const double t1191 = t1119[1];
-  const double t1192 = t1190*t308 - t1178*t627 - t460*t1191 + (t1188[0] - t1185 + (tau[0] - t1188[1] + t1189*t169))
-      - t863*t1187 - t600*t1186 - (t57*t236 + (t170*t1177 + t1179*t310 + t1180*t471)) - t867*t1135 - t1140*t951
-      - t1022*t1151 - t1166*t1054 - t1116*t1176;
-  const Pair t1193 = t27*t25*t27;
-  const Pair t1194 = t56*t54*t56;
-  const Pair t1195 = t355*t1122*t1122;
-  const Pair t1196 = t22*t7;
-  const Pair t1197 = t1119*t318*t1119;
-  const Pair t1198 = t1121*t641;
-  const double t1199 = k108 - t1196[1] - t1198[1] - (t1196[0] + t1198[0]) - t1193[1] - t1197[0] - (t1197[1] + t1193[0])
-      - t1194[1] - t1194[0] - (t1195[0] + t1195[1]) - t699*t1135*t1135 - t1140*t926*t1140 - t1036*t1151*t1151
-      - t1166*t1103*t1166 - t1176*t1174*t1176;
-  const double t1200 = 1.0/t1199;
-  const double t1201 = t1192*t1200;
-  const double t1202 = -t1201*t1176 + t1116*t1175;
-  const double t1203 = t1054*t1104 - t1166*t1201 - t1202*t1105;
-  const double t1204 = t1037*t1022 - t1201*t1151 - t1081*t1202 - t1203*t1047;
-  const double t1205 = t951*t927 - t1140*t1201 - t1202*t1079 - t928*t1203 - t1204*t987;
-  const double t1206 = t700*t867 - t1201*t1135 - t1202*t1064 - t701*t1203 - t976*t1204 - t912*t1205;
-  const double t1207 = t55[0];
-  const double t1208 = t236*t1207 - t57*t1201 - t1107*t1202 - t1203*t1053 - t1013*t1204 - t948*t1205 - t865*t1206;
-  const double t1209 = t26[0];
-  const double t1210 = t1209*t170 - t1177*t1201 - t1113*t1202 - t1203*t476 - t1204*t1014 - t946*t1205 - t703*t1206
-      - t1208*t171;
-  const double t1211 = t1201*t1189 + t169*k0 - t1202*t1111 + t1048*t1203 + t1204*t1017 - t941*t1205 - t853*t1206
-      + t1208*t227 - t1210*t158;
-  const double t1212 = t55[1];
-  const double t1213 = t600*t1212 - t1201*t1186 - t1202*t1110 - t605*t1203 - t1012*t1204 - t945*t1205 - t864*t1206;
-  const double t1214 = t26[1];
-  const double t1215 = t1214*t310 - t1179*t1201 - t1202*t240 - t561*t1203 - t1204*t1011 - t949*t1205 - t855*t1206
-      - t599*t1213;
-  const double t1216 = t308*k1 + t1190*t1201 - t1202*t1112 + t1203*t952 - t1020*t1204 - t939*t1205 - t854*t1206
-      - t568*t1213 - t1215*t309;
-  const double t1217 = t356[0];
-  const double t1218 = t863*t1217 - t1187*t1201 - t1202*t1109 - t1203*t1052 - t1204*t1021 - t944*t1205 - t856*t1206;
-  const double t1219 = t319[0];
-  const double t1220 = t1219*t627 - t1201*t1178 - t1202*t1114 - t606*t1203 - t1015*t1204 - t938*t1205 - t1206*t702
-      - t862*t1218;
-  const double t1221 = t359[0];
-  const double t1222 = t646[0];
-  const double t1223 = t559[0];
-  const double t1224 = t880[0];
-  const double t1225 = t955[0];
-  const double t1226 = t1121[0];
-  const double t1227 = t861*t1218 + (t616*k60 + t1226*t1201 - t1202*t1221 + t1203*t1223 + t1225*t1204 - t1224*t1205
-                                     - t1222*t1206) - t615*t1220;
-  const double t1228 = t356[1];
-  const double t1229 = t1228*t471 - t1201*t1180 - t367*t1202 - t1203*t567 - t1018*t1204 - t950*t1205 - t852*t1206;
-  const double t1230 = t319[1];
-  const double t1231 = t460*t1230 - t1201*t1191 - t1115*t1202 - t868*t1203 - t1019*t1204 - t947*t1205 - t866*t1206
-      - t1229*t461;
-  const double t1232 = t559[1];
-  const double t1233 = t880[1];
-  const double t1234 = t955[1];
-  const double t1235 = t359[1];
-  const double t1236 = t1121[1];
-  const double t1237 = t646[1];
-  const double t1238 = t1229*t463 + (t1232*t1203 + (t457*k61 - t1201*t1236 - t1235*t1202) + t1204*t1234 - t1205*t1233
-                                     - t1237*t1206) - t1231*t458;
-  const double t1239 = q[5]*0.5;
-  const double t1240 = q[6]*0.5;
-  const double t1241 = t1240*q[3];
-  const double t1242 = 4.0*(t1239*q[4] + t1241);
-  const double t1243 = t1242*k34;
-  const double t1244 = -0.5*q[3];
-  const double t1245 = q[4]*0.5;
-  const double t1246 = t1240*q[6];
-  const double t1247 = q[5]*t1239;
-  const double t1248 = t1244*q[3] - t1245*q[4] + (t1246 + t1247);
-  const double t1249 = t1248*k33;
-  const double t1250 = c_FL_HAA*t1243 + s_FL_HAA*t1249;
-  const double t1251 = t1250*s_FL_HFE;
-  const double t1252 = -q[6]*t1239 + q[5]*t1240;
-  const double t1253 = t1252 - (t1245*q[3] + t1244*q[4]);
-  const double t1254 = -k33*t1253;
-  const double t1255 = c_FL_HFE*t1254;
-  const double t1256 = -t158 + 1.0;
-  const double t1257 = s_FL_HFE*t1254 + c_FL_HFE*t1250;
-  const double t1258 = s_FL_KFE*t1257 - (t1255 - t1251)*c_FL_KFE;
-  const double t1259 = t1258*k2;
-  const double t1260 = k7*(t1251 - t1255) + k8*t1257 + t1256*t1259;
-  const double t1261 = k33;
-  const Pair t1262 = Pair{-k33, t1261};
-  const Pair t1263 = Pair{k34, -k34};
-  const Pair t1264 = -t1248*t1262*t357 + t1242*t1263*t479;
-  const double t1265 = k33*t1253;
-  const Pair t1266 = t1264*t325 - t1265*t339;
-  const Pair t1267 = t339*t1264;
-  const Pair t1268 = t1265*t325;
-  const Pair t1269 = t1266*t322 - t41*(-t1267 - t1268)*t311;
-  const Pair t1270 = t1269*t323;
-  const Pair t1271 = t1121*t1270;
-  const double t1272 = -k33*t1248;
-  const double t1273 = t1272*s_HR_HAA;
-  const double t1274 = c_HR_HAA*t1243;
-  const double t1275 = t1273 - t1274;
-  const double t1276 = c_HR_HFE*t1275 + t1265*s_HR_HFE;
-  const double t1277 = -c_HR_HFE*t1265 + t1275*s_HR_HFE;
-  const double t1278 = s_HR_KFE*t1276 + t1277*c_HR_KFE;
-  const double t1279 = k67*t1278;
-  const double t1280 = t458*t1279 - (k65*t1276 + k7*t1277 + t1279);
-  const Pair t1281 = t646*t1270;
-  const double t1282 = c_FL_HAA*t1249 - s_FL_HAA*t1243;
-  const double t1283 = t1282*k2;
-  const double t1284 = t227*t1259 + (t1250*k35 + (-c_FL_KFE*t1283 + t1282*k36)*c_FL_HFE
-                                     + (s_FL_KFE*t1283 + t1282*k8)*s_FL_HFE) - t1260*t171;
-  const double t1285 = t1270[0];
-  const double t1286 = s_HL_HAA*t1243;
-  const double t1287 = t1272*c_HL_HAA;
-  const double t1288 = t1286 + t1287;
-  const double t1289 = (-t1287 - t1286)*k66;
-  const double t1290 = -t615 + 1.0;
-  const double t1291 = t1290*t1285 + (t1266[0]*k64 + k7*(t1267[0] + t1268[0]));
-  const double t1292 = t861*t1285 - (k74*t1264[0] - (k7*t1288 - t1289*c_HL_KFE)*c_HL_HFE
-                                     - (s_HL_KFE*t1289 - k64*t1288)*s_HL_HFE) - t1291*t862;
-  const Pair t1293 = t196*t1248;
-  const Pair t1294 = t1293*t826 + t72*t1243;
-  const Pair t1295 = t1294*t5;
-  const double t1296 = -k33;
-  const Pair t1297 = Pair{-k33, t1296}*t1253;
-  const Pair t1298 = t2*t1297;
-  const Pair t1299 = t4*(t1253*t793*t5 + t1294*t107) - (-t1295 + t1298)*t110;
-  const Pair t1300 = t1299*t6;
-  const double t1301 = t1300[1];
-  const Pair t1302 = t1293*t929 - t76*t1243;
-  const Pair t1303 = t6*t1302;
-  const Pair t1304 = t16*t1302 + t1303*t4;
-  const Pair t1305 = t1302*k36 - t1303*t3;
-  const Pair t1306 = t1294*t2 + t5*t1297;
-  const Pair t1307 = t1295 - t1298;
-  const double t1308 = t1301*t309 - (t1307[1]*k36 - t1306[1]*k9 + t1301);
-  const double t1309 = t568*t1301 - (t1294[1]*k75 - t1304[1]*s_FR_HFE - c_FR_HFE*t1305[1]) - t1308*t599;
-  const Pair t1310 = Pair{k33, t1296};
-  const Pair t1311 = t321*t1266 + k7*(t328*t1264 + t1310*t1253*t325) + t1270;
-  const Pair t1312 = t1311*t357;
-  const Pair t1313 = k7*t1307 + t1306*t16 + t213*t1299;
-  const Pair t1314 = t76*t1313;
-  const Pair t1315 = Pair{k110, k111};
-  const Pair t1316 = t1253*t1315 - t1305*t5 + t2*t1304;
-  const Pair t1317 = t72*t1316;
-  const Pair t1318 = t1272*t479;
-  const Pair t1319 = t1243*t357;
-  const Pair t1320 = t1318 + t1319;
-  const Pair t1321 = (-t1318 - t1319)*t323;
-  const Pair t1322 = t777*t1320 + t1321*t487;
-  const Pair t1323 = Pair{-k110, k111};
-  const Pair t1324 = -t1321*t311 + k7*t1320;
-  const Pair t1325 = t1323*t1253 - t1322*t325 + t1324*t339;
-  const Pair t1326 = t1325*t479;
-  const double t1327 = s_HR_HAA*t1243;
-  const double t1328 = t1272*c_HR_HAA;
-  const double t1329 = k67*(-t1327 - t1328);
-  const double t1330 = t1327 + t1328;
-  const double t1331 = k80*(t1274 - t1273) - s_HR_HFE*(-s_HR_KFE*t1329 + t1330*k65)
-      + c_HR_HFE*(k7*t1330 - t1329*c_HR_KFE) - t463*t1279 - t461*t1280;
-  const Pair t1332 = t1300*t632;
-  const double t1333 = t1281[1] - t1281[0] + (t1332[1] - t1332[0]) - t866*t1280
-      - ((t1312[1] - (t1314[1] + t1317[1]) - (t1317[0] + t1326[1]) + (t1326[0] - t1314[0] - t1312[0])) + t1308*t855)
-      - (t1291*t702 + t1260*t703) - t1284*t865 - t852*t1331 - (t856*t1292 + t1309*t864);
-  const Pair t1334 = t473*t1300;
-  const Pair t1335 = t559*t1270;
-  const Pair t1336 = t880*t1270;
-  const Pair t1337 = t76*t1316;
-  const Pair t1338 = t1325*t357;
-  const Pair t1339 = t1300*t871;
-  const Pair t1340 = t1313*t72;
-  const Pair t1341 = t1311*t479;
-  const double t1342 = t1338[0] + t1339[1] + (t1340[0] - t1338[1]) - (t1336[0] + (t1337[0] + t1337[1]))
-      + (t1336[1] + (t1340[1] - t1339[0]) + (t1341[0] - t1341[1])) - t947*t1280 - (t1308*t949 + t1260*t946 + t1291*t938)
-      - t1284*t948 - t1331*t950 - (t944*t1292 + t945*t1309) - t1333*t912;
-  const Pair t1343 = t1300*t961;
-  const Pair t1344 = t955*t1270;
-  const Pair t1345 = t1324*t325;
-  const Pair t1346 = t2*t1305;
-  const Pair t1347 = t1294*t361;
-  const Pair t1348 = t328*t1322;
-  const Pair t1349 = (t479*t1243 - t1272*t357)*t361;
-  const Pair t1350 = t5*t1304;
-  const double t1351 = t1343[0] + t1344[0] + (t1343[1] - t1344[1])
-      - (t1347[0] + t1349[1] + (t1347[1] + t1349[0]) - t1345[0] - t1350[1] - (t1346[1] + t1350[0])
-         + (t1348[1] - t1345[1] - (t1346[0] + t1348[0]))) - (t1019*t1280 + t1015*t1291) - (t1260*t1014 + t1308*t1011)
-      - t1292*t1021 - t1018*t1331 - (t1012*t1309 + t1284*t1013) - t1333*t976 - t1342*t987;
-  const double t1352 = t1334[0] + t1242*k112 - t1334[1] + (t1335[0] - t1335[1]) - t868*t1280
-      - (t1260*t476 + t1308*t561 + t1291*t606) - t1284*t1053 - t1331*t567 - (t605*t1309 + t1292*t1052) - t701*t1333
-      - t1342*t928 - t1351*t1047;
-  const Pair t1353 = t22*t1300;
-  const Pair t1354 = t359*t1270;
-  const Pair t1355 = t238*t1300;
-  const double t1356 = t1248*k114 - t1355[0] + t1355[1] + (t1354[1] - t1354[0]) - t1115*t1280
-      - (t1308*t240 + t1260*t1113 + t1291*t1114) - t1284*t1107 - t367*t1331 - (t1292*t1109 + t1110*t1309) - t1333*t1064
-      - t1342*t1079 - t1081*t1351 - t1352*t1105;
-  const double t1357 = t1271[0] - t1353[1] + (t1353[0] + k113*t1253 + t1271[1]) - t1280*t1191
-      - (t1260*t1177 + t1308*t1179 + t1291*t1178) - t1284*t57 - t1309*t1186 - (t1292*t1187 + t1331*t1180) - t1333*t1135
-      - t1140*t1342 - t1351*t1151 - t1166*t1352 - t1356*t1176;
-  const double t1358 = t1357*t1200;
-  const double t1359 = q[3]*0.5;
-  const double t1360 = -0.5*q[4];
-  const double t1361 = t1359*q[3] - t1360*q[4] - (t1247 + t1246);
-  const Pair t1362 = t1361*t793;
-  const double t1363 = -t1239*(q[3]*4.0) + 4.0*q[4]*t1240;
-  const double t1364 = t1363*k34;
-  const double t1365 = t1252 + (t1359*q[4] + t1360*q[3]);
-  const Pair t1366 = Pair{k33, t1261};
-  const Pair t1367 = t1365*t1366;
-  const Pair t1368 = t72*t1364 + t76*t1367;
-  const Pair t1369 = t1362*t5 + t107*t1368;
-  const Pair t1370 = t5*t1368;
-  const Pair t1371 = t1362*t107;
-  const Pair t1372 = t1369*t4 - t110*(-t1370 + t1371);
-  const Pair t1373 = t1372*t6;
-  const Pair t1374 = t1373*t961;
-  const double t1375 = t1361*k33;
-  const double t1376 = t1375*s_FR_HFE;
-  const double t1377 = -k33*t1365;
-  const double t1378 = -s_FR_HAA*t1377 + c_FR_HAA*t1364;
-  const double t1379 = c_FR_HFE*t1378;
-  const double t1380 = s_FR_HFE*t1378;
-  const double t1381 = t1375*c_FR_HFE;
-  const double t1382 = s_FR_KFE*(t1376 - t1379) + (-t1380 - t1381)*c_FR_KFE;
-  const double t1383 = t1382*k3;
-  const double t1384 = -c_FR_HAA*t1377 - s_FR_HAA*t1364;
-  const double t1385 = t1384*k3;
-  const double t1386 = t1383*t309 - (k36*(t1381 + t1380) - (t1379 - t1376)*k9 + t1383);
-  const double t1387 = t568*t1383 - (k75*t1378 - c_FR_HFE*(-t1385*c_FR_KFE + t1384*k36)
-                                     - s_FR_HFE*(t1384*k9 + t1385*s_FR_KFE)) - t1386*t599;
-  const Pair t1388 = -t1262*t1365*t357 + t1364*t363;
-  const Pair t1389 = t1361*t1310;
-  const Pair t1390 = t1388*t325 - t1389*t328;
-  const Pair t1391 = (t1390*t322 - (-t339*t1388 - t1375*t325)*t41*t311)*t323;
-  const Pair t1392 = t1391*t955;
-  const Pair t1393 = t1364*t357;
-  const Pair t1394 = t479*t1377;
-  const Pair t1395 = t1393 + t1394;
-  const Pair t1396 = (-t1394 - t1393)*t323;
-  const Pair t1397 = k7*t1395 - t1396*t311;
-  const Pair t1398 = t1396*t487 + t777*t1395;
-  const Pair t1399 = t1361*t1323 + t339*t1397 - t1398*t325;
-  const Pair t1400 = t1399*t479;
-  const Pair t1401 = (t1370 - t1371)*k7 + (t1362*t837 + t2*t1368)*t16 + t213*t1372;
-  const Pair t1402 = t76*t1401;
-  const Pair t1403 = t1391 + (k7*(t1388*t328 + t1389*t325) + t321*t1390);
-  const Pair t1404 = t1403*t357;
-  const Pair t1405 = t929*(t196*t1365) - t76*t1364;
-  const Pair t1406 = t6*t1405;
-  const Pair t1407 = -t1406*t3 + k36*t1405;
-  const Pair t1408 = t16*t1405 + t1406*t4;
-  const Pair t1409 = t1361*t1315 - t5*t1407 + t2*t1408;
-  const Pair t1410 = t72*t1409;
-  const Pair t1411 = t1391*t646;
-  const double t1412 = t1373[0];
-  const double t1413 = t1369[0]*k8 + k7*(-t1371[0] + t1370[0]) + t1412*t1256;
-  const double t1414 = c_HL_HAA*t1364 - s_HL_HAA*t1377;
-  const double t1415 = t1414*c_HL_HFE - t1375*s_HL_HFE;
-  const double t1416 = s_HL_HFE*t1414;
-  const double t1417 = t1375*c_HL_HFE;
-  const double t1418 = -(-t1417 - t1416)*c_HL_KFE + s_HL_KFE*t1415;
-  const double t1419 = t1418*k66;
-  const double t1420 = t1415*k64 + k7*(t1416 + t1417) + t1419*t1290;
-  const double t1421 = s_HL_HAA*t1364;
-  const double t1422 = c_HL_HAA*t1377;
-  const double t1423 = t1421 + t1422;
-  const double t1424 = (-t1421 - t1422)*k66;
-  const double t1425 = t1419*t861 - (k74*t1414 - s_HL_HFE*(-k64*t1423 + t1424*s_HL_KFE)
-                                     - (-t1424*c_HL_KFE + k7*t1423)*c_HL_HFE) - t1420*t862;
-  const Pair t1426 = t1373*t632;
-  const double t1427 = t1367[0]*c_FL_HAA - s_FL_HAA*t1364;
-  const double t1428 = t1427*k2;
-  const double t1429 = t1368[0]*k35 + c_FL_HFE*(t1427*k36 - t1428*c_FL_KFE) + (t1428*s_FL_KFE + t1427*k8)*s_FL_HFE
-      + t1412*t227 - t1413*t171;
-  const double t1430 = t1377*s_HR_HAA;
-  const double t1431 = c_HR_HAA*t1364;
-  const double t1432 = t1430 - t1431;
-  const double t1433 = t1375*s_HR_HFE + c_HR_HFE*t1432;
-  const double t1434 = -c_HR_HFE*t1375 + s_HR_HFE*t1432;
-  const double t1435 = s_HR_KFE*t1433 + c_HR_KFE*t1434;
-  const double t1436 = k67*t1435;
-  const double t1437 = t1436*t458 - (t1436 + (t1433*k65 + k7*t1434));
-  const double t1438 = t1364*s_HR_HAA;
-  const double t1439 = c_HR_HAA*t1377;
-  const double t1440 = t1438 + t1439;
-  const double t1441 = k67*(-t1438 - t1439);
-  const double t1442 = c_HR_HFE*(k7*t1440 - t1441*c_HR_KFE) + (t1431 - t1430)*k80
-      - s_HR_HFE*(-s_HR_KFE*t1441 + k65*t1440) - t1436*t463 - t1437*t461;
-  const double t1443 = t1411[1] - t1411[0] + (t1426[1] - t1426[0])
-      - (t1404[1] - (t1400[1] + t1402[0] + t1404[0]) + (t1400[0] - t1410[0] - (t1410[1] + t1402[1])))
-      - (t1413*t703 + t1420*t702) - (t1386*t855 + t1437*t866) - t856*t1425 - t852*t1442 - (t1387*t864 + t865*t1429);
-  const Pair t1444 = t880*t1391;
-  const Pair t1445 = t1403*t479;
-  const Pair t1446 = t76*t1409;
-  const Pair t1447 = t1399*t357;
-  const Pair t1448 = t72*t1401;
-  const Pair t1449 = t1373*t871;
-  const double t1450 = t1445[0] - t1444[0] - (t1446[1] + t1447[1] + t1445[1]) - t1386*t949 - t1437*t947
-      + (t1448[1] - t1449[0] + (t1448[0] + t1449[1]) + (t1444[1] + (t1447[0] - t1446[0])) - t1413*t946 - t1420*t938)
-      - t1429*t948 - t945*t1387 - (t950*t1442 + t944*t1425) - t1443*t912;
-  const Pair t1451 = t2*t1407;
-  const Pair t1452 = t325*t1397;
-  const Pair t1453 = t1398*t328;
-  const Pair t1454 = t5*t1408;
-  const Pair t1455 = t361*(t1364*t479 - t1377*t357);
-  const Pair t1456 = t361*t1368;
-  const double t1457 = t1374[0] - t1392[1] + (t1374[1] + t1392[0])
-      - (t1455[1] + t1456[0] + (t1456[1] + t1455[0]) - t1451[1] - t1454[1] - (t1452[0] + t1453[0])
-         + (t1453[1] - t1454[0] - (t1451[0] + t1452[1]))) - t1413*t1014 - (t1015*t1420 + t1437*t1019 + t1386*t1011)
-      - t1012*t1387 - t1021*t1425 - (t1018*t1442 + t1013*t1429) - t976*t1443 - t987*t1450;
-  const Pair t1458 = t1373*t22;
-  const Pair t1459 = t1121*t1391;
-  const Pair t1460 = t359*t1391;
-  const Pair t1461 = t1373*t473;
-  const Pair t1462 = t1391*t559;
-  const double t1463 = t1461[0] + t1363*k112 - t1461[1] + (t1462[0] - t1462[1]) - (t606*t1420 + t1386*t561)
-      - (t1437*t868 + t1413*t476) - t1429*t1053 - t1425*t1052 - (t605*t1387 + t567*t1442) - t701*t1443 - t928*t1450
-      - t1457*t1047;
-  const Pair t1464 = t238*t1373;
-  const double t1465 = t1460[1] + t1464[1] + (t1365*k114 - t1464[0] - t1460[0]) - (t1413*t1113 + t1114*t1420)
-      - (t1437*t1115 + t1386*t240) - t1110*t1387 - t367*t1442 - (t1109*t1425 + t1107*t1429) - t1443*t1064 - t1450*t1079
-      - t1081*t1457 - t1463*t1105;
-  const double t1466 = t1361*k113 - t1458[1] + t1458[0] + (t1459[0] + t1459[1]) - (t1386*t1179 + t1437*t1191)
-      - (t1420*t1178 + t1413*t1177) - t1387*t1186 - t1187*t1425 - (t1180*t1442 + t57*t1429) - t1443*t1135 - t1140*t1450
-      - t1457*t1151 - t1166*t1463 - t1176*t1465;
-  const double t1467 = t1466*t1200;
-  const double t1468 = 4.0*q[3]*t1245 - t1359*(q[4]*4.0);
-  const double t1469 = t1468*k34;
-  const double t1470 = -q[5]*0.5;
-  const double t1471 = t1240*q[4] - q[5]*t1359 + (t1245*q[6] + t1470*q[3]);
-  const double t1472 = -k33*t1471;
-  const Pair t1473 = t1469*t479 - t1472*t357;
-  const Pair t1474 = t361*t1473;
-  const double t1475 = t1474[0];
-  const Pair t1476 = t479*t1472;
-  const Pair t1477 = t1469*t357;
-  const Pair t1478 = (-t1476 - t1477)*t323;
-  const Pair t1479 = t1477 + t1476;
-  const Pair t1480 = t1478*t487 + t777*t1479;
-  const Pair t1481 = t1480*t328;
-  const Pair t1482 = -t1478*t311 + k7*t1479;
-  const Pair t1483 = t1482*t325;
-  const double t1484 = -t1481[0] - t1483[0];
-  const double t1485 = t1469*c_HL_HAA - s_HL_HAA*t1472;
-  const double t1486 = s_HL_HFE*t1485;
-  const double t1487 = t1245*q[5] + t1359*q[6] + (t1241 - t1470*q[4]);
-  const double t1488 = t1487*k33;
-  const double t1489 = t1488*c_HL_HFE;
-  const double t1490 = -s_HL_HFE*t1488 + t1485*c_HL_HFE;
-  const double t1491 = -(-t1489 - t1486)*c_HL_KFE + t1490*s_HL_KFE;
-  const double t1492 = t1491*k66;
-  const double t1493 = (t1486 + t1489)*k7 + t1490*k64 + t1492*t1290;
-  const double t1494 = t1492*t861 - (t1475 + t1484) - t1493*t862;
-  const double t1495 = t1469*c_FR_HAA - s_FR_HAA*t1472;
-  const double t1496 = t1495*s_FR_HFE;
-  const double t1497 = t1488*c_FR_HFE;
-  const double t1498 = t1488*s_FR_HFE;
-  const double t1499 = c_FR_HFE*t1495;
-  const double t1500 = (-t1496 - t1497)*c_FR_KFE + (t1498 - t1499)*s_FR_KFE;
-  const double t1501 = t1500*k3;
-  const double t1502 = t309*t1501 - ((t1497 + t1496)*k36 - (t1499 - t1498)*k9 + t1501);
-  const Pair t1503 = t1366*t1471;
-  const Pair t1504 = -t1469*t76 + t72*t1503;
-  const Pair t1505 = t1504*t6;
-  const Pair t1506 = t1504*k36 - t1505*t3;
-  const Pair t1507 = t2*t1506;
-  const double t1508 = -t1507[1];
-  const Pair t1509 = t76*t1503 + t1469*t72;
-  const Pair t1510 = t361*t1509;
-  const Pair t1511 = t16*t1504 + t1505*t4;
-  const Pair t1512 = t5*t1511;
-  const double t1513 = t1510[1] - t1512[1];
-  const double t1514 = t568*t1501 - (t1508 + t1513) - t599*t1502;
-  const Pair t1515 = t5*t1509;
-  const Pair t1516 = t1487*t793;
-  const Pair t1517 = t1516*t107;
-  const Pair t1518 = t1516*t5 + t107*t1509;
-  const Pair t1519 = -t3*((-t1515 + t1517)*t41) + t4*t1518;
-  const Pair t1520 = t1519*t6;
-  const double t1521 = t1520[0];
-  const double t1522 = t1512[0];
-  const double t1523 = t1518[0]*k8 + k7*(t1515[0] - t1517[0]) + t1521*t1256;
-  const double t1524 = t1507[0];
-  const double t1525 = t1521*t227 + (t1522 + t1509[0]*k35 + t1524) - t171*t1523;
-  const Pair t1526 = -t563*t1472 + t1468*t1263*t479;
-  const Pair t1527 = -t1488*t325 - t1526*t339;
-  const Pair t1528 = t1526*t325 - t1488*t339;
-  const Pair t1529 = -t1527*t41*t311 + t322*t1528;
-  const Pair t1530 = t1529*t323;
-  const Pair t1531 = t646*t1530;
-  const double t1532 = t1530[1];
-  const double t1533 = -(k7*t1527[1] + t1528[1]*k65 + t1532) + t1532*t458;
-  const Pair t1534 = t1520*t632;
-  const double t1535 = t1483[1];
-  const double t1536 = t1481[1];
-  const double t1537 = t1535 + t1473[1]*k80 - t1536 - t1532*t463 - t461*t1533;
-  const Pair t1538 = k7*(-t1517 + t1515) + t16*(t1516*t837 + t2*t1509) + t213*t1519;
-  const Pair t1539 = t76*t1538;
-  const Pair t1540 = k7*(t1310*t1487*t325 + t1526*t328) + t321*t1528 + t1530;
-  const Pair t1541 = t1540*t357;
-  const Pair t1542 = t1487*t1323 - t1480*t325 + t328*(t41*t1482);
-  const Pair t1543 = t1542*t479;
-  const Pair t1544 = t1487*t1315 + t2*t1511 - t5*t1506;
-  const Pair t1545 = t1544*t72;
-  const double t1546 = t1531[1] + t1534[1] - (t1534[0] + t1531[0]) - t1502*t855 - (t866*t1533 + t703*t1523)
-      - (t1493*t702 + (t1543[0] - t1545[1] - (t1543[1] + t1545[0]) - (t1539[0] + t1541[0]) + (t1541[1] - t1539[1])))
-      - t856*t1494 - t1537*t852 - (t864*t1514 + t865*t1525);
-  const Pair t1547 = t1544*t76;
-  const Pair t1548 = t72*t1538;
-  const Pair t1549 = t1540*t479;
-  const Pair t1550 = t1542*t357;
-  const Pair t1551 = t880*t1530;
-  const Pair t1552 = t1520*t871;
-  const double t1553 = t1551[1] - t1549[1] - t946*t1523 + (t1548[0] - (t1547[1] + t1547[0]) + (t1552[1] - t1552[0])
-                                                           + (t1548[1] + t1549[0] + (t1550[0] - t1550[1] - t1551[0])))
-      - (t1533*t947 + t949*t1502 + t938*t1493) - t948*t1525 - t1537*t950 - (t944*t1494 + t945*t1514) - t1546*t912;
-  const Pair t1554 = t1121*t1530;
-  const Pair t1555 = t1520*t22;
-  const Pair t1556 = t559*t1530;
-  const Pair t1557 = t1520*t473;
-  const Pair t1558 = t955*t1530;
-  const Pair t1559 = t1520*t961;
-  const double t1560 = t1559[0] - t1558[1] - t1015*t1493 + (t1558[0] + t1559[1]
-                                                            - (t1475 + t1510[0] + t1474[1] - t1522 + (t1508 + t1536)
-      + t1484 + (t1513 - (t1524 + t1535))) - t1019*t1533) - (t1523*t1014 + t1502*t1011) - t1013*t1525 - t1537*t1018
-      - (t1494*t1021 + t1012*t1514) - t976*t1546 - t1553*t987;
-  const double t1561 = t1468*k112 - t1556[1] + t1557[0] - t1502*t561 + (t1556[0] - t1557[1] - t606*t1493)
-      - (t868*t1533 + t1523*t476) - t605*t1514 - t1053*t1525 - (t1537*t567 + t1494*t1052) - t701*t1546 - t928*t1553
-      - t1560*t1047;
-  const Pair t1562 = t238*t1520;
-  const Pair t1563 = t359*t1530;
-  const double t1564 = k114*t1471 - t1562[0] - t1563[0] - t1114*t1493 + (t1562[1] + t1563[1] - t1502*t240)
-      - (t1115*t1533 + t1113*t1523) - t1494*t1109 - t367*t1537 - (t1110*t1514 + t1107*t1525) - t1064*t1546 - t1553*t1079
-      - t1081*t1560 - t1561*t1105;
-  const double t1565 = t1487*k113 + t1554[1] + t1554[0] - t1493*t1178 + (t1555[0] - t1555[1] - t1179*t1502)
-      - (t1533*t1191 + t1177*t1523) - t57*t1525 - t1537*t1180 - (t1494*t1187 + t1186*t1514) - t1546*t1135 - t1140*t1553
-      - t1560*t1151 - t1166*t1561 - t1564*t1176;
-  const double t1566 = t1565*t1200;
-  const double t1567 = -t128 - t130;
-  const double t1568 = c_FL_HFE*t1567;
-  const double t1569 = t1567*s_FL_HFE;
-  const double t1570 = t1568*s_FL_KFE + t1569*c_FL_KFE;
-  const double t1571 = t1568*c_FL_KFE - t1569*s_FL_KFE;
-  const double t1572 = t124*t1570 + t122*t1571;
-  const double t1573 = s_FL_HAA*t1205;
-  const double t1574 = c_FL_HAA*t1206;
-  const double t1575 = t1567*qd[6] - t1573 + t1574;
-  const double t1576 = -k2*t1572 + t1575*k2;
-  const double t1577 = c_FL_KFE*t1576;
-  const double t1578 = k115*(t131*t115 + t122*t1570);
-  const double t1579 = -t1578*s_FL_KFE;
-  const double t1580 = t1577 + t1579;
-  const double t1581 = t127 + (s_FL_HAA*t1206 + c_FL_HAA*t1205);
-  const double t1582 = -t1581*c_FL_HFE - t1569*qd[7];
-  const double t1583 = -t1568*qd[7] + t1581*s_FL_HFE;
-  const double t1584 = t1581 + t115*t114;
-  const double t1585 = k5*t1584;
-  const double t1586 = t1585*s_FL_HFE;
-  const double t1587 = k37*t115;
-  const double t1588 = -k39*c_FL_HFE*t1567 + t1587;
-  const double t1589 = t1569*t116;
-  const double t1590 = t1567*t140 + t115*t115;
-  const double t1591 = t1203 + t70;
-  const double t1592 = t1591 + t69 + t1204*k31 - t1205*k32;
-  const double t1593 = t62 + t65 - t1202 - t1206*k32;
-  const double t1594 = -t1592*s_FL_HAA + c_FL_HAA*t1593;
-  const double t1595 = t1590*k5 + t1594;
-  const double t1596 = t1595*c_FL_HFE;
-  const double t1597 = t1595*s_FL_HFE;
-  const double t1598 = t1585*c_FL_HFE;
-  const double t1599 = s_FL_KFE*(t1586 + (t1589*k116 - t133*t1588 - t115*t163) + (k39*t1583 + t1596))
-      - c_FL_KFE*(k37*t1575 + (t116*(k39*t115 + t1568*k37) + t1569*(-k37*t120 - k39*t133)) - k39*t1582
-                  + (t1598 - t1597));
-  const double t1600 = (k40*(t122*t115 + t131*t1570) + (t1582*c_FL_KFE - t1570*qd[8] + t1583*s_FL_KFE)*k40)
-      + (t1599*k2 + k29*t1572);
-  const double t1601 = t115*k20;
-  const double t1602 = k27*c_FL_HFE;
-  const double t1603 = k117*s_FL_HFE + t1602;
-  const double t1604 = t1601 + t1567*t1603;
-  const double t1605 = k18*t115;
-  const double t1606 = -k27*s_FL_HFE;
-  const double t1607 = t1605 + t1606*t1567;
-  const double t1608 = (-k37*t1580 + (t1600 + t1583*k20)) + (((((t1604*t120 + t1568*t134) + k38*t1575)
-      + (k7*(t1597 - t1598) + t1582*k18)) + (t1586 + t1596)*k8) + (t137*t1569 - t1607*t116));
-  const double t1609 = t1600 - k10*t1575;
-  const double t1610 = t1608 - t158*t1609;
-  const double t1611 = t98[0];
-  const double t1612 = t1567*(s_FL_HFE*k36 - k8*c_FL_HFE);
-  const double t1613 = t115*t133;
-  const double t1614 = t1577 + (t1568*t1611 + (t1612*t120 - t1613*k118) + t1579 + k7*t1575);
-  const double t1615 = s_FL_HFE*t1614;
-  const double t1616 = s_FL_KFE*t1576;
-  const double t1617 = t1578*c_FL_KFE;
-  const double t1618 = t1613*k119 + t116*t1612 - t1569*t1611 + t1617 + t1575*k8 + t1616;
-  const double t1619 = t1618*c_FL_HFE;
-  const double t1620 = t1615 + t1619;
-  const double t1621 = t177[0];
-  const double t1622 = -s_FL_HFE*k20 + c_FL_HFE*k18;
-  const double t1623 = k43*t115 + t1567*t1622;
-  const double t1624 = -k10*t115;
-  const double t1625 = t1624 + t1571*k40;
-  const double t1626 = t131*k25;
-  const double t1627 = t180[0];
-  const double t1628 = t1626 - t1627;
-  const double t1629 = t122*(-t1625 + t115*k25) + t1628*t1570 + k40*t1575;
-  const double t1630 = t1592*c_FL_HAA;
-  const double t1631 = t1593*s_FL_HAA;
-  const double t1632 = -t1630 - t1631;
-  const double t1633 = t1567*k120*t115;
-  const double t1634 = t1632 + t1633;
-  const double t1635 = t131*k122;
-  const double t1636 = t1571*qd[8] - t1583*c_FL_KFE + t1582*s_FL_KFE;
-  const double t1637 = k2*(t1583*k37 + (t1632 + (t1633 - t120*t1588 - t1589*k121 - t1568*t163)))
-      + (t1571*t1627 + (t124*t1625 + t1635*t115)) + t1636*k25;
-  const double t1638 = t116*t1623 - t1604*t133 - t134*t115 - t1569*t1621 + t1575*k18 + c_FL_KFE*t1629 + t1634*k8
-      + k27*t1583 + k39*t1580 + s_FL_KFE*t1637;
-  const double t1639 = t1638*s_FL_HFE;
-  const double t1640 = k2*(t131*t1571 + t124*t115);
-  const double t1641 = t1636*k2;
-  const double t1642 = t1634*k36 + t1583*k23 + (t1607*t133 - t1623*t120 + t137*t115 - t1568*t1621 + t1575*k20
-                                                + s_FL_KFE*t1629 + k27*t1582) + k39*(t1616 + t1617) - c_FL_KFE*t1637
-      + k37*(t1640 + t1641);
-  const double t1643 = t1642*c_FL_HFE;
-  const double t1644 = t227*t1609 + (k49*t1575 + (t1567*(t233 + t234) + k50*t115*t115) + t1594*k35 + k5*t1620 + t1639
-                                     + t1643) - t1610*t171;
-  const double t1645 = k49*t115;
-  const double t1646 = t808[0];
-  const double t1647 = -t1618*s_FL_HFE;
-  const double t1648 = c_FL_HFE*t1614;
-  const double t1649 = t1573 + t141 - t1574;
-  const double t1650 = t148 + t1201 - k31*t1206 + t1649*k5;
-  const double t1651 = c_FL_HFE*t1650;
-  const double t1652 = t1208 + t1204;
-  const double t1653 = t1630 + t151 + t1631 + t1652*k5;
-  const double t1654 = s_FL_HFE*t1653;
-  const double t1655 = c_FL_HFE*t1653;
-  const double t1656 = t1649*s_FL_HFE + c_FL_HFE*t1652;
-  const double t1657 = t156 + t1656;
-  const double t1658 = t1650*s_FL_HFE;
-  const double t1659 = t1655 + (t1658 + t164) + t1657*k39;
-  const double t1660 = c_FL_HFE*t1649;
-  const double t1661 = t1652*s_FL_HFE;
-  const double t1662 = t139 - t1660 + t1661;
-  const double t1663 = t1581 + t1210;
-  const double t1664 = t1651 - t1654;
-  const double t1665 = t161 - t1662*k39 + k37*t1663 + t1664;
-  const double t1666 = t1581 + t1210 + t1211;
-  const double t1667 = t1655 + t1658;
-  const double t1668 = t1666*k2 + t126;
-  const double t1669 = t1668*c_FL_KFE + t132;
-  const double t1670 = t1657*s_FL_KFE + t1662*c_FL_KFE;
-  const double t1671 = k7*(-t1651 + t1654) + (k43*t1663 + (t138 + (t797[0] + t1646) + t166 + k49*t1652)) + t1667*k8
-      + (t1657*k20 + t1662*k18 - k10*t1666) + (t1670 + t167)*k40 + (s_FL_KFE*t1659 - c_FL_KFE*t1665)*k2 - k37*t1669;
-  const double t1672 = -(t1581*k83 - (t140*t1645 + t1646) + (t1647 + t1648)*k5 + c_FL_HFE*t1638 - t1642*s_FL_HFE)
-      - t1671;
-  const double t1673 = k74*t1584 + t1647 + t1648;
-  const double t1674 = t807[0];
-  const double t1675 = t1608 + ((t1674 + k83*t114)*t1567 + t115*t1645);
-  const double t1676 = -t1201 + t258;
-  const double t1677 = t1666*k40 + (t185[0] - t182[0]);
-  const double t1678 = s_FL_KFE*t1677;
-  const double t1679 = t205[0] + t207[0];
-  const double t1680 = t1594 + t1679;
-  const double t1681 = t224[0];
-  const double t1682 = t1662*s_FL_KFE;
-  const double t1683 = t220[0];
-  const double t1684 = t1657*c_FL_KFE;
-  const double t1685 = t1682 + t1683 - t1684;
-  const double t1686 = t1685*k2;
-  const double t1687 = t1668*s_FL_KFE;
-  const double t1688 = t95[0];
-  const double t1689 = t212[0];
-  const double t1690 = t1689 + t211[0] + t1685*k25 + (t215[0] + t1679 - t219[0] + t1594 + t1657*k37)*k2;
-  const double t1691 = c_FL_KFE*t1690;
-  const double t1692 = t1678 + (t1680*k36 + (t188[0] - t178[0]) + t1657*k23 + (k27*t1662 + k20*t1663))
-      + k37*(t1681 + t1686) + k39*(t1687 + t1688) - t1691;
-  const double t1693 = t1692*s_FL_HFE;
-  const double t1694 = s_FL_KFE*t1690 + c_FL_KFE*t1677;
-  const double t1695 = t230[0];
-  const double t1696 = k39*t1669 + (t1657*k27 + t1680*k8 + (k18*t1663 + (t1695 - t229[0]))) + t1694;
-  const double t1697 = c_FL_HFE*t1696;
-  const double t1698 = -t1693 + t1697;
-  const double t1699 = t99[0];
-  const double t1700 = t80[0] + t1699 + t1688 + k8*t1663 + t1687;
-  const double t1701 = -s_FL_HFE*t1700;
-  const double t1702 = t111[0] + t109[0] + k7*t1663 + t1669;
-  const double t1703 = c_FL_HFE*t1702;
-  const double t1704 = (t840[0] - t146 + t1676 + k31*t1206)*k35 + (t842[0] - t843[0]) + k83*t1649 + k5*(t1701 + t1703)
-      + t1698;
-  const double t1705 = c_FL_HFE*t1700;
-  const double t1706 = t1702*s_FL_HFE;
-  const double t1707 = ((k7*t120 + k123*t1567 + t116*k8)*t115 + (-k8*t1569 + t1568*k7)*t133 + t1640 + t1583*k36
-                        + t1582*k8 + t1641) + (t824[0] + t1652*k35 + t1705 + t1706);
-  const double t1708 = t1590*k35 + t1615 + t1619;
-  const double t1709 = t1681 + (t827[0] + (t830[0] + t831[0]) + t829[0]) + t1662*k8 + t1657*k36 + t1686;
-  const double t1710 = c_FL_HAA*t1707 + s_FL_HAA*(t1708 - t1709);
-  const double t1711 = -(t703*t1610 + t853*t1609 + t865*t1644
-                         + (c_FL_HAA*t1672 - t1673*k31 + k32*t1710 + (-t1675 + t1704)*s_FL_HAA));
-  const double t1712 = t1707*s_FL_HAA + c_FL_HAA*(-t1708 + t1709);
-  const double t1713 = c_FL_HAA*(t1675 - t1704) - t946*t1610 + (k32*t1712 + (t1672*s_FL_HAA - t941*t1609)) - t948*t1644
-      - t1711*t912;
-  const double t1714 = t1017*t1609 - t1610*t1014 - (k51*t1575 + (k49*t114*t1567 + k83*t1590) + k74*t1594 - k5*t1620
-                                                    - t1639 - t1643 + t1712*k31) - t1013*t1644 - t1711*t976
-      - t1713*t987;
-  const double t1715 = t1048*t1609 - t1712 - t1610*t476 - t1053*t1644 - t701*t1711 - t1713*t928 - t1714*t1047;
-  const double t1716 = -(t1711*t1064 + (t1113*t1610 + (t1111*t1609 + t1710) + t1107*t1644) + t1713*t1079 + t1081*t1714
-                         + t1715*t1105);
-  const double t1717 = (t1189*t1609 - t1673 - t1177*t1610 - t57*t1644 - t1711*t1135 - t1140*t1713 - t1714*t1151
-                        - t1166*t1715 - t1716*t1176)*t1200;
-  const double t1718 = -t118 - t119;
-  const double t1719 = -t1718*c_FL_KFE + t123;
-  const double t1720 = t1718*s_FL_KFE + t117;
-  const double t1721 = t124*t1719 + t122*t1720;
-  const double t1722 = -t1721*k2;
-  const double t1723 = t1722*c_FL_KFE;
-  const double t1724 = t122*k115;
-  const double t1725 = t1719*t1724;
-  const double t1726 = -s_FL_KFE*t1725;
-  const double t1727 = t1723 + t1726;
-  const double t1728 = t1660 - t139 - t1661;
-  const double t1729 = t1718*qd[7] + t1656;
-  const double t1730 = t1720*qd[8] - t1728*c_FL_KFE + t1729*s_FL_KFE;
-  const double t1731 = k40*t1720;
-  const double t1732 = k39*t116;
-  const double t1733 = -t163;
-  const double t1734 = t1627*t1720 + t1731*t124 + (t1732*t120 + t116*(t1733 + t1718*k121) + k37*t1728)*k2 + t1730*k25;
-  const double t1735 = t1628*t1719 - t122*t1731;
-  const double t1736 = t136 + t1718*k23;
-  const double t1737 = t116*k18 + t1718*k20;
-  const double t1738 = k39*t1727 + (t116*t1737 - t133*t1736 + t1718*t1621) + t1735*c_FL_KFE + k27*t1728
-      + s_FL_KFE*t1734;
-  const double t1739 = t131*k2;
-  const double t1740 = t1739*t1720;
-  const double t1741 = k2*t1730;
-  const double t1742 = k27*t1718;
-  const double t1743 = c_FL_KFE*t1725;
-  const double t1744 = t1722*s_FL_KFE;
-  const double t1745 = t1742*t133 - t1737*t120 - t1695 + k39*(t1743 + t1744) + t1735*s_FL_KFE + t1728*k23 + k27*t1729
-      + k37*(t1740 + t1741) - c_FL_KFE*t1734;
-  const double t1746 = k7*t1718 - k8*t116;
-  const double t1747 = t116*t1746 + t1718*t1611 + t1743 + t1744;
-  const double t1748 = t1746*t120 + t1699 + t1726 + t1723;
-  const double t1749 = c_FL_HFE*t1748 - s_FL_HFE*t1747 - t1705 - t1706;
-  const double t1750 = (-t1692 + t1738)*c_FL_HFE + k5*t1749 + (-t1696 - t1745)*s_FL_HFE;
-  const double t1751 = t133*(k7*t116 + t1718*k8) + t1740 + t1728*k36 + t1729*k8 + t1741;
-  const double t1752 = t1701 + (c_FL_HFE*t1747 + s_FL_HFE*t1748) + t1703;
-  const double t1753 = t1751*c_FL_HAA + t1752*s_FL_HAA;
-  const double t1754 = t165*t1719;
-  const double t1755 = (((t1728*k20 + t120*t1736) + t116*t134) + t1754)
-      + (t1667*k7 + ((t1729*k18 + k8*t1664) + (-t1742*t116 + (-t1727*k37 - t137*t1718))));
-  const double t1756 = -t116*k116;
-  const double t1757 = -((t1718*t120 + t116*t116)*k37 + t1718*t159 - t1658 - t1655 - t1729*k39)*c_FL_KFE
-      + s_FL_KFE*(k39*t1728 + (t1718*t1756 + t1732*t133) + t1664);
-  const double t1758 = ((t1728*s_FL_KFE - qd[8]*t1719 + t1729*c_FL_KFE)*k40 + t1721*k29) + t1757*k2;
-  const double t1759 = t1755 + t1758;
-  const double t1760 = t1758 + t1754;
-  const double t1761 = t1755 + t1758 - t1760*t158;
-  const double t1762 = t1738*s_FL_HFE;
-  const double t1763 = c_FL_HFE*t1745;
-  const double t1764 = t1760*t227 + t1762 + t1763 + t1752*k5 + (t1698 - t1761*t171);
-  const double t1765 = -((k32*t1753 - (s_FL_HAA*t1759 + k31*t1749) - c_FL_HAA*t1750)
-                         + (t865*t1764 + (t703*t1761 + t853*t1760)));
-  const double t1766 = -c_FL_HAA*t1752 + t1751*s_FL_HAA;
-  const double t1767 = c_FL_HAA*t1759 - t1760*t941 - t946*t1761 + k32*t1766 - t1764*t948 - s_FL_HAA*t1750 - t1765*t912;
-  const double t1768 = t1760*t1017 - t1761*t1014 - (t1766*k31 + (t1693 - (t1762 + t1763) - (k5*t1752 + t1697)))
-      - t1013*t1764 - t1765*t976 - t1767*t987;
-  const double t1769 = t1048*t1760 - t1761*t476 - t1766 - t1764*t1053 - t701*t1765 - t928*t1767 - t1768*t1047;
-  const double t1770 = -(t1765*t1064 + (t1113*t1761 + t1111*t1760 + t1753 + t1107*t1764) + t1767*t1079 + t1081*t1768
-                         + t1769*t1105);
-  const double t1771 = (t1189*t1760 - t1749 - t1177*t1761 - t57*t1764 - t1765*t1135 - t1140*t1767 - t1768*t1151
-                        - t1769*t1166 - t1770*t1176)*t1200;
-  const double t1772 = t117 - t121;
-  const double t1773 = t124*t124 + t122*t1772;
-  const double t1774 = -t1773*k2;
-  const double t1775 = k115*t125;
-  const double t1776 = t1669 + (s_FL_KFE*t1774 + c_FL_KFE*t1775);
-  const double t1777 = c_FL_KFE*t1774 - s_FL_KFE*t1775 - t1688 - t1687;
-  const double t1778 = -s_FL_HFE*t1776 + c_FL_HFE*t1777;
-  const double t1779 = ((c_FL_KFE*t1659 + s_FL_KFE*t1665)*k2 + k40*(t1684 - (t1683 + t1682))) + t1773*k29;
-  const double t1780 = t124*t165;
-  const double t1781 = t1779 + t1780;
-  const double t1782 = -k37*t1777 + t1780;
-  const double t1783 = t1782 + t1779 - t1781*t158;
-  const double t1784 = t1782 + t1779;
-  const double t1785 = t1670 + qd[8]*t1772;
-  const double t1786 = k2*(t1785 + t131*t1772);
-  const double t1787 = s_FL_HFE*t1777 + c_FL_HFE*t1776;
-  const double t1788 = t1786*c_FL_HAA + t1787*s_FL_HAA;
-  const double t1789 = k40*t1772;
-  const double t1790 = t124*t1626 - t122*t1789 - t1689;
-  const double t1791 = t1627*t1772 + t124*t1789 + t1785*k25;
-  const double t1792 = k39*t1776 - c_FL_KFE*t1791 + (t1786*k37 + t1790*s_FL_KFE + t1694);
-  const double t1793 = s_FL_KFE*t1791 + (t1790*c_FL_KFE - t1678) + (t1691 + k39*t1777);
-  const double t1794 = k5*t1778 + c_FL_HFE*t1793 - s_FL_HFE*t1792;
-  const double t1795 = c_FL_HFE*t1792;
-  const double t1796 = s_FL_HFE*t1793;
-  const double t1797 = t1781*t227 + (t1787*k5 + t1796) + t1795 - t1783*t171;
-  const double t1798 = -(t703*t1783 + t1781*t853 + (k32*t1788 - (t1784*s_FL_HAA + k31*t1778) - c_FL_HAA*t1794)
-                         + t1797*t865);
-  const double t1799 = -t1787*c_FL_HAA + t1786*s_FL_HAA;
-  const double t1800 = k32*t1799 + (c_FL_HAA*t1784 - t1781*t941) - t946*t1783 - t1794*s_FL_HAA - t1797*t948
-      - t912*t1798;
-  const double t1801 = t1781*t1017 - (t1799*k31 - (k5*t1787 + t1796 + t1795)) - t1783*t1014 - t1797*t1013 - t976*t1798
-      - t1800*t987;
-  const double t1802 = t1781*t1048 - t1799 - t1783*t476 - t1797*t1053 - t701*t1798 - t1800*t928 - t1047*t1801;
-  const double t1803 = -(t1802*t1105 + (t1107*t1797 + (t1113*t1783 + (t1788 + t1781*t1111)) + t1064*t1798 + t1800*t1079
-                                        + t1081*t1801));
-  const double t1804 = (t1781*t1189 - t1778 - t1177*t1783 - t1797*t57 - t1135*t1798 - t1140*t1800 - t1151*t1801
-                        - t1166*t1802 - t1803*t1176)*t1200;
-  const double t1805 = -t251 - t250;
-  const double t1806 = c_FR_HFE*t1805;
-  const double t1807 = c_FR_HAA*t1206;
-  const double t1808 = s_FR_HAA*t1205;
-  const double t1809 = t1805*qd[9] - t1808 + t1807;
-  const double t1810 = t1805*s_FR_HFE;
-  const double t1811 = c_FR_HAA*t1205;
-  const double t1812 = t270 + s_FR_HAA*t1206;
-  const double t1813 = t1811 + t1812;
-  const double t1814 = -t1810*qd[10] - c_FR_HFE*t1813;
-  const double t1815 = t259*t253 + t1813;
-  const double t1816 = -k6*t1815;
-  const double t1817 = c_FR_HFE*t1816;
-  const double t1818 = t252*t1805 + t253*t253;
-  const double t1819 = t244 + t1202;
-  const double t1820 = t1819 + t247 + k46*t1206;
-  const double t1821 = t1591 + t241 + t1204*k45 - k46*t1205;
-  const double t1822 = -c_FR_HAA*t1820 - s_FR_HAA*t1821;
-  const double t1823 = k6*t1818 + t1822;
-  const double t1824 = s_FR_HFE*t1823;
-  const double t1825 = c_FR_HFE*t1823;
-  const double t1826 = s_FR_HFE*t1813 - t1806*qd[10];
-  const double t1827 = t1810*t266;
-  const double t1828 = k48*t253;
-  const double t1829 = -c_FR_HFE*k42*t1805 + t1828;
-  const double t1830 = t1816*s_FR_HFE;
-  const double t1831 = (k48*(t1806*t266 + t1809) + (t1810*(-k48*t274 - t289*k42) + k42*t253*t266) - k42*t1814
-                        - (t1817 + t1824))*c_FR_KFE + (t289*t1829 - k124*t1827 + t253*t298 - t1825
-                                                       + (t1830 - k42*t1826))*s_FR_KFE;
-  const double t1832 = t1806*c_FR_KFE - t1810*s_FR_KFE;
-  const double t1833 = t1832*t278;
-  const double t1834 = -t1810*c_FR_KFE - t1806*s_FR_KFE;
-  const double t1835 = t1834*t276;
-  const double t1836 = c_FR_KFE*t1814 + t1834*qd[11] + t1826*s_FR_KFE;
-  const double t1837 = ((t1831*k3 + (t1833 + t1835)*k26) + (t278*t253 + t1834*t283)*k47) + k40*t1836;
-  const double t1838 = t1837 + k11*t1809;
-  const double t1839 = t1824 + t1817;
-  const double t1840 = t253*k19;
-  const double t1841 = t1840 - t1805*(s_FR_HFE*k28);
-  const double t1842 = t1841*t266;
-  const double t1843 = -t1830 + t1825;
-  const double t1844 = (t1833 + t1835 + t1809)*k3;
-  const double t1845 = t1844*c_FR_KFE;
-  const double t1846 = (t283*t253 + t1834*t278)*k125;
-  const double t1847 = t1846*s_FR_KFE;
-  const double t1848 = t1845 - t1847;
-  const double t1849 = t1806*t290;
-  const double t1850 = t1810*t296;
-  const double t1851 = k28*c_FR_HFE;
-  const double t1852 = t253*k21;
-  const double t1853 = t1805*(s_FR_HFE*k24 + t1851) + t1852;
-  const double t1854 = t1853*t274;
-  const double t1855 = t1838*t309 - (k36*t1839 + k48*t1848 + (t1842 - t1854 - t1850 - t1849 + k53*t1809 + k52*t1814
-      - k21*t1826 - k9*t1843) + t1837);
-  const double t1856 = t253*k11;
-  const double t1857 = t1856 + k40*t1832;
-  const double t1858 = t283*k122;
-  const double t1859 = s_FR_HAA*t1820;
-  const double t1860 = t1859 + k126*t1805*t253;
-  const double t1861 = c_FR_HAA*t1821;
-  const double t1862 = -t1861;
-  const double t1863 = t1832*qd[11] - t1826*c_FR_KFE + t1814*s_FR_KFE;
-  const double t1864 = t276*t1857 + t253*t1858 + t582*t1832 - (t1860 + (t1862 - (t274*t1829 + t1827*k127 + t1806*t298))
-      + k48*t1826)*k3 + t1863*k26;
-  const double t1865 = t582 + t283*k44;
-  const double t1866 = t278*(t253*k44 + t1857) + t1834*t1865 + k40*t1809;
-  const double t1867 = t1860 + t1862;
-  const double t1868 = (c_FR_HFE*k19 - s_FR_HFE*k21)*t1805 + k43*t253;
-  const double t1869 = t1868*t266 - t289*t1853 - t253*t290 - t1810*t580 + k19*t1809 - c_FR_KFE*t1866 + k28*t1826
-      + t1867*k9 + k42*t1848 - t1864*s_FR_KFE;
-  const double t1870 = t1846*c_FR_KFE;
-  const double t1871 = t289*k119;
-  const double t1872 = (c_FR_HFE*k9 + k7*s_FR_HFE)*t1805;
-  const double t1873 = t1844*s_FR_KFE;
-  const double t1874 = t1810*t569 + (t1871*t253 - t1872*t266) + t1870 + k9*t1809 + t1873;
-  const double t1875 = -c_FR_HFE*t1874;
-  const double t1876 = k128*t289;
-  const double t1877 = t1876*t253 + t274*t1872 + t1806*t569 + t1847 + k36*t1809 - t1845;
-  const double t1878 = s_FR_HFE*t1877;
-  const double t1879 = k89*t259*t1805 + ((-s_FR_HFE*t1869 + k83*t1818) + k6*(t1875 + t1878));
-  const double t1880 = t1863*k3;
-  const double t1881 = (t276*t253 + t283*t1832)*k3;
-  const double t1882 = t1864*c_FR_KFE + (t1867*k36 + (t289*t1841 - t274*t1868 + t296*t253 - t1806*t580 + k21*t1809
-                                                      - s_FR_KFE*t1866) + (t1870 + t1873)*k42 + (k28*t1814 + t1826*k41))
-      + k48*(t1880 + t1881);
-  const double t1883 = (k90*t1809 - c_FR_HFE*t1882) + k75*t1822;
-  const double t1884 = t568*t1838 - (t1879 + t1883) - t599*t1855;
-  const double t1885 = t1213 + t1204;
-  const double t1886 = s_FR_HFE*t1885;
-  const double t1887 = t1808 + t268 - t1807;
-  const double t1888 = c_FR_HFE*t1887;
-  const double t1889 = t267 - t1888 + t1886;
-  const double t1890 = t1887*s_FR_HFE + c_FR_HFE*t1885;
-  const double t1891 = t1890 + t292;
-  const double t1892 = c_FR_KFE*t1889 + t304 + t1891*s_FR_KFE;
-  const double t1893 = t1215 + t1812;
-  const double t1894 = t1216 + (t1811 + t1893);
-  const double t1895 = t1894*k3 + t280;
-  const double t1896 = t1895*c_FR_KFE;
-  const double t1897 = t1896 + t287;
-  const double t1898 = t1206*k45 + t1676;
-  const double t1899 = t1898 + t261 - k6*t1887;
-  const double t1900 = s_FR_HFE*t1899;
-  const double t1901 = t1861 + t254 - t1859 + k6*t1885;
-  const double t1902 = c_FR_HFE*t1901;
-  const double t1903 = -t1900 + t1902;
-  const double t1904 = s_FR_HFE*t1901;
-  const double t1905 = c_FR_HFE*t1899;
-  const double t1906 = -t1902 + t1900;
-  const double t1907 = t1906 + t300 - t1891*k42;
-  const double t1908 = -t1905;
-  const double t1909 = t1811 + t1893;
-  const double t1910 = -t1904;
-  const double t1911 = t1908 + t303 - k42*t1889 + t1910 + k48*t1909;
-  const double t1912 = t808[1];
-  const double t1913 = t797[1] + t1912 - t805[1] + t291 + t795[1] + t801[1] + k89*t1885 + k19*t1889 + t1891*k21
-      + k43*t1909 + k7*(t1904 + t1905) + (t1892*k47 + (k9*t1903 - t1894*k11)) - k48*t1897
-      - (t1907*s_FR_KFE + t1911*c_FR_KFE)*k3;
-  const double t1914 = s_FR_HFE*t1874;
-  const double t1915 = c_FR_HFE*t1877;
-  const double t1916 = k89*t253;
-  const double t1917 = -t1913 - (k83*t1813 - (t1912 + t1916*t252) - k6*(t1914 + t1915) + c_FR_HFE*t1869
-                                 - s_FR_HFE*t1882);
-  const double t1918 = t1891*c_FR_KFE;
-  const double t1919 = s_FR_KFE*t1889;
-  const double t1920 = t584 + t1919 - t1918;
-  const double t1921 = t1920*k3;
-  const double t1922 = t1921 + (t593 + (t827[1] + (t830[1] + t831[1]) + t829[1]) + k9*t1889 + t1891*k36);
-  const double t1923 = t1875 + k75*t1818 + t1878;
-  const double t1924 = k9*t266;
-  const double t1925 = t1895*s_FR_KFE;
-  const double t1926 = t573 + t1909*k9 + t1925;
-  const double t1927 = c_FR_HFE*t1926;
-  const double t1928 = t1909*k36 + t575 - t1896;
-  const double t1929 = s_FR_HFE*t1928;
-  const double t1930 = -t1927 + t1929;
-  const double t1931 = (t1880 + ((t1805*k129 + k7*t274 + t1924)*t253 + t289*(t1806*k7 - t1810*k9) + t1881 + k9*t1814
-                                 + t1826*k36)) - (t1930 + (t824[1] + k75*t1885));
-  const double t1932 = (-t1922 - t1923)*s_FR_HAA + c_FR_HAA*t1931;
-  const double t1933 = t259*k83;
-  const double t1934 = t807[1];
-  const double t1935 = k40*t253;
-  const double t1936 = t283*k40 + t276*k44;
-  const double t1937 = t1805*(t1933 - t1934) + t1850 + (t1854 + t1916*t253 - t1842) + ((t1832*k44 + t1935)*t278 + t1849)
-      + t1936*t1834 + k38*t1809 + k19*t1814 + t1826*k21 - k48*t1848 + k47*t1836 + (k9*t1843 + k7*t1839) - t1831*k3;
-  const double t1938 = t1926*s_FR_HFE;
-  const double t1939 = c_FR_HFE*t1928;
-  const double t1940 = t577 + t1822;
-  const double t1941 = t1894*k40 + t590;
-  const double t1942 = t1941*s_FR_KFE;
-  const double t1943 = t583 - (t586 + t577 + t1822 + k48*t1891)*k3 + t1920*k26;
-  const double t1944 = t1943*c_FR_KFE;
-  const double t1945 = t581 + k28*t1889 + t1940*k36 + (t1909*k21 + t1891*k41) - t1942 + (t1921 + t593)*k48
-      + k42*(t1925 + t571) + t1944;
-  const double t1946 = s_FR_HFE*t1945;
-  const double t1947 = -t1943*s_FR_KFE - t1941*c_FR_KFE;
-  const double t1948 = t1947 + (t1909*k19 + (t597 + t1940*k9) + k28*t1891 + t1897*k42);
-  const double t1949 = c_FR_HFE*t1948;
-  const double t1950 = t842[1] - t843[1] + k83*t1887 + k80*(t1898 + t260) - k6*(t1938 + t1939) - t1946 + t1949;
-  const double t1951 = t1838*t854 - t1855*t855 - t1884*t864 - (k46*t1932
-      + ((t1914 + k80*t1815 + t1915)*k45 + c_FR_HAA*t1917) + s_FR_HAA*(-t1937 + t1950));
-  const double t1952 = s_FR_HAA*t1931 + c_FR_HAA*(t1923 + t1922);
-  const double t1953 = s_FR_HAA*t1917 + t1838*t939 - t949*t1855 + k46*t1952 + (-t1950 + t1937)*c_FR_HAA - t945*t1884
-      - t1951*t912;
-  const double t1954 = t1020*t1838 - t1855*t1011 - (t1952*k45 + (t1879 + t1883)) - t1884*t1012 - t976*t1951
-      - t1953*t987;
-  const double t1955 = -(t605*t1884 + (t1952 + t1838*t952 + t1855*t561) + t701*t1951 + t1953*t928 + t1954*t1047);
-  const double t1956 = t1838*t1112 - t1932 - t1855*t240 - t1884*t1110 - t1951*t1064 - t1953*t1079 - t1081*t1954
-      - t1955*t1105;
-  const double t1957 = -(t1954*t1151 + ((t1815*k75 - t1914 - t1915) + t1190*t1838 + t1179*t1855 + t1884*t1186
-                                        + t1951*t1135 + t1140*t1953) + t1166*t1955 + t1176*t1956);
-  const double t1958 = t1200*t1957;
-  const double t1959 = -t272 - t273;
-  const double t1960 = t1890 + t1959*qd[10];
-  const double t1961 = t1908 + t1910;
-  const double t1962 = t1888 - t267 - t1886;
-  const double t1963 = -t271;
-  const double t1964 = t1959*c_FR_KFE + t1963;
-  const double t1965 = t1962*s_FR_KFE + t1964*qd[11] + c_FR_KFE*t1960;
-  const double t1966 = k42*t266;
-  const double t1967 = k124*t266;
-  const double t1968 = (t1906 + (t302*t1959 + k48*(t266*t266 + t274*t1959)) - k42*t1960)*c_FR_KFE
-      + (t1904 + (t1967*t1959 - t289*t1966 + t1905) - t1962*k42)*s_FR_KFE;
-  const double t1969 = (k40*t1965 + t1968*k3) + t305*t1964;
-  const double t1970 = t295 + t1959*k41;
-  const double t1971 = t274*t1970;
-  const double t1972 = t290*t266;
-  const double t1973 = t1959*s_FR_KFE + t277;
-  const double t1974 = t276*t1964 + t278*t1973;
-  const double t1975 = t1974*k26;
-  const double t1976 = k28*t1959;
-  const double t1977 = t1976*t266;
-  const double t1978 = t1974*k3;
-  const double t1979 = c_FR_KFE*t1978;
-  const double t1980 = t278*k125;
-  const double t1981 = t1980*t1964;
-  const double t1982 = t1981*s_FR_KFE;
-  const double t1983 = t1979 - t1982;
-  const double t1984 = t296*t1959;
-  const double t1985 = t1969 + t1975;
-  const double t1986 = -(k52*t1960 + (t1977 - t1971 + t1984 - t1972 + t1975 + k48*t1983 - t1962*k21) - k9*t1961
-                         + k36*t1903 + t1969) + t1985*t309;
-  const double t1987 = t1962*k21 + (t1972 - t1984 + (t1971 - t1977 + t1973*t588) + t1936*t1964 - k48*t1983) + k19*t1960
-      + k9*t1961 + k7*t1903 + k47*t1965 - t1968*k3;
-  const double t1988 = t1973*t592;
-  const double t1989 = qd[11]*t1973 - t1962*c_FR_KFE + s_FR_KFE*t1960;
-  const double t1990 = t1989*k3;
-  const double t1991 = t1988 + t289*(t1959*k9 + k7*t266) + t1962*k36 + k9*t1960 + t1990;
-  const double t1992 = t1959*k36 + t1924;
-  const double t1993 = t274*t1992 + t570 + t1982 - t1979;
-  const double t1994 = t1981*c_FR_KFE;
-  const double t1995 = s_FR_KFE*t1978;
-  const double t1996 = t1994 - (t1992*t266 + t1959*t569) + t1995;
-  const double t1997 = s_FR_HFE*t1993 - t1996*c_FR_HFE + t1938 + t1939;
-  const double t1998 = c_FR_HAA*t1991 - s_FR_HAA*t1997;
-  const double t1999 = t1996*s_FR_HFE;
-  const double t2000 = c_FR_HFE*t1993;
-  const double t2001 = t1999 + t2000 + t1927 - t1929;
-  const double t2002 = t1959*k21 + k19*t266;
-  const double t2003 = k40*t1973;
-  const double t2004 = t276*t2003 + t582*t1973 - (t266*(k127*t1959 - t298) + t274*t1966 + k48*t1962)*k3 + k26*t1989;
-  const double t2005 = t2003*t278 + t1865*t1964;
-  const double t2006 = k42*t1983 + (t2002*t266 - t289*t1970 + t580*t1959) - t2005*c_FR_KFE + k28*t1962 - t2004*s_FR_KFE;
-  const double t2007 = k28*t1960 + (t289*t1976 - t274*t2002 - t596 - t2005*s_FR_KFE + k42*(t1994 + t1995) + t1962*k41)
-      + t2004*c_FR_KFE + k48*(t1988 + t1990);
-  const double t2008 = c_FR_HFE*(t2006 - t1945) - k6*t2001 + s_FR_HFE*(-t2007 - t1948);
-  const double t2009 = k6*t1997;
-  const double t2010 = (-t2006*s_FR_HFE - t1949) + (t1946 - t2007*c_FR_HFE);
-  const double t2011 = t568*t1985 - t599*t1986 - (t2009 + t2010);
-  const double t2012 = t854*t1985 - t1986*t855 - (t2001*k45 - s_FR_HAA*t1987 + t1998*k46 - c_FR_HAA*t2008) - t2011*t864;
-  const double t2013 = t1991*s_FR_HAA + c_FR_HAA*t1997;
-  const double t2014 = t939*t1985 + c_FR_HAA*t1987 + k46*t2013 - t949*t1986 - s_FR_HAA*t2008 - t2011*t945 - t2012*t912;
-  const double t2015 = t1020*t1985 - t1986*t1011 - (t2013*k45 + t2009 + t2010) - t2011*t1012 - t976*t2012 - t2014*t987;
-  const double t2016 = -(t952*t1985 + t2013 + t1986*t561 + t605*t2011 + t701*t2012 + t2014*t928 + t2015*t1047);
-  const double t2017 = t1985*t1112 - t1998 - t1986*t240 - t2011*t1110 - t1064*t2012 - t2014*t1079 - t1081*t2015
-      - t2016*t1105;
-  const double t2018 = -(t2012*t1135 + (t1179*t1986 + (t1190*t1985 + (t1930 - (t1999 + t2000))) + t2011*t1186)
-                         + t1140*t2014 + t2015*t1151 + t2016*t1166 + t2017*t1176);
-  const double t2019 = t2018*t1200;
-  const double t2020 = -t275 + t1963;
-  const double t2021 = t1980*t2020;
-  const double t2022 = t2021*s_FR_KFE;
-  const double t2023 = t278*t278 + t276*t2020;
-  const double t2024 = t2023*k3;
-  const double t2025 = c_FR_KFE*t2024;
-  const double t2026 = t2025 - t2022 - t571 - t1925;
-  const double t2027 = t1918 + (t2020*qd[11] - t1919);
-  const double t2028 = (t2023*k26 + k40*t2027) + t305*t2020;
-  const double t2029 = t1907*c_FR_KFE - t1911*s_FR_KFE;
-  const double t2030 = t2029*k3;
-  const double t2031 = t2028 + t2030;
-  const double t2032 = -(k48*t2026 + t2028 + t2030) + t2031*t309;
-  const double t2033 = k3*(t1892 + t283*t278);
-  const double t2034 = c_FR_KFE*t2021 + t2024*s_FR_KFE + t287 + t1896;
-  const double t2035 = t2022 + t571 - t2025 + t1925;
-  const double t2036 = -c_FR_HFE*t2034 + s_FR_HFE*t2035;
-  const double t2037 = s_FR_HAA*t2033 + c_FR_HAA*t2036;
-  const double t2038 = k40*t278;
-  const double t2039 = t1865*t2020 + t278*t2038;
-  const double t2040 = t276*t2038 + t589 + k26*t1892;
-  const double t2041 = t1947 + k42*t2034 + (k48*t2033 - t2039*s_FR_KFE + c_FR_KFE*t2040);
-  const double t2042 = -c_FR_HFE*t2041;
-  const double t2043 = t1942 - t2039*c_FR_KFE - t2040*s_FR_KFE - t1944 + k42*t2026;
-  const double t2044 = -t2043*s_FR_HFE + k6*t2036;
-  const double t2045 = t2031*t568 - t2032*t599 - (t2042 + t2044);
-  const double t2046 = s_FR_HFE*t2034;
-  const double t2047 = c_FR_HFE*t2035;
-  const double t2048 = t2046 + t2047;
-  const double t2049 = t2043*c_FR_HFE - t2048*k6 - s_FR_HFE*t2041;
-  const double t2050 = -s_FR_HAA*t2036 + c_FR_HAA*t2033;
-  const double t2051 = k47*t2027 + (t278*t588 + t1936*t2020) - k48*t2026 - t2029*k3;
-  const double t2052 = t2031*t854 - t2032*t855 - t2045*t864 - (t2048*k45 - t2051*s_FR_HAA + k46*t2050 - c_FR_HAA*t2049);
-  const double t2053 = k46*t2037 + (t2031*t939 + t2051*c_FR_HAA) - t2032*t949 - s_FR_HAA*t2049 - t2045*t945
-      - t2052*t912;
-  const double t2054 = t2031*t1020 - t2032*t1011 - (t2042 + t2037*k45 + t2044) - t2045*t1012 - t976*t2052 - t2053*t987;
-  const double t2055 = -(t2032*t561 + (t2031*t952 + t2037) + t605*t2045 + t701*t2052 + t928*t2053 + t2054*t1047);
-  const double t2056 = t2031*t1112 - t2050 - t2032*t240 - t2045*t1110 - t1064*t2052 - t2053*t1079 - t1081*t2054
-      - t2055*t1105;
-  const double t2057 = -(t1166*t2055 + (t2054*t1151 + (t2032*t1179 + ((-t2047 - t2046) + t2031*t1190) + t2045*t1186
-                                                       + t2052*t1135 + t1140*t2053)) + t2056*t1176)*t1200;
-  const double t2058 = t480[0] - t478[0];
-  const double t2059 = t2058*t608;
-  const double t2060 = c_HL_HFE*t858;
-  const double t2061 = s_HL_HAA*t1206 + c_HL_HAA*t1205;
-  const double t2062 = t2058*qd[12] + t2061;
-  const double t2063 = qd[13]*t2060 + s_HL_HFE*t2062;
-  const double t2064 = s_HL_HFE*t858;
-  const double t2065 = qd[13]*t2064 - t2062*c_HL_HFE;
-  const double t2066 = -c_HL_KFE*t2064 - s_HL_KFE*t2060;
-  const double t2067 = s_HL_KFE*t2063 - qd[14]*t2066 + t2065*c_HL_KFE;
-  const double t2068 = t2066*t613;
-  const double t2069 = t536[0];
-  const double t2070 = -k88*c_HL_HFE;
-  const double t2071 = t2070*t858 - t2058*k87;
-  const double t2072 = t2062 + t2058*t859;
-  const double t2073 = -t2072*k62;
-  const double t2074 = -s_HL_HFE*t2073;
-  const double t2075 = t858*t858 + t2058*t611;
-  const double t2076 = t519[0] + t523[0] + t1819 + t1206*k86;
-  const double t2077 = c_HL_HAA*t2076;
-  const double t2078 = t1591 + (t515[0] + t513[0]) + t1204*k85 - k86*t1205;
-  const double t2079 = t2078*s_HL_HAA;
-  const double t2080 = -t2077 - t2079;
-  const double t2081 = -t2075*k62 + t2080;
-  const double t2082 = t2081*c_HL_HFE;
-  const double t2083 = -k130*t619;
-  const double t2084 = k88*t617;
-  const double t2085 = c_HL_HAA*t1206;
-  const double t2086 = t506[0];
-  const double t2087 = s_HL_HAA*t1205;
-  const double t2088 = t2085 - (t2086 + t2087);
-  const double t2089 = s_HL_HFE*t2081;
-  const double t2090 = t2073*c_HL_HFE;
-  const double t2091 = s_HL_KFE*(t2058*t2069 + (t2071*t617 + t2083*t2064) + t2074 + (t2082 + k88*t2063))
-      - ((t2058*k88 - k87*t2060)*t619 + t2084*t2064 + k87*(t2088 + t623*t2064) - t2065*k88 - (t2089 + t2090))*c_HL_KFE;
-  const double t2092 = s_HL_KFE*t2064 - c_HL_KFE*t2060;
-  const double t2093 = t607*t2066 + t2092*t608;
-  const double t2094 = k84*(t2059 + t2068 + t2067) + (t2093*k25 + t2088*k56) - t2091*k66;
-  const double t2095 = (s_HL_HFE*k7 + c_HL_HFE*k64)*t858;
-  const double t2096 = t723[0];
-  const double t2097 = t2093*k66 - t2088*k66;
-  const double t2098 = t2097*c_HL_KFE;
-  const double t2099 = t2058*t617;
-  const double t2100 = k132*(t2058*t613 + t2066*t608);
-  const double t2101 = s_HL_KFE*t2100;
-  const double t2102 = k131*t2099 - t623*t2095 + t2096*t2060 + t2101 + t2088*k36 + t2098;
-  const double t2103 = s_HL_HFE*t2102;
-  const double t2104 = s_HL_KFE*t2097;
-  const double t2105 = t2100*c_HL_KFE;
-  const double t2106 = t619*t2095 + t2099*k119 + t2096*t2064 + t2105 + t2088*k64 - t2104;
-  const double t2107 = t2106*c_HL_HFE;
-  const double t2108 = (t2092*t613 + t2058*t607)*k66;
-  const double t2109 = qd[14]*t2092 + t2065*s_HL_KFE - t2063*c_HL_KFE;
-  const double t2110 = t2109*k66;
-  const double t2111 = k84*t2092 + t2058*k56;
-  const double t2112 = t758[0];
-  const double t2113 = k25*t613 + t2112;
-  const double t2114 = t2088*k91 + ((t2058*k25 + t2111)*t608 + t2113*t2066);
-  const double t2115 = t2078*c_HL_HAA;
-  const double t2116 = t2076*s_HL_HAA;
-  const double t2117 = t611*t858;
-  const double t2118 = t2109*k25 + (t2058*k135*t613 - t607*t2111 - t2092*t2112
-                                    + (t623*t2071 + t2117*k134 + k133*t2064*t619 - t2069*t2060 - t2115 + t2116
-                                       + k87*t2063)*k66);
-  const double t2119 = t2115 - t2116;
-  const double t2120 = t2119 - k134*t2117;
-  const double t2121 = t748[0];
-  const double t2122 = (k104*c_HL_HFE + s_HL_HFE*k68)*t858 + t2058*k43;
-  const double t2123 = s_HL_HFE*k70;
-  const double t2124 = t2123*t858 + t2058*k18;
-  const double t2125 = t2065*k70 + (s_HL_KFE*t2114 + (t2088*k68
-                                                      + (t2121*t2060 + (t617*t2124 - t2122*t623 + t2058*t621))))
-      - (-t2105 + t2104)*k88 + (k7*t2120 + k23*t2063) + k87*(t2108 + t2110) - t2118*c_HL_KFE;
-  const double t2126 = t859*t858;
-  const double t2127 = (k74*t2080 + k62*(t2103 - t2107)) + (-t2125*c_HL_HFE + (k50*t2075 + t2126*k82));
-  const double t2128 = -k70*c_HL_HFE + s_HL_HFE*k23;
-  const double t2129 = t2128*t858 + t2058*k68;
-  const double t2130 = t2098 + t2101;
-  const double t2131 = t2122*t619 - t2129*t617 - t2058*t624 + t2121*t2064 + t2088*k18 + t2114*c_HL_KFE + k70*t2063
-      - k64*t2120 - t2130*k88 + s_HL_KFE*t2118;
-  const double t2132 = t2088*k82 - s_HL_HFE*t2131;
-  const double t2133 = (t2088*k38 + ((k91*(t2059 + t2068) + (t2091*k66 + k68*t2063)) + (-t621*t2064 - t619*t2124)))
-      + (((((t2074 + t2082)*k64 + t2065*k18) + (((-t624*t2060 + t2129*t623) + t2093*k29) + (t2090 + t2089)*k7))
-          + t2130*k87) + k91*t2067);
-  const double t2134 = t2133 + t615*t2094;
-  const double t2135 = -((t2127 + t2132) + t861*t2094 + t2134*t862);
-  const double t2136 = t2086 + t2087 - t2085;
-  const double t2137 = c_HL_HFE*t2136;
-  const double t2138 = t504[0];
-  const double t2139 = t1204 + t1218;
-  const double t2140 = s_HL_HFE*t2139;
-  const double t2141 = t2138 - t2137 + t2140;
-  const double t2142 = t2139*c_HL_HFE + s_HL_HFE*t2136;
-  const double t2143 = t2142 - t508[0];
-  const double t2144 = t716[0];
-  const double t2145 = t2143*c_HL_KFE;
-  const double t2146 = s_HL_KFE*t2141;
-  const double t2147 = t2144 + t2146 - t2145;
-  const double t2148 = t2147*k66;
-  const double t2149 = t706[0];
-  const double t2150 = t713[0] + t711[0] + t708[0] + t715[0] + t2149 + k64*t2141 + k36*t2143 + t2148;
-  const double t2151 = t2150*c_HL_HAA;
-  const double t2152 = t2058*k7*t623 + k123*t2117 + t2108 + k36*(t617*t2060 + t2063)
-      + (t617*t2064 + t2058*t619 + t2065)*k64 + t2110;
-  const double t2153 = s_HL_HAA*t2152;
-  const double t2154 = -t612;
-  const double t2155 = t1220 + t2061;
-  const double t2156 = t2154 + t2155 + t1227;
-  const double t2157 = t610 - t2156*k66;
-  const double t2158 = s_HL_KFE*t2157;
-  const double t2159 = t733[0];
-  const double t2160 = -t2158 + t2159;
-  const double t2161 = t2154 + t2155;
-  const double t2162 = t735[0];
-  const double t2163 = t734[0] + t2162 + t2161*k64 + t2160;
-  const double t2164 = t2163*c_HL_HFE;
-  const double t2165 = t2157*c_HL_KFE;
-  const double t2166 = t2165 + t614;
-  const double t2167 = t730[0] - t725[0] + t2161*k36 + t2166;
-  const double t2168 = s_HL_HFE*t2167;
-  const double t2169 = t2164 - t2168;
-  const double t2170 = t738[0] + t2139*k35 + t2169;
-  const double t2171 = t2170*s_HL_HAA;
-  const double t2172 = k74*t2075 - t2103 + t2107;
-  const double t2173 = c_HL_HAA*t2172;
-  const double t2174 = t2173 - t2151 - t2153 - t2171;
-  const double t2175 = t774[0];
-  const double t2176 = t2058*k82;
-  const double t2177 = t2175 + (t2176*t611 + k50*t2126) + t2133;
-  const double t2178 = s_HL_HFE*t2163;
-  const double t2179 = c_HL_HFE*t2167;
-  const double t2180 = (k85*t1206 + t541[0]) + t540[0];
-  const double t2181 = t753[0] + t750[0] + t2079 + t2077;
-  const double t2182 = t767[0] + t766[0] + k91*t2156;
-  const double t2183 = s_HL_KFE*t2182;
-  const double t2184 = t759[0];
-  const double t2185 = t2147*k25 + (t764[0] - t2184) + (t760[0] + (t762[0] + t763[0]) + t761[0] + t2080 + k87*t2143)*
-      k66;
-  const double t2186 = t2185*c_HL_KFE;
-  const double t2187 = t2181*k7 + (t756[0] - t749[0]) + k70*t2141 + k23*t2143 + k68*t2161 + t2183 + k87*(t2148 + t2149)
-      - (-t2159 + t2158)*k88 - t2186;
-  const double t2188 = s_HL_HFE*t2187;
-  const double t2189 = t2182*c_HL_KFE + s_HL_KFE*t2185;
-  const double t2190 = t779[0];
-  const double t2191 = t2190 - t782[0] - t2181*k64 + t2161*k18 + k70*t2143 - t2166*k88 + t2189;
-  const double t2192 = -t2191*c_HL_HFE;
-  const double t2193 = k50*t2136 + (t771[0] - t2175) + k74*(t1676 + t2180) + (t2178 + t2179)*k62 + (t2188 + t2192);
-  const double t2194 = t2119 + t528[0] + k62*t2139;
-  const double t2195 = t2194*c_HL_HFE;
-  const double t2196 = t1676 + t539[0] + t2180 - k62*t2136;
-  const double t2197 = s_HL_HFE*t2196;
-  const double t2198 = -t2197;
-  const double t2199 = t2195 + t2198;
-  const double t2200 = c_HL_KFE*t2141 + s_HL_KFE*t2143;
-  const double t2201 = t2196*c_HL_HFE;
-  const double t2202 = s_HL_HFE*t2194;
-  const double t2203 = -t2201 - t2202;
-  const double t2204 = t2203 + (t2161*k87 + (t554[0] + t551[0] - k88*t2141));
-  const double t2205 = k88*t2143 + t2195 + (t547[0] + t537[0] + t2198);
-  const double t2206 = t2161*k43 - t2156*k56 + (k68*t2143 + (t626 + (t813[0] + t818[0]) + k81*t2139 + k18*t2141))
-      + (t2199*k64 + k7*(t2201 + t2202)) + (t2200 - t503[0])*k91 + k66*(-t2204*c_HL_KFE + s_HL_KFE*t2205) + t2166*k87;
-  const double t2207 = t2102*c_HL_HFE;
-  const double t2208 = s_HL_HFE*t2106;
-  const double t2209 = -t2206 + (t2062*k50 - (t2176*t858 + t2058*t773[0]) + (t2207 + t2208)*k62 - t2131*c_HL_HFE
-                                 + s_HL_HFE*t2125);
-  const double t2210 = s_HL_HAA*(-t2150 + t2172) + c_HL_HAA*(t2170 + t2152);
-  const double t2211 = k74*t2072 - t2207 - t2208;
-  const double t2212 = t1222*t2094 - t2134*t702 - t856*t2135
-      - (t2210*k86 + (c_HL_HAA*t2209 - k85*t2211) + (-t2177 - t2193)*s_HL_HAA);
-  const double t2213 = c_HL_HAA*(t2177 + t2193) - t944*t2135 + (t2209*s_HL_HAA + t1224*t2094 - (k86*t2174 + t2134*t938))
-      - t2212*t912;
-  const double t2214 = -(t976*t2212 + (t1225*t2094 + t1015*t2134 + (t2127 + t2132 - t2174*k85) + t2135*t1021)
-                         + t2213*t987);
-  const double t2215 = -(t701*t2212 + ((t2151 - t2173 + t2153 + t2171) + t2094*t1223 + t2134*t606 + t2135*t1052)
-                         + t2213*t928 + t2214*t1047);
-  const double t2216 = t2094*t1221 - t2210 - t2134*t1114 - t2135*t1109 - t2212*t1064 - t2213*t1079 - t1081*t2214
-      - t2215*t1105;
-  const double t2217 = -(t1226*t2094 + t2211 + t2134*t1178 + t1187*t2135 + t2212*t1135 + t1140*t2213 + t2214*t1151
-                         + t1166*t2215 + t2216*t1176)*t1200;
-  const double t2218 = -t484[0] + t485[0];
-  const double t2219 = -t2218*c_HL_KFE + t501[0];
-  const double t2220 = k132*t2219*t608;
-  const double t2221 = t2220*c_HL_KFE;
-  const double t2222 = -k64*t619 + k7*t2218;
-  const double t2223 = t491[0];
-  const double t2224 = s_HL_KFE*t2218 + t2223;
-  const double t2225 = t2224*t608;
-  const double t2226 = (t2225 + t607*t2219)*k66;
-  const double t2227 = t2226*s_HL_KFE;
-  const double t2228 = t2221 + (t2096*t2218 + t2222*t619) - t2227;
-  const double t2229 = s_HL_HFE*t2228;
-  const double t2230 = s_HL_KFE*t2220;
-  const double t2231 = t2226*c_HL_KFE;
-  const double t2232 = t2230 - (t2162 + t2222*t623) + t2231;
-  const double t2233 = t2232*c_HL_HFE;
-  const double t2234 = t2137 - t2138 - t2140;
-  const double t2235 = k68*t2218 + t619*k18;
-  const double t2236 = k70*t2218;
-  const double t2237 = t2142 + qd[13]*t2218;
-  const double t2238 = qd[14]*t2224 - t2234*c_HL_KFE + s_HL_KFE*t2237;
-  const double t2239 = t2238*k66;
-  const double t2240 = t2224*(t613*k66);
-  const double t2241 = k84*t2224;
-  const double t2242 = t608*t2241 + t2113*t2219;
-  const double t2243 = t619*k88;
-  const double t2244 = t2238*k25 + ((t623*t2243 + (t2069 + k133*t2218)*t619 + k87*t2234)*k66
-                                    - (t2224*t2112 + t607*t2241));
-  const double t2245 = t2236*t617 - t623*t2235 - t2190 + t2242*s_HL_KFE - (-t2221 + t2227)*k88 + k23*t2234 + k70*t2237
-      + k87*(t2239 + t2240) - t2244*c_HL_KFE;
-  const double t2246 = k23*t2218 + t620;
-  const double t2247 = t2230 + t2231;
-  const double t2248 = t2242*c_HL_KFE + (t619*t2235 - t2246*t617 + t2121*t2218) - t2247*k88 + k70*t2234
-      + s_HL_KFE*t2244;
-  const double t2249 = k62*(t2229 + t2233 + t2169) + (t2191 + t2245)*s_HL_HFE + (t2187 - t2248)*c_HL_HFE;
-  const double t2250 = t607*k25 + k84*t613;
-  const double t2251 = -(t2197 + (t2084*t2218 + k87*(t619*t619 + t623*t2218)) - t2195 - k88*t2237)*c_HL_KFE
-      + s_HL_KFE*(t2203 + (t2083*t2218 + t617*t2243 + k88*t2234));
-  const double t2252 = c_HL_KFE*t2237 + (s_HL_KFE*t2234 - qd[14]*t2219);
-  const double t2253 = t2250*t2219 + t2225*k25 + t2252*k84 - t2251*k66;
-  const double t2254 = t2246*t623;
-  const double t2255 = ((t2219*t625 + ((t2203*k64 + t619*t624)
-                                       + (((-t2236*t619 + (k29*t2225 + (k18*t2237 - t621*t2218))) + t622*t2219)
-                                          + k68*t2234))) + t2252*k91) + t2251*k66;
-  const double t2256 = t2255 + (k87*t2247 + t2199*k7);
-  const double t2257 = t615*t2253 + t2254 + t2256;
-  const double t2258 = t2188 - t2245*c_HL_HFE;
-  const double t2259 = c_HL_HFE*t2228;
-  const double t2260 = s_HL_HFE*t2232;
-  const double t2261 = (-s_HL_HFE*t2248 + t2192) + (t2260 - t2259 + t2178 + t2179)*k62;
-  const double t2262 = -(t2257*t862 + ((t2258 + t2261) + t861*t2253));
-  const double t2263 = t2254 + t2256;
-  const double t2264 = t2168 - (t2164 + (t2233 + t2229));
-  const double t2265 = t2259 - t2260 - t2179 - t2178;
-  const double t2266 = t2234*k36 + ((t2218*k64 + k7*t619)*t617 + t2240) + t2237*k64 + t2239;
-  const double t2267 = t2265*s_HL_HAA + c_HL_HAA*t2266;
-  const double t2268 = t1222*t2253 - t2257*t702 - t856*t2262
-      - (t2267*k86 - k85*t2264 - t2263*s_HL_HAA + t2249*c_HL_HAA);
-  const double t2269 = t2266*s_HL_HAA;
-  const double t2270 = t2265*c_HL_HAA;
-  const double t2271 = -t2269 + t2270;
-  const double t2272 = t2249*s_HL_HAA + (t1224*t2253 - k86*t2271) + (c_HL_HAA*t2263 - t938*t2257) - t944*t2262
-      - t2268*t912;
-  const double t2273 = -(t1021*t2262 + (t1015*t2257 + t1225*t2253 + (t2258 + t2261 - k85*t2271)) + t2268*t976
-                         + t2272*t987);
-  const double t2274 = -(t2268*t701 + (t2253*t1223 + (-t2270 + t2269) + t606*t2257 + t1052*t2262) + t2272*t928
-                         + t2273*t1047);
-  const double t2275 = t2253*t1221 - t2267 - t1114*t2257 - t1109*t2262 - t2268*t1064 - t2272*t1079 - t1081*t2273
-      - t2274*t1105;
-  const double t2276 = -t1200*(t1140*t2272 + (t2268*t1135 + (t1187*t2262 + (t2253*t1226 + t2264 + t1178*t2257)))
-                               + t2273*t1151 + t2274*t1166 + t2275*t1176);
-  const double t2277 = c_HL_KFE*t2205 + s_HL_KFE*t2204;
-  const double t2278 = t2145 - (t2144 + t2146);
-  const double t2279 = -t488[0] + t2223;
-  const double t2280 = t2279*t608;
-  const double t2281 = t607*t2250 + t2280*k25 + t2278*k84 - t2277*k66;
-  const double t2282 = (t2280 + t607*t607)*k66;
-  const double t2283 = t609*k132;
-  const double t2284 = t2160 + (t2282*c_HL_KFE + s_HL_KFE*t2283);
-  const double t2285 = (t607*t625 + t2278*k91) + k87*t2284;
-  const double t2286 = t2280*k29 + (t2277*k66 + t622*t607);
-  const double t2287 = t2285 + t615*t2281 + t2286;
-  const double t2288 = t2200 + t2279*qd[14];
-  const double t2289 = t2279*k84;
-  const double t2290 = t2288*k25 - (t2279*t2112 + t607*t2289);
-  const double t2291 = t607*(k25*t613) + t2184 + t608*t2289;
-  const double t2292 = t2186 + (t2291*c_HL_KFE - t2183) + s_HL_KFE*t2290 - t2284*k88;
-  const double t2293 = s_HL_HFE*t2284;
-  const double t2294 = t2283*c_HL_KFE;
-  const double t2295 = s_HL_KFE*t2282;
-  const double t2296 = t2294 - t2295 - t614 - t2165;
-  const double t2297 = t2296*c_HL_HFE;
-  const double t2298 = -s_HL_HFE*t2292 + k62*(t2293 - t2297);
-  const double t2299 = (t2288 + t2279*t613)*k66;
-  const double t2300 = k87*t2299 + s_HL_KFE*t2291 + t2189 - ((t2166 + (t2295 - t2294))*k88 + c_HL_KFE*t2290);
-  const double t2301 = -t2300*c_HL_HFE;
-  const double t2302 = -(t2287*t862 + t861*t2281 + (t2298 + t2301));
-  const double t2303 = s_HL_HFE*t2296;
-  const double t2304 = t2284*c_HL_HFE;
-  const double t2305 = -t2303 - t2304;
-  const double t2306 = -t2293 + t2297;
-  const double t2307 = c_HL_HAA*t2299 + t2306*s_HL_HAA;
-  const double t2308 = t2285 + t2286;
-  const double t2309 = k62*(t2304 + t2303) - t2292*c_HL_HFE + s_HL_HFE*t2300;
-  const double t2310 = t1222*t2281 - t2287*t702 - (t2307*k86 - (k85*t2305 + t2308*s_HL_HAA) + t2309*c_HL_HAA)
-      - t856*t2302;
-  const double t2311 = c_HL_HAA*t2306;
-  const double t2312 = t2299*s_HL_HAA;
-  const double t2313 = t2311 - t2312;
-  const double t2314 = t1224*t2281 + c_HL_HAA*t2308 - t2313*k86 - t2287*t938 + t2309*s_HL_HAA - t944*t2302 - t2310*t912;
-  const double t2315 = -(t2310*t976 + (t1225*t2281 + t1015*t2287 + (t2298 + t2301 - t2313*k85) + t2302*t1021)
-                         + t2314*t987);
-  const double t2316 = -((-t2311 + t2312) + t2281*t1223 + t606*t2287 + t2302*t1052 + t701*t2310 + t2314*t928
-                         + t2315*t1047);
-  const double t2317 = t1221*t2281 - t2307 - t1114*t2287 - t2302*t1109 - t2310*t1064 - t2314*t1079 - t1081*t2315
-      - t2316*t1105;
-  const double t2318 = -(t1226*t2281 + t2305 + t2287*t1178 + t2302*t1187 + t2310*t1135 + t1140*t2314 + t2315*t1151
-                         + t2316*t1166 + t2317*t1176)*t1200;
-  const double t2319 = -t368 + t369;
-  const double t2320 = c_HR_HFE*t405;
-  const double t2321 = s_HR_HFE*t405;
-  const double t2322 = s_HR_KFE*t2320 + t2321*c_HR_KFE;
-  const double t2323 = -t2320*c_HR_KFE + s_HR_KFE*t2321;
-  const double t2324 = t2323*t381;
-  const double t2325 = t2322*t379;
-  const double t2326 = t1206*s_HR_HAA + c_HR_HAA*t1205;
-  const double t2327 = t2326 + t2319*qd[15];
-  const double t2328 = t2321*qd[16] - c_HR_HFE*t2327;
-  const double t2329 = t2319*t372 + t2327;
-  const double t2330 = -k63*t2329;
-  const double t2331 = -c_HR_HFE*t2330;
-  const double t2332 = t370*t2319 + t405*t405;
-  const double t2333 = t1819 + t398 + k78*t1206;
-  const double t2334 = t2333*c_HR_HAA;
-  const double t2335 = t394 + t1591 + t1204*k77 - k78*t1205;
-  const double t2336 = t2335*s_HR_HAA;
-  const double t2337 = t2334 + t2336;
-  const double t2338 = k63*t2332 + t2337;
-  const double t2339 = s_HR_HFE*t2338;
-  const double t2340 = s_HR_HAA*t1205;
-  const double t2341 = c_HR_HAA*t1206;
-  const double t2342 = t2341 - (t2340 + t406);
-  const double t2343 = t2320*qd[16] + s_HR_HFE*t2327;
-  const double t2344 = t2330*s_HR_HFE;
-  const double t2345 = k136*t377;
-  const double t2346 = c_HR_HFE*t2338;
-  const double t2347 = -k76*t2320 - k79*t2319;
-  const double t2348 = ((t2319*k76 - k79*t2320)*t377 + t2321*t451 + k79*(t2342 + t375*t2321) - t2328*k76
-                        + (t2331 + t2339))*c_HR_KFE + s_HR_KFE*(t2345*t2321 - t418*t2347 - t420*t2319 - k76*t2343
-      + (t2344 + t2346));
-  const double t2349 = (t2319*t381 + t2322*t389)*k47 + (k29*(t2324 + t2325)
-                                                        + (k67*t2348 + k40*(t2328*c_HR_KFE + t2322*qd[17]
-      + s_HR_KFE*t2343)));
-  const double t2350 = t2349 + t2342*k57;
-  const double t2351 = t2326 - t371;
-  const double t2352 = t1238 + (t2351 + t1231);
-  const double t2353 = k67*t2352 + t383;
-  const double t2354 = t2353*c_HR_KFE;
-  const double t2355 = t2351 + t1231;
-  const double t2356 = t2354 + (t470 + k7*t2355);
-  const double t2357 = t2356*s_HR_HFE;
-  const double t2358 = t1229 + t1204;
-  const double t2359 = s_HR_KFE*t2353;
-  const double t2360 = k65*t2355 + t468 + t2359;
-  const double t2361 = c_HR_HFE*t2360;
-  const double t2362 = t2323*qd[17] - t2343*c_HR_KFE + s_HR_KFE*t2328;
-  const double t2363 = k67*t2362;
-  const double t2364 = k67*(t2323*t389 + t2319*t379);
-  const double t2365 = (t2357 + (k80*t2358 + t738[1]) + t2361)
-      + (t2363 + (t446*k129 + k7*t2319*t375 + t2364 + k65*(t2328 + (t2319*t377 + t418*t2321))
-                  + (t418*t2320 + t2343)*k36));
-  const double t2366 = t418*t2319;
-  const double t2367 = (t2322*t381 + t389*t2319)*k137;
-  const double t2368 = t2367*c_HR_KFE;
-  const double t2369 = k65*t2320;
-  const double t2370 = k7*t2321;
-  const double t2371 = t2369 + t2370;
-  const double t2372 = k67*(t2342 + (t2324 + t2325));
-  const double t2373 = s_HR_KFE*t2372;
-  const double t2374 = t2366*k119 + t377*t2371 + t2321*t465 + t2368 + t2342*k65 + t2373;
-  const double t2375 = c_HR_HFE*t2374;
-  const double t2376 = t2372*c_HR_KFE;
-  const double t2377 = s_HR_KFE*t2367;
-  const double t2378 = t375*t2371 - k138*t2366 - t2320*t465 - t2377 + t2342*k7 + t2376;
-  const double t2379 = t2378*s_HR_HFE;
-  const double t2380 = t2375 + k75*t2332 + t2379;
-  const double t2381 = t406 + t2340 - t2341;
-  const double t2382 = c_HR_HFE*t2381;
-  const double t2383 = s_HR_HFE*t2358;
-  const double t2384 = t415 - t2382 + t2383;
-  const double t2385 = s_HR_KFE*t2384;
-  const double t2386 = c_HR_HFE*t2358 + s_HR_HFE*t2381;
-  const double t2387 = t2386 + t407;
-  const double t2388 = t2387*c_HR_KFE;
-  const double t2389 = t2385 + t414 - t2388;
-  const double t2390 = k67*t2389;
-  const double t2391 = t713[1] + t711[1] + t708[1] + t715[1] + t438 + t2384*k65 + t2387*k36 + t2390;
-  const double t2392 = t2365*s_HR_HAA + c_HR_HAA*(-t2380 + t2391);
-  const double t2393 = (s_HR_HFE*k23 - c_HR_HFE*k71)*t405 + k69*t2319;
-  const double t2394 = t2319*k19 + t2321*k71;
-  const double t2395 = (((-t375*t2393 + t427*t2320) + ((t2349 + k65*(t2344 + t2346))
-                                                       + (-k69*t2343 + (t377*t2394 + t433*t2321)))) + t2342*k139)
-      + k7*(t2331 + t2339);
-  const double t2396 = t2377 - t2376;
-  const double t2397 = -k79*t2396 + k52*t2328;
-  const double t2398 = t2350*t458 - (t2395 + t2397);
-  const double t2399 = k77*t1206;
-  const double t2400 = t1676 + t443;
-  const double t2401 = t442 + t2400 + t2399 - k63*t2381;
-  const double t2402 = t2335*c_HR_HAA;
-  const double t2403 = t2333*s_HR_HAA;
-  const double t2404 = -t2402 + t2403;
-  const double t2405 = t447 - k63*t2358 + t2404;
-  const double t2406 = s_HR_HFE*t2401 + c_HR_HFE*t2405;
-  const double t2407 = c_HR_HFE*t2401;
-  const double t2408 = -t2407;
-  const double t2409 = s_HR_HFE*t2405;
-  const double t2410 = t2384*c_HR_KFE + t455 + s_HR_KFE*t2387;
-  const double t2411 = t452 + t2408 - t2384*k76 + k79*t2355 + t2409;
-  const double t2412 = t450 - t2387*k76 + t2406;
-  const double t2413 = -t2354 + t392;
-  const double t2414 = t2352*k57 - k69*t2387 + (k52*t2384 + (t818[1] + t813[1] + t459 + k81*t2358) - k43*t2355)
-      + t2410*k40 + (k65*t2406 + k7*(t2408 + t2409)) + k67*(t2411*c_HR_KFE + s_HR_KFE*t2412) - k79*t2413;
-  const double t2415 = -s_HR_HFE*t2374;
-  const double t2416 = c_HR_HFE*t2378;
-  const double t2417 = k43*t2319 + t405*(s_HR_HFE*k69 + c_HR_HFE*k52);
-  const double t2418 = t2402 - t446*k140 - t2403;
-  const double t2419 = t2319*k57 + t2323*k40;
-  const double t2420 = t389*k25 + t409;
-  const double t2421 = (t2319*k25 + t2419)*t381 + t2322*t2420 + t2342*k40;
-  const double t2422 = k67*(k141*t2321*t377 + t446*k140 + t375*t2347 - t420*t2320 + t2404 + k79*t2343)
-      - (t2419*t379 + k122*t2319*t389 + t2323*t409) + t2362*k25;
-  const double t2423 = t2342*k69 + (t418*t2394 - t375*t2417 + t433*t2319 + t424*t2320) + k7*t2418 - s_HR_KFE*t2421
-      + (t2368 + t2373)*k76 + (k23*t2343 + t2328*k71) + (t2363 + t2364)*k79 - t2422*c_HR_KFE;
-  const double t2424 = t2319*k82;
-  const double t2425 = t418*t2393 - t2417*t377 - t424*t2321 + t427*t2319 + k52*t2342 + k65*t2418 + t2421*c_HR_KFE
-      - k71*t2343 + t2396*k76 - s_HR_KFE*t2422;
-  const double t2426 = t2414 - (k63*(t2415 + t2416) + (k83*t2327 + (t2319*t773[1] - t405*t2424)) - c_HR_HFE*t2425
-                                - s_HR_HFE*t2423);
-  const double t2427 = -t2336;
-  const double t2428 = -t2334;
-  const double t2429 = t2427 + t2428;
-  const double t2430 = c_HR_HFE*t2423;
-  const double t2431 = t2342 + t372*t405;
-  const double t2432 = t2425*s_HR_HFE;
-  const double t2433 = t2375 + t2379;
-  const double t2434 = t2429*k80 + (k83*t2332 + t2431*k82) + k63*t2433 - t2432 + t2430 - t2350*t463 - t2398*t461;
-  const double t2435 = t411 + t2352*k40;
-  const double t2436 = t2389*k25 + t413 + k67*(t422 + t2427 + t2428 + k79*t2387);
-  const double t2437 = -s_HR_KFE*t2435 - t2436*c_HR_KFE;
-  const double t2438 = t2337 + t403;
-  const double t2439 = t2384*k71 + t434 + (k69*t2355 + k7*t2438) + k23*t2387 + (t2390 + t438)*k79 + (t436 + t2359)*k76
-      + t2437;
-  const double t2440 = s_HR_HFE*t2439;
-  const double t2441 = s_HR_KFE*t2436;
-  const double t2442 = t2435*c_HR_KFE;
-  const double t2443 = k52*t2355 + t428 + k65*t2438 - k71*t2387 + t2442 + t2413*k76 - t2441;
-  const double t2444 = c_HR_HFE*t2443;
-  const double t2445 = -t2440 - t2444;
-  const double t2446 = c_HR_HFE*t2356;
-  const double t2447 = -s_HR_HFE*t2360;
-  const double t2448 = -t774[1];
-  const double t2449 = t2445 + (k63*(t2446 + t2447) + (k83*t2381 + (t2448 + t771[1]) + (t2399 + t2400)*k80));
-  const double t2450 = t2395 + (k83*t372*t405 + t370*t2424 - t2448 + t2397);
-  const double t2451 = c_HR_HAA*t2365 + (t2380 - t2391)*s_HR_HAA;
-  const double t2452 = t2329*k75 + t2415 + t2416;
-  const double t2453 = t1237*t2350 - t2398*t866 - (c_HR_HAA*t2426 - k77*t2452 + t2451*k78 + (t2449 + t2450)*s_HR_HAA)
-      - t852*t2434;
-  const double t2454 = t2350*t1233 + t2426*s_HR_HAA + k78*t2392 - t2398*t947 + (-t2449 - t2450)*c_HR_HAA - t2434*t950
-      - t2453*t912;
-  const double t2455 = -(t1018*t2434 + (t2398*t1019 + (t2350*t1234
-                                                       + (k77*t2392 + (k81*t2431 + k50*t2332 + t2429*k75 - k63*t2433
-      + t2432 - t2430)))) + t976*t2453 + t2454*t987);
-  const double t2456 = -(t701*t2453 + (t2398*t868 + (t2350*t1232 + t2392) + t2434*t567) + t2454*t928 + t2455*t1047);
-  const double t2457 = t1235*t2350 - t2451 - t2398*t1115 - t367*t2434 - t1064*t2453 - t2454*t1079 - t1081*t2455
-      - t2456*t1105;
-  const double t2458 = (t2350*t1236 - t2452 - t2398*t1191 - t2434*t1180 - t2453*t1135 - t1140*t2454 - t2455*t1151
-                        - t1166*t2456 - t2457*t1176)*t1200;
-  const double t2459 = -t373 + t374;
-  const double t2460 = k7*t2459 - t377*k65;
-  const double t2461 = -t378;
-  const double t2462 = t2461 + t2459*c_HR_KFE;
-  const double t2463 = t380 + s_HR_KFE*t2459;
-  const double t2464 = t2462*t379 + t381*t2463;
-  const double t2465 = k67*t2464;
-  const double t2466 = t2465*c_HR_KFE;
-  const double t2467 = t381*k137;
-  const double t2468 = t2467*t2462;
-  const double t2469 = s_HR_KFE*t2468;
-  const double t2470 = t375*t2460 + t466 - t2469 + t2466;
-  const double t2471 = s_HR_KFE*t2465;
-  const double t2472 = t2468*c_HR_KFE;
-  const double t2473 = t2460*t377 + t2459*t465 + t2472 + t2471;
-  const double t2474 = c_HR_HFE*t2470 - s_HR_HFE*t2473 - t2357 - t2361;
-  const double t2475 = t2446 + (s_HR_HFE*t2470 + c_HR_HFE*t2473) + t2447;
-  const double t2476 = t2459*qd[16] + t2386;
-  const double t2477 = t2382 - t415 - t2383;
-  const double t2478 = -t2409;
-  const double t2479 = t377*k76;
-  const double t2480 = s_HR_KFE*(t2478 + (t2407 + (t2345*t2459 - t418*t2479) - t2477*k76))
-      + (t2459*t451 + (t375*t2459 + t377*t377)*k79 - t2476*k76 + t2406)*c_HR_KFE;
-  const double t2481 = k40*(t2476*c_HR_KFE + (t2477*s_HR_KFE + qd[17]*t2462)) + k67*t2480;
-  const double t2482 = t439*t2462 + t2464*k29;
-  const double t2483 = t2481 + t2482;
-  const double t2484 = k40*t2463;
-  const double t2485 = t381*t2484 + t2462*t2420;
-  const double t2486 = k69*t2459 + k19*t377;
-  const double t2487 = t2459*k71;
-  const double t2488 = s_HR_KFE*t2476 + (qd[17]*t2463 - t2477*c_HR_KFE);
-  const double t2489 = (t375*t2479 + t377*(t420 + k141*t2459) + t2477*k79)*k67 - (t379*t2484 + t409*t2463) + t2488*k25;
-  const double t2490 = k67*t2488;
-  const double t2491 = t437*t2463;
-  const double t2492 = t418*t2487 - t375*t2486 + t425 - s_HR_KFE*t2485 + (t2471 + t2472)*k76 + t2477*k23 + t2476*k71
-      - t2489*c_HR_KFE + k79*(t2490 + t2491);
-  const double t2493 = c_HR_HFE*t2492;
-  const double t2494 = t431 + k23*t2459;
-  const double t2495 = -t2466 + t2469;
-  const double t2496 = t433*t2459 - t375*t2494 + (t2487 - t427)*t377 + t2482 - k79*t2495 - t2477*k69 + k52*t2476
-      + k65*(t2478 + t2407) + k7*t2406 + t2481;
-  const double t2497 = t2483*t458 - t2496;
-  const double t2498 = t418*t2494 - t377*t2486 - t424*t2459 + t2485*c_HR_KFE + t2495*k76 - t2477*k71 - s_HR_KFE*t2489;
-  const double t2499 = s_HR_HFE*t2498;
-  const double t2500 = t2445 + (t2493 - t2499) + (t2475*k63 - t2483*t463) - t461*t2497;
-  const double t2501 = s_HR_HFE*(-t2492 + t2443) + k63*t2474 + c_HR_HFE*(-t2498 - t2439);
-  const double t2502 = t2490 + (t418*(k65*t2459 + t464) + t2491 + t2477*k36 + t2476*k65);
-  const double t2503 = t2475*s_HR_HAA + t2502*c_HR_HAA;
-  const double t2504 = t1237*t2483 - t866*t2497 - (t2496*s_HR_HAA - k77*t2474 + t2503*k78 - c_HR_HAA*t2501)
-      - t852*t2500;
-  const double t2505 = -t2475*c_HR_HAA + t2502*s_HR_HAA;
-  const double t2506 = k78*t2505 + (t2483*t1233 - t2496*c_HR_HAA) - t947*t2497 - t2501*s_HR_HAA - t2500*t950
-      - t2504*t912;
-  const double t2507 = -(t2483*t1234 + t1019*t2497 + (t2444 + (t2499 - t2493) + (t2440 - t2475*k63) + k77*t2505)
-                         + t1018*t2500 + t976*t2504 + t2506*t987);
-  const double t2508 = -(t2506*t928 + (t701*t2504 + (t2483*t1232 + t2505 + t868*t2497 + t2500*t567)) + t2507*t1047);
-  const double t2509 = t1235*t2483 - t2503 - t1115*t2497 - t367*t2500 - t1064*t2504 - t2506*t1079 - t1081*t2507
-      - t2508*t1105;
-  const double t2510 = (t2483*t1236 - t2474 - t1191*t2497 - t2500*t1180 - t2504*t1135 - t1140*t2506 - t2507*t1151
-                        - t1166*t2508 - t2509*t1176)*t1200;
-  const double t2511 = -t376 + t2461;
-  const double t2512 = t2511*t2467;
-  const double t2513 = s_HR_KFE*t2512;
-  const double t2514 = t381*t381 + t2511*t379;
-  const double t2515 = k67*t2514;
-  const double t2516 = c_HR_KFE*t2515;
-  const double t2517 = t2516 - (t2513 + t436) - t2359;
-  const double t2518 = t2354 + (t469 + c_HR_KFE*t2512 + s_HR_KFE*t2515);
-  const double t2519 = c_HR_HFE*t2517 - s_HR_HFE*t2518;
-  const double t2520 = k67*(-s_HR_KFE*t2411 + t2412*c_HR_KFE);
-  const double t2521 = (t2511*t439 + t2514*k29) + (qd[17]*t2511 - t2385 + t2388)*k40;
-  const double t2522 = t2520 + t2521;
-  const double t2523 = t2513 - t2516 + t436 + t2359;
-  const double t2524 = t2521 - k79*t2523 + t2520;
-  const double t2525 = t458*t2522 - t2524;
-  const double t2526 = k40*t381;
-  const double t2527 = t2526*t381 + t2511*t2420;
-  const double t2528 = t2410*k25 - (t410 + t2526*t379);
-  const double t2529 = c_HR_KFE*t2527 - s_HR_KFE*t2528 + t2523*k76 + t2437;
-  const double t2530 = t2529*s_HR_HFE;
-  const double t2531 = k67*(t389*t381 + t2410);
-  const double t2532 = t2441 + k79*t2531 + (t2518*k76 - (t2442 + s_HR_KFE*t2527 + t2528*c_HR_KFE));
-  const double t2533 = c_HR_HFE*t2532;
-  const double t2534 = c_HR_HFE*t2518 + s_HR_HFE*t2517;
-  const double t2535 = t2533 - t2530 + (k63*t2534 - t2522*t463) - t2525*t461;
-  const double t2536 = s_HR_HAA*t2534 + c_HR_HAA*t2531;
-  const double t2537 = k63*t2519 - s_HR_HFE*t2532 - c_HR_HFE*t2529;
-  const double t2538 = t1237*t2522 - t2525*t866 - t852*t2535
-      - (s_HR_HAA*t2524 - t2519*k77 + t2536*k78 - t2537*c_HR_HAA);
-  const double t2539 = t2531*s_HR_HAA - c_HR_HAA*t2534;
-  const double t2540 = t2539*k78 - t2525*t947 + (t2522*t1233 - c_HR_HAA*t2524) - t2537*s_HR_HAA - t2535*t950
-      - t912*t2538;
-  const double t2541 = -(t2525*t1019 + t1234*t2522 + (t2539*k77 - t2533 + (t2530 - k63*t2534)) + t1018*t2535
-                         + t976*t2538 + t987*t2540);
-  const double t2542 = -(t928*t2540 + (t2539 + t1232*t2522 + t2525*t868 + t2535*t567 + t701*t2538) + t2541*t1047);
-  const double t2543 = t1235*t2522 - t2536 - t2525*t1115 - t367*t2535 - t1064*t2538 - t2540*t1079 - t1081*t2541
-      - t2542*t1105;
-  const double t2544 = (t1236*t2522 - t2519 - t2525*t1191 - t2535*t1180 - t1135*t2538 - t1140*t2540 - t2541*t1151
-                        - t2542*t1166 - t1176*t2543)*t1200;
-  const double t2545 = -t1176*t1358 + t1356*t1175;
-  const double t2546 = -t1467*t1176 + t1175*t1465;
-  const double t2547 = -t1566*t1176 + t1175*t1564;
-  const double t2548 = -t1717*t1176 + t1716*t1175;
-  const double t2549 = -t1176*t1771 + t1175*t1770;
-  const double t2550 = -t1176*t1804 + t1803*t1175;
-  const double t2551 = t1175*t1956 - t1958*t1176;
-  const double t2552 = -t2019*t1176 + t2017*t1175;
-  const double t2553 = -t2057*t1176 + t1175*t2056;
-  const double t2554 = -t2217*t1176 + t2216*t1175;
-  const double t2555 = -t2276*t1176 + t2275*t1175;
-  const double t2556 = -t1176*t2318 + t2317*t1175;
-  const double t2557 = t2457*t1175 - t2458*t1176;
-  const double t2558 = -t1176*t2510 + t2509*t1175;
-  const double t2559 = t1175*t2543 - t2544*t1176;
-  const double t2560 = t1352*t1104 - t1166*t1358 - t2545*t1105;
-  const double t2561 = t1463*t1104 - t1467*t1166 - t2546*t1105;
-  const double t2562 = t1561*t1104 - t1166*t1566 - t2547*t1105;
-  const double t2563 = t1715*t1104 - t1717*t1166 - t2548*t1105;
-  const double t2564 = t1769*t1104 - t1166*t1771 - t2549*t1105;
-  const double t2565 = t1802*t1104 - t1166*t1804 - t2550*t1105;
-  const double t2566 = t1955*t1104 - t1166*t1958 - t2551*t1105;
-  const double t2567 = t2016*t1104 - t1166*t2019 - t2552*t1105;
-  const double t2568 = t2055*t1104 - t1166*t2057 - t2553*t1105;
-  const double t2569 = t2215*t1104 - t2217*t1166 - t2554*t1105;
-  const double t2570 = t2274*t1104 - t2276*t1166 - t1105*t2555;
-  const double t2571 = t2316*t1104 - t1166*t2318 - t2556*t1105;
-  const double t2572 = t2456*t1104 - t2458*t1166 - t2557*t1105;
-  const double t2573 = t2508*t1104 - t1166*t2510 - t1105*t2558;
-  const double t2574 = t2542*t1104 - t2544*t1166 - t2559*t1105;
-  const double t2575 = t1351*t1037 - t1358*t1151 - t1081*t2545 - t2560*t1047;
-  const double t2576 = t1037*t1457 - t1467*t1151 - t1081*t2546 - t2561*t1047;
-  const double t2577 = t1560*t1037 - t1566*t1151 - t1081*t2547 - t2562*t1047;
-  const double t2578 = t1037*t1714 - t1717*t1151 - t1081*t2548 - t2563*t1047;
-  const double t2579 = t1768*t1037 - t1151*t1771 - t1081*t2549 - t2564*t1047;
-  const double t2580 = t1037*t1801 - t1804*t1151 - t1081*t2550 - t2565*t1047;
-  const double t2581 = t1037*t1954 - t1958*t1151 - t2551*t1081 - t2566*t1047;
-  const double t2582 = t1037*t2015 - t2019*t1151 - t1081*t2552 - t2567*t1047;
-  const double t2583 = t1037*t2054 - t2057*t1151 - t1081*t2553 - t2568*t1047;
-  const double t2584 = t1037*t2214 - t2217*t1151 - t1081*t2554 - t2569*t1047;
-  const double t2585 = t1037*t2273 - t2276*t1151 - t1081*t2555 - t2570*t1047;
-  const double t2586 = t1037*t2315 - t2318*t1151 - t1081*t2556 - t1047*t2571;
-  const double t2587 = t2455*t1037 - t2458*t1151 - t1081*t2557 - t2572*t1047;
-  const double t2588 = t2507*t1037 - t2510*t1151 - t1081*t2558 - t2573*t1047;
-  const double t2589 = t1037*t2541 - t2544*t1151 - t1081*t2559 - t1047*t2574;
-  const double t2590 = t1342*t927 - t1140*t1358 - t2545*t1079 - t2560*t928 - t2575*t987;
-  const double t2591 = t927*t1450 - t1140*t1467 - t2546*t1079 - t2561*t928 - t2576*t987;
-  const double t2592 = t1553*t927 - t1140*t1566 - t2547*t1079 - t2562*t928 - t987*t2577;
-  const double t2593 = t1713*t927 - t1140*t1717 - t2548*t1079 - t2563*t928 - t2578*t987;
-  const double t2594 = t1767*t927 - t1140*t1771 - t2549*t1079 - t2564*t928 - t2579*t987;
-  const double t2595 = t1800*t927 - t1140*t1804 - t2550*t1079 - t2565*t928 - t2580*t987;
-  const double t2596 = t1953*t927 - t1140*t1958 - t2551*t1079 - t2566*t928 - t2581*t987;
-  const double t2597 = t2014*t927 - t1140*t2019 - t2552*t1079 - t928*t2567 - t2582*t987;
-  const double t2598 = t2053*t927 - t1140*t2057 - t2553*t1079 - t2568*t928 - t2583*t987;
-  const double t2599 = t2213*t927 - t1140*t2217 - t2554*t1079 - t2569*t928 - t2584*t987;
-  const double t2600 = t2272*t927 - t2276*t1140 - t2555*t1079 - t928*t2570 - t2585*t987;
-  const double t2601 = t2314*t927 - t1140*t2318 - t2556*t1079 - t928*t2571 - t2586*t987;
-  const double t2602 = t2454*t927 - t1140*t2458 - t2557*t1079 - t928*t2572 - t2587*t987;
-  const double t2603 = t2506*t927 - t1140*t2510 - t2558*t1079 - t2573*t928 - t987*t2588;
-  const double t2604 = t927*t2540 - t1140*t2544 - t2559*t1079 - t928*t2574 - t2589*t987;
-  const double t2605 = t1333*t700 - t1135*t1358 - t2545*t1064 - t701*t2560 - t976*t2575 - t912*t2590;
-  const double t2606 = t1443*t700 - t1467*t1135 - t2546*t1064 - t2561*t701 - t976*t2576 - t2591*t912;
-  const double t2607 = t1546*t700 - t1566*t1135 - t2547*t1064 - t701*t2562 - t976*t2577 - t2592*t912;
-  const double t2608 = t1711*t700 - t1717*t1135 - t2548*t1064 - t701*t2563 - t976*t2578 - t2593*t912;
-  const double t2609 = t1765*t700 - t1135*t1771 - t1064*t2549 - t701*t2564 - t976*t2579 - t912*t2594;
-  const double t2610 = t700*t1798 - t1135*t1804 - t2550*t1064 - t701*t2565 - t2580*t976 - t912*t2595;
-  const double t2611 = t1951*t700 - t1958*t1135 - t2551*t1064 - t701*t2566 - t976*t2581 - t2596*t912;
-  const double t2612 = t2012*t700 - t2019*t1135 - t1064*t2552 - t701*t2567 - t976*t2582 - t2597*t912;
-  const double t2613 = t700*t2052 - t2057*t1135 - t2553*t1064 - t2568*t701 - t2583*t976 - t912*t2598;
-  const double t2614 = t2212*t700 - t2217*t1135 - t2554*t1064 - t701*t2569 - t976*t2584 - t912*t2599;
-  const double t2615 = t2268*t700 - t2276*t1135 - t1064*t2555 - t701*t2570 - t976*t2585 - t2600*t912;
-  const double t2616 = t2310*t700 - t2318*t1135 - t2556*t1064 - t701*t2571 - t976*t2586 - t2601*t912;
-  const double t2617 = t2453*t700 - t2458*t1135 - t2557*t1064 - t701*t2572 - t976*t2587 - t2602*t912;
-  const double t2618 = t2504*t700 - t1135*t2510 - t1064*t2558 - t2573*t701 - t976*t2588 - t2603*t912;
-  const double t2619 = t700*t2538 - t2544*t1135 - t2559*t1064 - t701*t2574 - t976*t2589 - t912*t2604;
-  const double t2620 = t1284*t1207 - t57*t1358 - t1107*t2545 - t2560*t1053 - t1013*t2575 - t948*t2590 - t865*t2605;
-  const double t2621 = t1207*t1429 - t57*t1467 - t1107*t2546 - t2561*t1053 - t1013*t2576 - t2591*t948 - t865*t2606;
-  const double t2622 = t1207*t1525 - t57*t1566 - t1107*t2547 - t2562*t1053 - t1013*t2577 - t2592*t948 - t865*t2607;
-  const double t2623 = t1207*t1644 - t57*t1717 - t1107*t2548 - t2563*t1053 - t1013*t2578 - t2593*t948 - t865*t2608;
-  const double t2624 = t1764*t1207 - t57*t1771 - t1107*t2549 - t2564*t1053 - t1013*t2579 - t948*t2594 - t865*t2609;
-  const double t2625 = t1797*t1207 - t57*t1804 - t1107*t2550 - t2565*t1053 - t2580*t1013 - t948*t2595 - t865*t2610;
-  const double t2626 = -(t865*t2611 + (t2596*t948 + (t57*t1958 + t2551*t1107 + t2566*t1053 + t1013*t2581)));
-  const double t2627 = -(t1107*t2552 + t57*t2019 + t2567*t1053 + t1013*t2582 + t2597*t948 + t2612*t865);
-  const double t2628 = -(t1107*t2553 + t57*t2057 + t2568*t1053 + t2583*t1013 + t948*t2598 + t865*t2613);
-  const double t2629 = -(t948*t2599 + (t1107*t2554 + t57*t2217 + t2569*t1053 + t1013*t2584) + t865*t2614);
-  const double t2630 = -(t2570*t1053 + (t1107*t2555 + t2276*t57) + t1013*t2585 + t2600*t948 + t865*t2615);
-  const double t2631 = -(t57*t2318 + t1107*t2556 + t1053*t2571 + t1013*t2586 + t2601*t948 + t865*t2616);
-  const double t2632 = -(t2458*t57 + t1107*t2557 + t2572*t1053 + t1013*t2587 + t2602*t948 + t865*t2617);
-  const double t2633 = -(t2573*t1053 + (t1107*t2558 + t57*t2510) + t1013*t2588 + t2603*t948 + t865*t2618);
-  const double t2634 = -(t865*t2619 + (t57*t2544 + t1107*t2559 + t1053*t2574 + t1013*t2589 + t948*t2604));
-  const double t2635 = t1260*t1209 - t1177*t1358 - t1113*t2545 - t2560*t476 - t2575*t1014 - t946*t2590 - t2605*t703
-      - t2620*t171;
-  const double t2636 = t1413*t1209 - t1177*t1467 - t1113*t2546 - t2561*t476 - t2576*t1014 - t946*t2591 - t703*t2606
-      - t171*t2621;
-  const double t2637 = t1209*t1523 - t1177*t1566 - t1113*t2547 - t2562*t476 - t1014*t2577 - t946*t2592 - t2607*t703
-      - t171*t2622;
-  const double t2638 = t1209*t1610 - t1717*t1177 - t1113*t2548 - t2563*t476 - t2578*t1014 - t2593*t946 - t703*t2608
-      - t2623*t171;
-  const double t2639 = t1209*t1761 - t1177*t1771 - t1113*t2549 - t2564*t476 - t2579*t1014 - t946*t2594 - t703*t2609
-      - t171*t2624;
-  const double t2640 = t1209*t1783 - t1177*t1804 - t1113*t2550 - t2565*t476 - t2580*t1014 - t946*t2595 - t703*t2610
-      - t2625*t171;
-  const double t2641 = -(t1177*t1958 + t2551*t1113 + t2566*t476 + t2581*t1014 + t946*t2596 + t703*t2611 + t2626*t171);
-  const double t2642 = -(t946*t2597 + (t1113*t2552 + t1177*t2019 + t2567*t476 + t2582*t1014) + t2612*t703 + t2627*t171);
-  const double t2643 = -(t1113*t2553 + t1177*t2057 + t2568*t476 + t2583*t1014 + t946*t2598 + t703*t2613 + t2628*t171);
-  const double t2644 = -(t2584*t1014 + (t1113*t2554 + t2217*t1177 + t2569*t476) + t946*t2599 + t703*t2614 + t2629*t171);
-  const double t2645 = -(t703*t2615 + (t2276*t1177 + t1113*t2555 + t2570*t476 + t2585*t1014 + t946*t2600) + t2630*t171);
-  const double t2646 = -(t2586*t1014 + (t2571*t476 + (t1177*t2318 + t1113*t2556)) + t946*t2601 + t703*t2616
-                         + t2631*t171);
-  const double t2647 = -(t946*t2602 + (t2587*t1014 + (t2572*t476 + (t2458*t1177 + t1113*t2557))) + t703*t2617
-                         + t171*t2632);
-  const double t2648 = -(t2633*t171 + (t1113*t2558 + t1177*t2510 + t2573*t476 + t2588*t1014 + t946*t2603 + t2618*t703));
-  const double t2649 = -(t946*t2604 + (t2574*t476 + (t1113*t2559 + t1177*t2544) + t2589*t1014) + t703*t2619
-                         + t2634*t171);
-  const double t2650 = t1309*t1212 - t1186*t1358 - t2545*t1110 - t605*t2560 - t1012*t2575 - t945*t2590 - t2605*t864;
-  const double t2651 = t1387*t1212 - t1467*t1186 - t2546*t1110 - t605*t2561 - t1012*t2576 - t945*t2591 - t864*t2606;
-  const double t2652 = t1212*t1514 - t1566*t1186 - t2547*t1110 - t605*t2562 - t1012*t2577 - t945*t2592 - t2607*t864;
-  const double t2653 = -(t1717*t1186 + t2548*t1110 + t605*t2563 + t1012*t2578 + t2593*t945 + t2608*t864);
-  const double t2654 = -(t1186*t1771 + t1110*t2549 + t605*t2564 + t1012*t2579 + t945*t2594 + t2609*t864);
-  const double t2655 = -(t1110*t2550 + t1186*t1804 + t605*t2565 + t2580*t1012 + t945*t2595 + t2610*t864);
-  const double t2656 = t1884*t1212 - t1958*t1186 - t2551*t1110 - t605*t2566 - t1012*t2581 - t945*t2596 - t864*t2611;
-  const double t2657 = t2011*t1212 - t2019*t1186 - t1110*t2552 - t605*t2567 - t1012*t2582 - t945*t2597 - t2612*t864;
-  const double t2658 = t2045*t1212 - t2057*t1186 - t2553*t1110 - t605*t2568 - t2583*t1012 - t945*t2598 - t864*t2613;
-  const double t2659 = -(t605*t2569 + (t2554*t1110 + t2217*t1186) + t1012*t2584 + t945*t2599 + t864*t2614);
-  const double t2660 = -(t605*t2570 + (t1110*t2555 + t2276*t1186) + t1012*t2585 + t945*t2600 + t2615*t864);
-  const double t2661 = -(t1012*t2586 + (t605*t2571 + (t2556*t1110 + t2318*t1186)) + t945*t2601 + t2616*t864);
-  const double t2662 = -(t2617*t864 + (t605*t2572 + (t2557*t1110 + t2458*t1186) + t1012*t2587 + t945*t2602));
-  const double t2663 = -(t1110*t2558 + t1186*t2510 + t605*t2573 + t1012*t2588 + t945*t2603 + t2618*t864);
-  const double t2664 = -(t605*t2574 + (t2544*t1186 + t2559*t1110) + t1012*t2589 + t945*t2604 + t864*t2619);
-  const double t2665 = t1308*t1214 - t1179*t1358 - t2545*t240 - t2560*t561 - t2575*t1011 - t949*t2590 - t2605*t855
-      - t2650*t599;
-  const double t2666 = t1386*t1214 - t1179*t1467 - t2546*t240 - t2561*t561 - t2576*t1011 - t949*t2591 - t855*t2606
-      - t2651*t599;
-  const double t2667 = t1502*t1214 - t1179*t1566 - t2547*t240 - t2562*t561 - t1011*t2577 - t949*t2592 - t2607*t855
-      - t599*t2652;
-  const double t2668 = -(t2593*t949 + (t1179*t1717 + t2548*t240 + t2563*t561 + t2578*t1011) + t855*t2608 + t599*t2653);
-  const double t2669 = -(t949*t2594 + (t2564*t561 + (t2549*t240 + t1179*t1771) + t1011*t2579) + t2609*t855
-                         + t2654*t599);
-  const double t2670 = -(t1179*t1804 + t2550*t240 + t2565*t561 + t2580*t1011 + t949*t2595 + t2610*t855 + t2655*t599);
-  const double t2671 = t1855*t1214 - t1179*t1958 - t2551*t240 - t2566*t561 - t2581*t1011 - t949*t2596 - t855*t2611
-      - t599*t2656;
-  const double t2672 = t1986*t1214 - t1179*t2019 - t2552*t240 - t561*t2567 - t1011*t2582 - t949*t2597 - t2612*t855
-      - t599*t2657;
-  const double t2673 = t2032*t1214 - t1179*t2057 - t2553*t240 - t2568*t561 - t2583*t1011 - t949*t2598 - t855*t2613
-      - t2658*t599;
-  const double t2674 = -(t2554*t240 + t1179*t2217 + t2569*t561 + t2584*t1011 + t949*t2599 + t855*t2614 + t599*t2659);
-  const double t2675 = -(t2276*t1179 + t240*t2555 + t561*t2570 + t2585*t1011 + t949*t2600 + t2615*t855 + t599*t2660);
-  const double t2676 = -(t2616*t855 + (t1179*t2318 + t2556*t240 + t561*t2571 + t1011*t2586 + t949*t2601) + t599*t2661);
-  const double t2677 = -(t599*t2662 + (t561*t2572 + (t2557*t240 + t2458*t1179) + t2587*t1011 + t949*t2602
-                                       + t855*t2617));
-  const double t2678 = -(t599*t2663 + (t949*t2603 + (t1011*t2588 + (t1179*t2510 + t240*t2558 + t2573*t561))
-                                       + t2618*t855));
-  const double t2679 = -(t855*t2619 + (t561*t2574 + (t1179*t2544 + t2559*t240) + t2589*t1011 + t949*t2604)
-                         + t599*t2664);
-  const double t2680 = t1217*t1292 - t1187*t1358 - t2545*t1109 - t2560*t1052 - t2575*t1021 - t944*t2590 - t856*t2605;
-  const double t2681 = t1217*t1425 - t1467*t1187 - t2546*t1109 - t2561*t1052 - t2576*t1021 - t944*t2591 - t856*t2606;
-  const double t2682 = t1494*t1217 - t1187*t1566 - t2547*t1109 - t2562*t1052 - t1021*t2577 - t944*t2592 - t856*t2607;
-  const double t2683 = -(t1717*t1187 + t2548*t1109 + t2563*t1052 + t2578*t1021 + t2593*t944 + t856*t2608);
-  const double t2684 = -(t1109*t2549 + t1187*t1771 + t2564*t1052 + t1021*t2579 + t944*t2594 + t856*t2609);
-  const double t2685 = -(t2550*t1109 + t1187*t1804 + t2565*t1052 + t2580*t1021 + t944*t2595 + t856*t2610);
-  const double t2686 = -(t2566*t1052 + (t2551*t1109 + t1187*t1958) + t1021*t2581 + t944*t2596 + t856*t2611);
-  const double t2687 = -(t944*t2597 + (t1021*t2582 + (t1187*t2019 + t1109*t2552 + t2567*t1052)) + t2612*t856);
-  const double t2688 = -(t2583*t1021 + (t1187*t2057 + t2553*t1109 + t2568*t1052) + t944*t2598 + t856*t2613);
-  const double t2689 = t1217*t2135 - t2217*t1187 - t2554*t1109 - t2569*t1052 - t2584*t1021 - t944*t2599 - t856*t2614;
-  const double t2690 = t1217*t2262 - t2276*t1187 - t1109*t2555 - t2570*t1052 - t2585*t1021 - t944*t2600 - t856*t2615;
-  const double t2691 = t2302*t1217 - t1187*t2318 - t2556*t1109 - t1052*t2571 - t1021*t2586 - t944*t2601 - t856*t2616;
-  const double t2692 = -(t856*t2617 + (t2458*t1187 + t2557*t1109 + t2572*t1052 + t2587*t1021 + t944*t2602));
-  const double t2693 = -(t1021*t2588 + (t1109*t2558 + t1187*t2510 + t2573*t1052) + t944*t2603 + t856*t2618);
-  const double t2694 = -(t944*t2604 + (t1052*t2574 + (t2544*t1187 + t2559*t1109) + t1021*t2589) + t856*t2619);
-  const double t2695 = t1219*t1291 - t1178*t1358 - t2545*t1114 - t606*t2560 - t1015*t2575 - t938*t2590 - t2605*t702
-      - t862*t2680;
-  const double t2696 = t1219*t1420 - t1467*t1178 - t2546*t1114 - t2561*t606 - t1015*t2576 - t2591*t938 - t2606*t702
-      - t2681*t862;
-  const double t2697 = t1219*t1493 - t1178*t1566 - t2547*t1114 - t606*t2562 - t1015*t2577 - t938*t2592 - t2607*t702
-      - t2682*t862;
-  const double t2698 = -(t2593*t938 + (t1015*t2578 + (t2563*t606 + (t2548*t1114 + t1717*t1178))) + t2608*t702
-                         + t2683*t862);
-  const double t2699 = -(t1114*t2549 + t1178*t1771 + t2564*t606 + t1015*t2579 + t938*t2594 + t2609*t702 + t2684*t862);
-  const double t2700 = -(t2580*t1015 + (t1114*t2550 + t1178*t1804 + t2565*t606) + t938*t2595 + t2610*t702 + t2685*t862);
-  const double t2701 = -(t2566*t606 + (t1958*t1178 + t2551*t1114) + t1015*t2581 + t2596*t938 + t702*t2611 + t2686*t862);
-  const double t2702 = -(t606*t2567 + (t1178*t2019 + t1114*t2552) + t1015*t2582 + t2597*t938 + t2612*t702 + t2687*t862);
-  const double t2703 = -(t2568*t606 + (t2057*t1178 + t2553*t1114) + t2583*t1015 + t938*t2598 + t2613*t702 + t2688*t862);
-  const double t2704 = t1219*t2134 - t2217*t1178 - t2554*t1114 - t606*t2569 - t1015*t2584 - t938*t2599 - t702*t2614
-      - t2689*t862;
-  const double t2705 = t1219*t2257 - t2276*t1178 - t1114*t2555 - t606*t2570 - t1015*t2585 - t2600*t938 - t2615*t702
-      - t2690*t862;
-  const double t2706 = t1219*t2287 - t1178*t2318 - t2556*t1114 - t606*t2571 - t1015*t2586 - t938*t2601 - t2616*t702
-      - t2691*t862;
-  const double t2707 = -(t2602*t938 + (t2557*t1114 + t2458*t1178 + t606*t2572 + t1015*t2587) + t2617*t702 + t2692*t862);
-  const double t2708 = -(t1178*t2510 + t1114*t2558 + t2573*t606 + t1015*t2588 + t2603*t938 + t2618*t702 + t2693*t862);
-  const double t2709 = -(t702*t2619 + (t1015*t2589 + (t2544*t1178 + t2559*t1114 + t606*t2574) + t938*t2604)
-                         + t2694*t862);
-  const double t2710 = t1331*t1228 - t1180*t1358 - t367*t2545 - t2560*t567 - t1018*t2575 - t950*t2590 - t852*t2605;
-  const double t2711 = t1228*t1442 - t1467*t1180 - t367*t2546 - t2561*t567 - t1018*t2576 - t2591*t950 - t852*t2606;
-  const double t2712 = t1537*t1228 - t1566*t1180 - t367*t2547 - t2562*t567 - t1018*t2577 - t950*t2592 - t2607*t852;
-  const double t2713 = -(t1717*t1180 + t367*t2548 + t2563*t567 + t1018*t2578 + t2593*t950 + t852*t2608);
-  const double t2714 = -(t1018*t2579 + (t1180*t1771 + t367*t2549 + t2564*t567) + t950*t2594 + t852*t2609);
-  const double t2715 = -(t367*t2550 + t1180*t1804 + t2565*t567 + t2580*t1018 + t950*t2595 + t852*t2610);
-  const double t2716 = -(t2551*t367 + t1958*t1180 + t2566*t567 + t1018*t2581 + t2596*t950 + t852*t2611);
-  const double t2717 = -(t367*t2552 + t2019*t1180 + t2567*t567 + t1018*t2582 + t2597*t950 + t2612*t852);
-  const double t2718 = -(t950*t2598 + (t2057*t1180 + t367*t2553 + t2568*t567 + t2583*t1018) + t852*t2613);
-  const double t2719 = -(t2569*t567 + (t2217*t1180 + t367*t2554) + t1018*t2584 + t950*t2599 + t852*t2614);
-  const double t2720 = -(t2276*t1180 + t367*t2555 + t2570*t567 + t1018*t2585 + t2600*t950 + t852*t2615);
-  const double t2721 = -(t852*t2616 + (t367*t2556 + t1180*t2318 + t567*t2571 + t1018*t2586 + t950*t2601));
-  const double t2722 = t2434*t1228 - t2458*t1180 - t367*t2557 - t2572*t567 - t1018*t2587 - t2602*t950 - t852*t2617;
-  const double t2723 = t2500*t1228 - t1180*t2510 - t367*t2558 - t2573*t567 - t1018*t2588 - t2603*t950 - t852*t2618;
-  const double t2724 = t2535*t1228 - t2544*t1180 - t367*t2559 - t567*t2574 - t1018*t2589 - t950*t2604 - t852*t2619;
-  const double t2725 = t1230*t1280 - t1358*t1191 - t2545*t1115 - t2560*t868 - t1019*t2575 - t947*t2590 - t2605*t866
-      - t2710*t461;
-  const double t2726 = t1437*t1230 - t1467*t1191 - t2546*t1115 - t2561*t868 - t1019*t2576 - t2591*t947 - t866*t2606
-      - t2711*t461;
-  const double t2727 = t1230*t1533 - t1566*t1191 - t2547*t1115 - t868*t2562 - t1019*t2577 - t2592*t947 - t2607*t866
-      - t2712*t461;
-  const double t2728 = -(t1019*t2578 + (t2563*t868 + (t1717*t1191 + t2548*t1115)) + t2593*t947 + t2608*t866
-                         + t461*t2713);
-  const double t2729 = -(t2714*t461 + (t1019*t2579 + (t1115*t2549 + t1771*t1191 + t2564*t868) + t947*t2594
-                                       + t2609*t866));
-  const double t2730 = -(t1115*t2550 + t1804*t1191 + t2565*t868 + t2580*t1019 + t947*t2595 + t2610*t866 + t2715*t461);
-  const double t2731 = -(t2716*t461 + (t2566*t868 + (t1958*t1191 + t2551*t1115) + t1019*t2581 + t2596*t947
-                                       + t866*t2611));
-  const double t2732 = -(t2597*t947 + (t1019*t2582 + (t2019*t1191 + t1115*t2552 + t868*t2567)) + t2612*t866
-                         + t2717*t461);
-  const double t2733 = -(t2583*t1019 + (t2553*t1115 + t2057*t1191 + t2568*t868) + t947*t2598 + t866*t2613 + t461*t2718);
-  const double t2734 = -(t2584*t1019 + (t2217*t1191 + t2554*t1115 + t868*t2569) + t947*t2599 + t866*t2614 + t461*t2719);
-  const double t2735 = -(t1115*t2555 + t2276*t1191 + t868*t2570 + t1019*t2585 + t2600*t947 + t2615*t866 + t461*t2720);
-  const double t2736 = -(t868*t2571 + (t2318*t1191 + t1115*t2556) + t1019*t2586 + t2601*t947 + t2616*t866 + t2721*t461);
-  const double t2737 = t2398*t1230 - t2458*t1191 - t2557*t1115 - t868*t2572 - t1019*t2587 - t2602*t947 - t2617*t866
-      - t461*t2722;
-  const double t2738 = t1230*t2497 - t2510*t1191 - t1115*t2558 - t2573*t868 - t1019*t2588 - t2603*t947 - t2618*t866
-      - t461*t2723;
-  const double t2739 = t2525*t1230 - t2544*t1191 - t2559*t1115 - t868*t2574 - t1019*t2589 - t947*t2604 - t866*t2619
-      - t2724*t461;
-  const Pair t2740 = t480 - t478;
-  const Pair t2741 = t481*t323;
-  const Pair t2742 = k7*t2740 - t2741*t311;
-  const Pair t2743 = t777*t2740 + t2741*t487;
-  const Pair t2744 = t339*t2742 - t2743*t325;
-  const Pair t2745 = t2744*t357;
-  const Pair t2746 = -t73 - t77;
-  const Pair t2747 = t3*(t41*t2746*t5) + t4*(t107*t2746);
-  const Pair t2748 = t2747*t6;
-  const Pair t2749 = t871*t2748;
-  const double t2750 = t2322*k67;
-  const double t2751 = t2369 + t2370 + t2750;
-  const double t2752 = -t2751 + t458*t2750;
-  const double t2753 = -t494[0] - t496[0];
-  const double t2754 = t2753*(s_HL_HFE*c_HL_KFE + s_HL_KFE*c_HL_HFE);
-  const double t2755 = t2754*k66;
-  const double t2756 = t2753*(c_HL_HFE*k64) + s_HL_HFE*k7*t2753;
-  const double t2757 = t2756 + t2755*t1290;
-  const double t2758 = t2755*t861 - (k74*t2753 - t2742[0]*c_HL_HFE - s_HL_HFE*t2743[0]) - t2757*t862;
-  const double t2759 = t2748[1];
-  const double t2760 = -c_FR_HFE*k9 + s_FR_HFE*k36;
-  const double t2761 = t2759*t309 - (t2759 + t1805*t2760);
-  const Pair t2762 = -t85 + t86;
-  const Pair t2763 = t6*t2762;
-  const Pair t2764 = t2763*t4 + t16*t2762;
-  const Pair t2765 = -t2763*t3 + k36*t2762;
-  const Pair t2766 = t2764*t2 - t5*t2765;
-  const Pair t2767 = t76*t2766;
-  const double t2768 = t2759*t568 - (t1805*k75 - t2765[1]*c_FR_HFE - s_FR_HFE*t2764[1]) - t599*t2761;
-  const Pair t2769 = t16*t2;
-  const Pair t2770 = t2769*t2746;
-  const Pair t2771 = k7*t5;
-  const Pair t2772 = t2771*t2746;
-  const Pair t2773 = t2770 + t2772 + t213*t2747;
-  const Pair t2774 = t2773*t72;
-  const Pair t2775 = t632*t2748;
-  const Pair t2776 = t2773*t76;
-  const Pair t2777 = t72*t2766;
-  const Pair t2778 = t479*t2744;
-  const double t2779 = t2755 + t2756;
-  const double t2780 = k80*(-t388 - t386) - s_HR_HFE*t2743[1] + c_HR_HFE*t2742[1] - t2750*t463 - t2752*t461;
-  const double t2781 = t2748[0];
-  const double t2782 = t2781*t1256 + (t2772[0] + t2770[0]);
-  const double t2783 = t2765[0]*c_FL_HFE + t1567*k35 + t2764[0]*s_FL_HFE + t2781*t227 - t2782*t171;
-  const double t2784 = t2775[1] - t1222*t2755 + (t1237*t2750 - t2775[0])
-      - (s_HR_HAA*t2751 - t2779*s_HL_HAA - t2776[0] - (t2778[1] + t2777[1]) + (t2778[0] - t2777[0] - t2776[1]))
-      - t2752*t866 - t703*t2782 - (t855*t2761 + t2757*t702) - t852*t2780 - t856*t2758 - (t865*t2783 + t2768*t864);
-  const double t2785 = t2745[0] - t2745[1] + (t2779*c_HL_HAA - c_HR_HAA*t2751) + t2774[0]
-      + (t2749[1] - (t2767[0] + t2767[1]) + t2750*t1233) + (t2774[1] - t2749[0] - t2755*t1224) - t2752*t947
-      - (t949*t2761 + t946*t2782 + t2757*t938) - t944*t2758 - t2780*t950 - (t945*t2768 + t2783*t948) - t912*t2784;
-  const Pair t2786 = t361*t2746;
-  const Pair t2787 = t2764*t5;
-  const Pair t2788 = t2743*t328;
-  const Pair t2789 = t361*(-t496 - t494);
-  const Pair t2790 = t2*t2765;
-  const Pair t2791 = t2742*t325;
-  const Pair t2792 = t2748*t961;
-  const double t2793 = t2792[1] + t2792[0] - t2757*t1015 - t1011*t2761
-      + (t2755*t1225 - t1234*t2750 - (t2786[0] + t2789[0] + (t2789[1] + t2786[1]) - t2787[0] - t2790[1]
-                                      + (t2788[1] - t2791[1]) - (t2787[1] + t2788[0] + (t2790[0] + t2791[0])))
-         - t2752*t1019 - t2782*t1014) - t1021*t2758 - t1018*t2780 - (t2768*t1012 + t1013*t2783) - t976*t2784
-      - t2785*t987;
-  const Pair t2794 = t22*t2748;
-  const Pair t2795 = t238*t2748;
-  const Pair t2796 = t473*t2748;
-  const double t2797 = t2755*t1223 + qd[4]*k108 - t1232*t2750 - t2796[1] + t2796[0] - t561*t2761 - t868*t2752
-      - (t2782*t476 + t2757*t606) - t2758*t1052 - t2780*t567 - (t1053*t2783 + t605*t2768) - t701*t2784 - t2785*t928
-      - t2793*t1047;
-  const double t2798 = t2795[1] - t2795[0] + (t1235*t2750 + (qd[5]*k109 - t2755*t1221)) - t1115*t2752 - t1113*t2782
-      - (t240*t2761 + t2757*t1114) - t367*t2780 - t2768*t1110 - (t1109*t2758 + t1107*t2783) - t1064*t2784 - t2785*t1079
-      - t1081*t2793 - t2797*t1105;
-  const double t2799 = t2755*t1226 + t1236*t2750 - t2794[1] + t2794[0] - t1177*t2782 - t2752*t1191
-      - (t1179*t2761 + t2757*t1178) - t2780*t1180 - t2768*t1186 - (t1187*t2758 + t57*t2783) - t1135*t2784 - t1140*t2785
-      - t2793*t1151 - t1166*t2797 - t2798*t1176;
-  const double t2800 = t2799*t1200;
-  const Pair t2801 = qd[5]*t2;
-  const Pair t2802 = t72*qd[3];
-  const Pair t2803 = t5*t2802;
-  const Pair t2804 = t5*t197;
-  const Pair t2805 = t107*t2802;
-  const Pair t2806 = -t41*(-t2801 - t2803)*t3 + t4*(-t2804 + t2805);
-  const Pair t2807 = t2806*t6;
-  const double t2808 = t2807[1];
-  const double t2809 = -((t2801[1] + t2803[1])*k36 - k9*(-t2805[1] + t2804[1]) + t2808) + t2808*t309;
-  const Pair t2810 = qd[3]*t357;
-  const Pair t2811 = t2810*t323;
-  const Pair t2812 = t2810*t777 - t2811*t487;
-  const Pair t2813 = t328*t2812;
-  const Pair t2814 = t76*qd[3];
-  const Pair t2815 = Pair{-k8, -k9};
-  const Pair t2816 = t2814*t6;
-  const Pair t2817 = t2814*t2815 - t2816*t4;
-  const Pair t2818 = t5*t2817;
-  const Pair t2819 = t2811*t311 + t2810*k7;
-  const Pair t2820 = t2819*t325;
-  const Pair t2821 = t361*t2802;
-  const Pair t2822 = qd[3]*t479;
-  const Pair t2823 = t361*t2822;
-  const Pair t2824 = t2816*t3 + k7*t2814;
-  const Pair t2825 = t2*t2824;
-  const Pair t2826 = -t328*t197 + qd[3]*t363*t325;
-  const Pair t2827 = (-t41*(-t328*t2822 - qd[5]*t325)*t311 + t2826*t322)*t323;
-  const Pair t2828 = t2827*t955;
-  const double t2829 = c_FL_HAA*qd[3];
-  const double t2830 = t2829*s_FL_HFE;
-  const double t2831 = qd[5]*c_FL_HFE;
-  const double t2832 = -qd[5]*s_FL_HFE + c_FL_HFE*t2829;
-  const double t2833 = s_FL_KFE*t2832 - (-t2831 - t2830)*c_FL_KFE;
-  const double t2834 = t2833*k2;
-  const double t2835 = k7*(t2830 + t2831) + t2832*k8 + t2834*t1256;
-  const Pair t2836 = t321*t2826 + (t339*t2822 + t325*t197)*k7 + t2827;
-  const Pair t2837 = t2836*t479;
-  const Pair t2838 = qd[5]*t710 - t5*t2824 + t2*t2817;
-  const Pair t2839 = t76*t2838;
-  const Pair t2840 = t213*t2806 + (t16*(-qd[5]*t5 + t2*t2802) + (t2803 + t2801)*k7);
-  const Pair t2841 = t2840*t72;
-  const double t2842 = c_FR_HAA*qd[3];
-  const double t2843 = t568*t2808 - (t2842*k75 - t2817[1]*s_FR_HFE - t2824[1]*c_FR_HFE) - t599*t2809;
-  const Pair t2844 = t2807*t871;
-  const Pair t2845 = qd[5]*t745 - t325*t2812 + t339*t2819;
-  const Pair t2846 = t2845*t357;
-  const double t2847 = c_HR_HAA*qd[3];
-  const double t2848 = -qd[5]*c_HR_HFE - s_HR_HFE*t2847;
-  const double t2849 = qd[5]*s_HR_HFE - c_HR_HFE*t2847;
-  const double t2850 = t2848*c_HR_KFE + s_HR_KFE*t2849;
-  const double t2851 = k67*t2850;
-  const double t2852 = t2851*t458 - (k7*t2848 + k65*t2849 + t2851);
-  const double t2853 = qd[3]*s_HR_HAA;
-  const double t2854 = t2853*k67;
-  const double t2855 = k80*t2847 - s_HR_HFE*(t2853*k65 + s_HR_KFE*t2854) + c_HR_HFE*(c_HR_KFE*t2854 + t2853*k7)
-      - t2851*t463 - t2852*t461;
-  const Pair t2856 = t880*t2827;
-  const double t2857 = c_HL_HAA*qd[3];
-  const double t2858 = -qd[5]*s_HL_HFE + t2857*c_HL_HFE;
-  const double t2859 = s_HL_HFE*t2857;
-  const double t2860 = qd[5]*c_HL_HFE;
-  const double t2861 = s_HL_KFE*t2858 - (-t2860 - t2859)*c_HL_KFE;
-  const double t2862 = t2861*k66;
-  const double t2863 = t2858*k64 + (t2859 + t2860)*k7 + t1290*t2862;
-  const Pair t2864 = t2827*t646;
-  const Pair t2865 = t2807*t632;
-  const double t2866 = t861*t2862 - (k74*t2857 - c_HL_HFE*t2819[0] - t2812[0]*s_HL_HFE) - t2863*t862;
-  const double t2867 = qd[3]*s_FL_HAA;
-  const double t2868 = t2867*k2;
-  const double t2869 = c_FL_HFE*(k7*t2867 + t2868*c_FL_KFE) + c_FL_HAA*(qd[3]*k35)
-      + (-t2868*s_FL_KFE - k8*t2867)*s_FL_HFE + t2834*t227 - t2835*t171;
-  const Pair t2870 = t2845*t479;
-  const Pair t2871 = t2836*t357;
-  const Pair t2872 = t2840*t76;
-  const Pair t2873 = t2838*t72;
-  const double t2874 = t2864[1] - t2864[0] + (t2865[1] - t2865[0])
-      - (t2871[1] - (t2870[1] + t2873[0]) + (t2870[0] - t2873[1] - t2872[0]) - (t2872[1] + t2871[0])) - t2809*t855
-      - t703*t2835 - (t2852*t866 + t2863*t702) - t2843*t864 - t865*t2869 - (t856*t2866 + t2855*t852);
-  const double t2875 = t2846[0] - t2839[0] - t2844[0] - t2856[0] - t946*t2835
-      + (t2841[1] + t2841[0] - (t2837[1] + (t2839[1] + t2846[1])) + (t2844[1] + t2837[0] + t2856[1]) - t949*t2809)
-      - (t2852*t947 + t2863*t938) - t945*t2843 - t2869*t948 - (t2855*t950 + t2866*t944) - t2874*t912;
-  const Pair t2876 = t2807*t961;
-  const double t2877 = t2828[0] - t2828[1] - (t2821[1] + t2823[1] + (t2821[0] + t2823[0]) - t2813[0] - t2818[0]
-                                              - (t2825[1] + t2820[0]) + (t2813[1] - t2825[0] - (t2818[1] + t2820[1])))
-      + (t2876[0] + t2876[1]) - t1015*t2863 - t2852*t1019 - (t2835*t1014 + t2809*t1011) - t2855*t1018 - t2866*t1021
-      - (t1013*t2869 + t2843*t1012) - t976*t2874 - t2875*t987;
-  const Pair t2878 = t1121*t2827;
-  const Pair t2879 = t2807*t22;
-  const Pair t2880 = t2807*t473;
-  const Pair t2881 = t2827*t559;
-  const double t2882 = k109*qd[3] - t2880[1] - t2881[1] + (t2881[0] + t2880[0]) - (t2852*t868 + t606*t2863)
-      - (t2809*t561 + t2835*t476) - t2855*t567 - t605*t2843 - (t2866*t1052 + t2869*t1053) - t701*t2874 - t928*t2875
-      - t2877*t1047;
-  const Pair t2883 = t238*t2807;
-  const Pair t2884 = t359*t2827;
-  const double t2885 = t2883[1] - t2883[0] + (t2884[1] - t2884[0]) - t2852*t1115 - t1114*t2863
-      - (t1113*t2835 + t2809*t240) - t2843*t1110 - t367*t2855 - (t2866*t1109 + t1107*t2869) - t1064*t2874 - t2875*t1079
-      - t1081*t2877 - t2882*t1105;
-  const double t2886 = qd[5]*k108 + t2878[0] + t2878[1] + (t2879[0] - t2879[1]) - (t2809*t1179 + t2863*t1178)
-      - (t1177*t2835 + t2852*t1191) - t2843*t1186 - t2866*t1187 - (t2855*t1180 + t57*t2869) - t2874*t1135 - t1140*t2875
-      - t2877*t1151 - t1166*t2882 - t2885*t1176;
-  const double t2887 = t2886*t1200;
-  const double t2888 = qd[3]*s_HL_HAA;
-  const double t2889 = s_HL_HFE*qd[4] + t2888*c_HL_HFE;
-  const double t2890 = s_HL_HFE*t2888;
-  const double t2891 = qd[4]*c_HL_HFE;
-  const double t2892 = -(-t2890 + t2891)*c_HL_KFE + t2889*s_HL_KFE;
-  const double t2893 = t2892*k66;
-  const double t2894 = t2889*k64 + k7*(t2890 - t2891) + t1290*t2893;
-  const double t2895 = qd[3]*k36;
-  const Pair t2896 = t6*t2802;
-  const Pair t2897 = t72*t2895 - t2896*t3;
-  const Pair t2898 = t16*t2802 + t2896*t4;
-  const Pair t2899 = t361*qd[4] - t2897*t5 + t2*t2898;
-  const Pair t2900 = t76*t2899;
-  const Pair t2901 = t339*qd[4] + t325*(Pair{qd[3], -qd[3]}*t357);
-  const Pair t2902 = -t2810*t328 + qd[4]*t325;
-  const Pair t2903 = t2901*t322 - t41*t2902*t311;
-  const Pair t2904 = t323*t2903;
-  const Pair t2905 = t880*t2904;
-  const double t2906 = t2904[1];
-  const double t2907 = -(k7*t2902[1] + t2901[1]*k65 + t2906) + t2906*t458;
-  const double t2908 = k67*t2847;
-  const double t2909 = c_HR_HFE*(c_HR_HAA*t2895 - c_HR_KFE*t2908) + t2853*k80 - s_HR_HFE*(-s_HR_KFE*t2908 - k65*t2847)
-      - t2906*t463 - t461*t2907;
-  const double t2910 = t2857*k66;
-  const double t2911 = t861*t2893 - (k74*qd[3]*s_HL_HAA - c_HL_HFE*(c_HL_HAA*t2895 - t2910*c_HL_KFE)
-                                     - (s_HL_KFE*t2910 + t2857*k64)*s_HL_HFE) - t862*t2894;
-  const Pair t2912 = t2822*t323;
-  const Pair t2913 = t2912*t487 + t728*t2822;
-  const Pair t2914 = -t2912*t311 + t2895*t479;
-  const Pair t2915 = qd[4]*t823 - t2913*t325 + t339*t2914;
-  const Pair t2916 = t2915*t357;
-  const Pair t2917 = t2*qd[4];
-  const Pair t2918 = t2814*t5;
-  const Pair t2919 = k7*(-t2917 + t2918);
-  const Pair t2920 = t2814*t107;
-  const Pair t2921 = t841*t5;
-  const Pair t2922 = -t110*(-t2918 + t2917) + (t2920 + t2921)*t4;
-  const Pair t2923 = t16*(t2*t2814 + qd[4]*t5);
-  const Pair t2924 = t2919 + t2923 + t213*t2922;
-  const Pair t2925 = t72*t2924;
-  const Pair t2926 = t321*t2901 + k7*(-t841*t325 + t2810*t339) + t2904;
-  const Pair t2927 = t2926*t479;
-  const Pair t2928 = t2904*t646;
-  const Pair t2929 = t2922*t6;
-  const double t2930 = t2929[1];
-  const double t2931 = t2930*t309 - ((-t2917[1] + t2918[1])*k36 - k9*(-t2920[1] - t2921[1]) + t2930);
-  const double t2932 = t2842*k3;
-  const double t2933 = t2930*t568 - (s_FR_HAA*(qd[3]*k75) - (t2932*s_FR_KFE + t2842*k9)*s_FR_HFE
-                                     - (c_FR_HAA*t2895 - t2932*c_FR_KFE)*c_FR_HFE) - t599*t2931;
-  const double t2934 = t2929[0];
-  const double t2935 = t2923[0] + t2919[0] + t1256*t2934;
-  const Pair t2936 = t2929*t632;
-  const double t2937 = t2934*t227 + (t2867*k35 + t2898[0]*s_FL_HFE + t2897[0]*c_FL_HFE) - t2935*t171;
-  const Pair t2938 = t2915*t479;
-  const Pair t2939 = t76*t2924;
-  const Pair t2940 = t72*t2899;
-  const Pair t2941 = t2926*t357;
-  const double t2942 = t2928[1] - t2928[0] + (t2936[1] - t2936[0])
-      - (t2938[0] - t2939[0] - (t2940[1] + t2940[0]) - t2941[0] + (t2941[1] - (t2938[1] + t2939[1]))) - t2907*t866
-      - t702*t2894 - (t855*t2931 + t703*t2935) - t2933*t864 - t856*t2911 - (t852*t2909 + t865*t2937);
-  const Pair t2943 = t2929*t871;
-  const double t2944 = t2925[0] + t2916[0] - (t2900[0] + t2916[1]) - t2927[1] + (t2905[1] - t2905[0])
-      + (t2927[0] + (t2925[1] - t2900[1]) + (t2943[1] - t2943[0])) - t2907*t947
-      - (t938*t2894 + (t946*t2935 + t949*t2931)) - t2909*t950 - t2937*t948 - (t944*t2911 + t2933*t945) - t2942*t912;
-  const Pair t2945 = t1121*t2904;
-  const Pair t2946 = t2929*t473;
-  const Pair t2947 = t2904*t559;
-  const Pair t2948 = t2929*t961;
-  const Pair t2949 = t5*t2898;
-  const Pair t2950 = t325*t2914;
-  const Pair t2951 = t2*t2897;
-  const Pair t2952 = t361*t2814;
-  const Pair t2953 = t2810*t361;
-  const Pair t2954 = t2913*t328;
-  const Pair t2955 = t2904*t955;
-  const double t2956 = t2948[1] - (t2952[0] + t2952[1] + (t2953[0] + t2953[1]) - t2949[0] - t2954[0]
-                                   + (t2954[1] - t2951[1]) - (t2950[1] + t2951[0] + (t2949[1] + t2950[0])))
-      + (t2948[0] + (t2955[0] - t2955[1])) - t1015*t2894 - t1019*t2907 - (t2935*t1014 + t2931*t1011) - t2911*t1021
-      - t2909*t1018 - (t2933*t1012 + t1013*t2937) - t2942*t976 - t2944*t987;
-  const double t2957 = t2946[0] - t2946[1] + t2947[0] - t2947[1] - t868*t2907 - t561*t2931 - (t606*t2894 + t2935*t476)
-      - t2937*t1053 - t2911*t1052 - (t605*t2933 + t2909*t567) - t2942*t701 - t2944*t928 - t2956*t1047;
-  const Pair t2958 = t359*t2904;
-  const Pair t2959 = t238*t2929;
-  const double t2960 = t2959[1] - t2958[0] + (k108*qd[3] - t2959[0] + t2958[1]) - t1113*t2935 - t2931*t240
-      - (t1115*t2907 + t1114*t2894) - t2933*t1110 - t2911*t1109 - (t367*t2909 + t1107*t2937) - t2942*t1064 - t2944*t1079
-      - t1081*t2956 - t2957*t1105;
-  const Pair t2961 = t22*t2929;
-  const double t2962 = t2945[0] - t2961[1] + (t2945[1] + (t2961[0] + k109*qd[4])) - t1178*t2894 - t2907*t1191
-      - (t1179*t2931 + t1177*t2935) - t57*t2937 - t2933*t1186 - (t2909*t1180 + t2911*t1187) - t2942*t1135 - t1140*t2944
-      - t2956*t1151 - t2957*t1166 - t1176*t2960;
-  const double t2963 = t2962*t1200;
-  const Pair t2964 = t2*t91;
-  const Pair t2965 = Pair{-k116, k124}*t2964;
-  const Pair t2966 = Pair{k39, -k42}*t5;
-  const Pair t2967 = t2966*t78;
-  const Pair t2968 = t5*t74;
-  const Pair t2969 = t189*qd[4] + t10*t173;
-  const Pair t2970 = t5*t2969;
-  const Pair t2971 = t191 + t193 + t194;
-  const Pair t2972 = qd[1] + qd[5]*t201;
-  const Pair t2973 = t826*t2971 + t72*t2972;
-  const Pair t2974 = t41*t2973*t2;
-  const Pair t2975 = t2973*t5;
-  const Pair t2976 = t2*t216;
-  const Pair t2977 = t217*(t2*t90 + t5*t91);
-  const Pair t2978 = t107*t2969;
-  const Pair t2979 = t2*t176;
-  const Pair t2980 = t78*t2979;
-  const Pair t2981 = (t2965 + t2970 + (t2967 + Pair{-k39, k42}*t2968 + t2974))*t4
-      - t3*(t41*(t2976*t74 - t2975 + t2980 + t2978 + t2977));
-  const Pair t2982 = t2981*t6;
-  const Pair t2983 = t5*t84 - t3*t107;
-  const Pair t2984 = t82*t2983;
-  const Pair t2985 = t2984*t796;
-  const Pair t2986 = t2983*Pair{qd[8], -qd[11]};
-  const Pair t2987 = t2*t74;
-  const Pair t2988 = t3*t2987 - t4*t2968 - t2986;
-  const Pair t2989 = k40*t2988;
-  const Pair t2990 = t2983*t101 + t11*t93;
-  const Pair t2991 = t45*t2990;
-  const Pair t2992 = t2982 + (t2985 + t2989 + t2991);
-  const Pair t2993 = t473*t2992;
-  const Pair t2994 = Pair{c_HL_HFE, -c_HR_HFE};
-  const Pair t2995 = t339*t322 - t2994*t311;
-  const Pair t2996 = t2995*t502 + t492*t335;
-  const Pair t2997 = t500*t2996;
-  const Pair t2998 = t497*(t2995*t41);
-  const Pair t2999 = t328*t493;
-  const Pair t3000 = t493*t325;
-  const Pair t3001 = t3000*t311 - t2999*t322 - t2998;
-  const Pair t3002 = t3001*t511;
-  const Pair t3003 = t2995*t498;
-  const Pair t3004 = t499*t3003;
-  const Pair t3005 = t190 + t521 + t522;
-  const Pair t3006 = qd[1] + qd[5]*t514;
-  const Pair t3007 = -t41*t3005*t357 + t479*(t41*t3006);
-  const Pair t3008 = t339*t3007;
-  const Pair t3009 = t535*t325;
-  const Pair t3010 = t531*t3009;
-  const Pair t3011 = t518*qd[4] + t538*t505;
-  const Pair t3012 = t3011*t325;
-  const Pair t3013 = (t486*t325 + t489*t328)*t552;
-  const Pair t3014 = t3007*t325;
-  const Pair t3015 = Pair{-k130, k136};
-  const Pair t3016 = t489*t325;
-  const Pair t3017 = t3015*t3016;
-  const Pair t3018 = t339*t3011;
-  const Pair t3019 = -t3018;
-  const Pair t3020 = Pair{k88, -k76}*t328*t531;
-  const Pair t3021 = -t41*(t3000*t555 - t3008 + t3010 - t3012 + t3013)*t311
-      + (t2999*t769 + t3014 + t3020 + t3019 + t3017)*t322;
-  const Pair t3022 = t3021*t557;
-  const Pair t3023 = t2997 + (t3002 + t3004) + t3022;
-  const Pair t3024 = t3023*t559;
-  const Pair t3025 = -t3005*t357 + t3006*t479;
-  const double t3026 = t3023[1];
-  const Pair t3027 = t2996*t323;
-  const Pair t3028 = t328*t722 + k7*t325;
-  const Pair t3029 = t489*t3028 + t723*t325;
-  const Pair t3030 = t2995*t492;
-  const Pair t3031 = Pair{k132, k137};
-  const Pair t3032 = t3030*t3031;
-  const Pair t3033 = t3032*t311;
-  const Pair t3034 = t3029 + t3033 - t3027*t487;
-  const Pair t3035 = -t41*t3028*t486 - t339*t723;
-  const Pair t3036 = t3032*t487;
-  const Pair t3037 = t3027*t311 + (t3035 + t3036);
-  const Pair t3038 = t3034*t325 - t339*t3037;
-  const Pair t3039 = t41*t3027*t311 + t3032*t322;
-  const Pair t3040 = t328*t33 + t332*t325;
-  const Pair t3041 = t489*(t41*t3040) + t778*t325;
-  const Pair t3042 = t328*t346 + k23*t325;
-  const Pair t3043 = t41*t3042;
-  const Pair t3044 = t531*t3043;
-  const Pair t3045 = t497*t335;
-  const Pair t3046 = t3000*t322 + t2999*t311 + t3045;
-  const Pair t3047 = Pair{k133, k141};
-  const Pair t3048 = t3016*t3047;
-  const Pair t3049 = Pair{k134, k140};
-  const Pair t3050 = t483*t3049;
-  const Pair t3051 = t3006*t357;
-  const Pair t3052 = t535*t328*t486 + t328*t536;
-  const Pair t3053 = t3005*t479;
-  const Pair t3054 = t511*t335;
-  const Pair t3055 = -t3054*t502 - t758*t335;
-  const Pair t3056 = t3046*k25 + (t3048 + (t3050 - t3051 - t3053 + t2999*t533) + t3052)*t323 + t3055;
-  const Pair t3057 = Pair{-k134, -k140};
-  const Pair t3058 = t3051 + t483*t3057 + t3053;
-  const Pair t3059 = t3003*k25;
-  const Pair t3060 = t3054*t492 + t758*t2995;
-  const Pair t3061 = t3059 + t3060;
-  const Pair t3062 = t3039*t769 + (t3041 + (Pair{-k70, k71}*t2999 - t3044 + t777*t3058) + t3061*t311 + t3056*t487);
-  const Pair t3063 = t3062*t328;
-  const double t3064 = t3063[1];
-  const Pair t3065 = k7*(t41*t3011*t325 + t3007*t328);
-  const Pair t3066 = t2999*Pair{-k68, k69};
-  const Pair t3067 = t816*t3000;
-  const Pair t3068 = t321*(t3014 + t3019);
-  const Pair t3069 = t486*t3043 + t339*t781;
-  const double t3070 = t2997[1] + t3004[1];
-  const Pair t3071 = t325*t346;
-  const Pair t3072 = -t811*t325 - t3071*t490;
-  const double t3073 = t3069[1] + (t3070 + t3072[1]);
-  const Pair t3074 = t819*t3039;
-  const double t3075 = -(t3022[1] + (t3002[1] + (t3066[1] + t3067[1]) + t3068[1] + t3065[1]) + t3073 + t3074[1])
-      + t458*t3026;
-  const Pair t3076 = t3071*t531;
-  const Pair t3077 = -t3040*t486 - t328*t748;
-  const Pair t3078 = t3046*t323;
-  const Pair t3079 = t498*(t323*t335);
-  const Pair t3080 = t3071 + k117*t328;
-  const Pair t3081 = t3076 + t3080*t493 + k7*t3058 + (t3078 + t3079)*t552 + t3077 + t3061*t487 - t3056*t311
-      + (t322*t3027 - Pair{k132, -k137}*t3030*t311)*t769;
-  const Pair t3082 = t3081*t325;
-  const double t3083 = t3082[1];
-  const double t3084 = k80*t3025[1] + t370*k82 - t3026*t463 + k63*t3038[1] - t3064 + t3083 - t461*t3075;
-  const Pair t3085 = t2*t44;
-  const Pair t3086 = t3085 + t5*Pair{k117, k24};
-  const Pair t3087 = t223*t11;
-  const Pair t3088 = t11*t81;
-  const Pair t3089 = t3*t2968 + t4*t2987 + t3088;
-  const Pair t3090 = t3089*t6;
-  const Pair t3091 = t2990*t103;
-  const Pair t3092 = t3091*t4;
-  const Pair t3093 = Pair{k115, k125};
-  const Pair t3094 = t2983*t93;
-  const Pair t3095 = t3093*t3094;
-  const Pair t3096 = t3095*t3;
-  const Pair t3097 = t2*t35 + t5*t33;
-  const Pair t3098 = -t5*t177 - t3097*t90;
-  const Pair t3099 = t11*k40;
-  const Pair t3100 = t3099*t101 + t11*t180;
-  const Pair t3101 = t929*t2971;
-  const Pair t3102 = Pair{k120, k126};
-  const Pair t3103 = t89*t3102;
-  const Pair t3104 = t3103 - t76*t2972;
-  const Pair t3105 = Pair{k121, k127};
-  const Pair t3106 = t3105*t2964;
-  const Pair t3107 = t5*t176*t90 - t5*t218;
-  const Pair t3108 = t3100 + t3089*t42 + t213*(t3101 + t3104 + t786*t2968 + t3106 + t3107);
-  const Pair t3109 = t41*t180;
-  const Pair t3110 = -t3099*t181 - t2983*t3109;
-  const Pair t3111 = t2984*t183;
-  const Pair t3112 = t3110 + t3111;
-  const Pair t3113 = t3085*t78;
-  const Pair t3114 = t3101 + t3104;
-  const Pair t3115 = t3086*t74 + t3113 + t3114*k36 + (t3087 + t3090)*t217 + t3098 + (t3092 + t3096)*t176
-      + (t3112*t84 - t110*t3108);
-  const Pair t3116 = t2*t3115;
-  const Pair t3117 = t2973*t361;
-  const Pair t3118 = t97*t2 + t5*t96;
-  const Pair t3119 = t3118*t90 + t98*t5;
-  const Pair t3120 = t110*t3091 + (t3119 - t4*(t3094*Pair{k115, -k125}));
-  const Pair t3121 = t3118*t92 + t98*t107;
-  const Pair t3122 = t3092 + (t3096 + t3121);
-  const Pair t3123 = t5*t3120 + t3122*t107;
-  const Pair t3124 = t3123*t988;
-  const Pair t3125 = Pair{-k27, -k28};
-  const Pair t3126 = t2*t177 + t91*t3097;
-  const Pair t3127 = t2*t172 + t5*t44;
-  const Pair t3128 = t78*t3127;
-  const Pair t3129 = t3091*t3 - t3095*t4;
-  const Pair t3130 = t3112*t110 + (t2968*t3125 + t3114*t16 - t3128 + t3126) + (t3108*t84 + t3129*t176);
-  const Pair t3131 = t3130*t5;
-  const double t3132 = -t3116[1] + (t3117[1] + (t3124[1] - t3131[1]));
-  const double t3133 = t2992[1];
-  const double t3134 = t2983[1];
-  const double t3135 = t1980*t3134*s_FR_KFE;
-  const double t3136 = -t3135;
-  const double t3137 = (t11[1]*t278 + t276*t3134)*k3;
-  const double t3138 = t2985[1] + t2991[1];
-  const double t3139 = ((c_FR_HFE*t296 + t1851*t266) + t3138) + (-(c_FR_HFE*k41 + k28*s_FR_HFE)*t274 - s_FR_HFE*t290);
-  const double t3140 = s_FR_HFE*k21 + k52*c_FR_HFE;
-  const double t3141 = t309*t3133 - (k48*(t3136 + t3137*c_FR_KFE)
-                                     + (t2989[1] + t3140*qd[10] - (-t2970[1] - t2974[1])*k9 + (t2975[1] - t2978[1])*k36)
-                                     + t2982[1] + t3139);
-  const double t3142 = t568*t3133 - t599*t3141 - (t1916 + t3132);
-  const double t3143 = k27*s_FL_HFE + c_FL_HFE*k23;
-  const double t3144 = t2991[0] + t2985[0];
-  const double t3145 = ((t134*s_FL_HFE + t3143*t120) + t3144) + (-t116*t1602 - t137*c_FL_HFE);
-  const double t3146 = t2992[0];
-  const double t3147 = t2983[0];
-  const double t3148 = t11[0];
-  const double t3149 = -(t124*t3147 + t3148*t122)*k2;
-  const double t3150 = t3149*c_FL_KFE;
-  const double t3151 = t3147*t1724;
-  const double t3152 = -s_FL_KFE*t3151;
-  const double t3153 = t3150 + t3152;
-  const double t3154 = k7*(-t2978[0] + t2975[0]) + (qd[7]*t1622 + t2989[0]) + (t2974[0] + t2970[0])*k8 - k37*t3153
-      + t2982[0] + t3145 - t3146*t158;
-  const double t3155 = t2995[0];
-  const double t3156 = (t623*t3042[0] + s_HL_HFE*t624) + (((-t621*c_HL_HFE - t3071[0]*t619) + t622*t3155)
-                                                          + k29*(t607*t3155 + t608*t335[0]));
-  const double t3157 = t3023[0];
-  const double t3158 = k91*t3001[0] + (-s_HL_HFE*k68 + k18*c_HL_HFE)*qd[13] + k7*(t3012[0] + t3008[0])
-      + (t3014[0] - t3018[0])*k64 + t3156 + k66*t3021[0] + t3157*t615 + k87*t3039[0];
-  const Pair t3159 = t3034*t41;
-  const Pair t3160 = t992*(t3037*t328 - t3159*t325);
-  const double t3161 = t3160[0];
-  const Pair t3162 = t3025*t361;
-  const Pair t3163 = t481*t772;
-  const double t3164 = (-t3082[0] - t3063[0]) + (t3162[0] + t3163[0]);
-  const double t3165 = -((t3161 + t3164) + (t3157*t861 + t3158*t862));
-  const Pair t3166 = k144*t483;
-  const Pair t3167 = t3037*t325;
-  const Pair t3168 = t3166 + qd[4]*Pair{k145, k146} + t806*t505 - t3062*t325 + (t3167 + t3159*t328)*t320
-      + t328*(t41*t3081);
-  const Pair t3169 = t479*t3168;
-  const Pair t3170 = t3034*t328;
-  const Pair t3171 = t361*t505;
-  const Pair t3172 = t518*(t3171 - t3170 - t41*t3037*t325);
-  const Pair t3173 = t3003*t817 + (t3067 + t3066 + Pair{k148, k149}*t481) + t3001*t814 + t3068 + t3065 + t3069 + t3072
-      + k29*t2996 + t3021*t323 + t3074;
-  const Pair t3174 = t3173*t357;
-  const Pair t3175 = t5*t228 + t3127*t90;
-  const Pair t3176 = t2984*k40;
-  const Pair t3177 = t800*t2990;
-  const Pair t3178 = -t3085*t91 - t187*t2;
-  const Pair t3179 = Pair{-k20, -k21};
-  const Pair t3180 = t2*t33 + t5*t3179;
-  const Pair t3181 = t87*k149 + t3180*t74 + t796*t2988 + t3176 + k7*(t2975 - t2978) + t3178
-      + t16*(t41*t2969*t5 + t2973*t2) + t3175 + t3177 + t213*t2981 + t786*t3129;
-  const Pair t3182 = t76*t3181;
-  const Pair t3183 = Pair{k123, k129};
-  const Pair t3184 = t89*t3183;
-  const Pair t3185 = t2769*t78;
-  const Pair t3186 = t2771*t78;
-  const Pair t3187 = t3087 + t3186 + ((t2769 + t2771)*t74 + t3184 + t3185 + t3090);
-  const Pair t3188 = t3187*t72;
-  const Pair t3189 = (t41*t3123*t76 + t3188)*t201;
-  const Pair t3190 = t3038*t357;
-  const Pair t3191 = t325*t707;
-  const Pair t3192 = k7*t328 + t321*t325;
-  const Pair t3193 = k7*t328*t531;
-  const Pair t3194 = t483*t3183;
-  const Pair t3195 = t3078 + t3193 + (t3191 + (t3079 + (t3192*t493 + t3194)));
-  const Pair t3196 = t3195*t479;
-  const Pair t3197 = t514*(t3190 + t3196);
-  const Pair t3198 = -t837*t3122;
-  const Pair t3199 = t2*t3120;
-  const Pair t3200 = t835*(t745*t173 + t3198 + t3199);
-  const Pair t3201 = t89*Pair{k150, k151};
-  const Pair t3202 = t3201 + qd[4]*Pair{k152, k146} + t173*k30 + t10*(t3198 + t3199) - t3115*t5 + t2*t3130;
-  const Pair t3203 = t72*t3202;
-  const double t3204 = t3169[0] - (t3169[1] + t3203[1]) + (k147*qd[4] - t3182[0] - t3182[1] + (t3172[0] - t3174[0])
-                                                           + (t3172[1] + t3200[1] + t3197[1]) + t3189[0]
-                                                           + (t3189[1] + (t3197[0] + (t3200[0] + t3174[1]))
-      - t3203[0]));
-  const double t3205 = k7*c_FL_HFE - k8*s_FL_HFE;
-  const double t3206 = (t1611*s_FL_HFE + t3205*t120) + t3152;
-  const double t3207 = t3149*s_FL_KFE;
-  const double t3208 = c_FL_KFE*t3151;
-  const double t3209 = (t116*t3205 + c_FL_HFE*t1611) + t3208;
-  const double t3210 = k120*t114;
-  const double t3211 = t2971[0]*c_FL_HAA - t2972[0]*s_FL_HAA;
-  const double t3212 = t3210 + t3211;
-  const double t3213 = c_FL_HFE*k20 + s_FL_HFE*k18;
-  const double t3214 = (t116*t3213 + c_FL_HFE*t1621) - t3143*t133;
-  const double t3215 = t3148*k40;
-  const double t3216 = -t122*t3215 - t3147*t1627;
-  const double t3217 = t3147*t1626;
-  const double t3218 = t3216 + t3217;
-  const double t3219 = t3148*qd[8];
-  const double t3220 = t2987[0];
-  const double t3221 = t2968[0];
-  const double t3222 = t3219 + (t3220*s_FL_KFE + t3221*c_FL_KFE);
-  const double t3223 = t124*t3215 + t3148*t1627;
-  const double t3224 = t116*k121;
-  const double t3225 = (t2966[0]*t120 - s_FL_HFE*t163) + (t3210 + c_FL_HFE*t3224);
-  const double t3226 = t3222*k25 + t3223 + (t3211 - k37*qd[7]*s_FL_HFE + t3225)*k2;
-  const double t3227 = t3148*t1739;
-  const double t3228 = (-t120*t3213 - s_FL_HFE*t1621) + t133*t1602;
-  const double t3229 = t3146*t227 + (((t3150 + t3206)*s_FL_HFE + c_FL_HFE*(t3207 + t3209))*k5
-                                     + (k35*t2973[0] + k51*t115)) + s_FL_HFE*(t3212*k8 + t1606*qd[7] + t3214 + k39*t3153
-      + t3218*c_FL_KFE + s_FL_KFE*t3226) + c_FL_HFE*(k39*(t3207 + t3208)
-                                                     + ((t3227 + t3222*k2)*k37 + (t3212*k36 + qd[7]*t1603) + t3228)
-                                                     + s_FL_KFE*t3218 - c_FL_KFE*t3226) - t171*t3154;
-  const Pair t3230 = t3023*t646;
-  const Pair t3231 = t632*t2992;
-  const double t3232 = t3230[0] - t3231[0] + (t3230[1] + t3231[1]) - t703*t3154 - t866*t3075 - (t3158*t702 + t855*t3141)
-      - t865*t3229 - t852*t3084 - t856*t3165 - t864*t3142 - t3204;
-  const Pair t3233 = t3187*t76;
-  const Pair t3234 = -t3123*t929 + t3233;
-  const Pair t3235 = t3234*t201;
-  const Pair t3236 = t3168*t357;
-  const Pair t3237 = t3181*t72;
-  const Pair t3238 = t76*t3202;
-  const Pair t3239 = t871*t2992;
-  const Pair t3240 = t880*t3023;
-  const Pair t3241 = t3173*t479;
-  const Pair t3242 = -t41*t3195*t357 + t3038*t363;
-  const Pair t3243 = t935*t3242;
-  const double t3244 = t3235[0] + (t3237[1] - t3239[0] + (t3240[0] + t3240[1])) - (t3158*t938 + t946*t3154)
-      + (t3243[1] - (t949*t3141 + t3241[1])) - t3236[1] - t944*t3165 - t945*t3142
-      + (t3237[0] + (t3239[1] + qd[5]*k153) + t3241[0] - t3075*t947 + (t3235[1] + t3243[0]) - t3238[0] + t3236[0]
-         - (t3229*t948 + t3238[1] + t3084*t950)) - t3232*t912;
-  const Pair t3245 = t2992*t961;
-  const Pair t3246 = t955*t3023;
-  const Pair t3247 = t1008*t3242;
-  const Pair t3248 = t3234*t200;
-  const Pair t3249 = t87*t662;
-  const double t3250 = t3247[0] - t3131[0] + (t3162[1] + t3249[0] + t3163[1] + (t3117[0] + t3249[1]) + t3124[0]
-                                              + t3160[1] + t3248[1]) + t3164 + (t3161 - t3116[0] + t3247[1]
-      + (t3248[0] + (t3064 - t3083)) + t3132);
-  const double t3251 = t3245[0] + t3245[1] - (t3246[0] + t3246[1]) - t3154*t1014 - t1015*t3158
-      - (t1019*t3075 + t3141*t1011) - t1013*t3229 - t1018*t3084 - t1012*t3142 - (t3250 + t3165*t1021) - t976*t3232
-      - t3244*t987;
-  const Pair t3252 = t3038*t479;
-  const Pair t3253 = t3195*t357;
-  const Pair t3254 = t72*t3123;
-  const double t3255 = t2993[0] - t3024[1] - (t2993[1] + t3024[0]) - t561*t3141 - t868*t3075
-      - (t476*t3154 + t606*t3158 + (t3233[0] + qd[1]*k108 + t3233[1] + (t3253[1] + t3253[0]) - t3252[0] - t3254[0]
-                                    + (t3254[1] - t3252[1]))) - t3229*t1053 - t3084*t567 - t3165*t1052 - t605*t3142
-      - t701*t3232 - t928*t3244 - t3251*t1047;
-  const Pair t3256 = t1121*t3023;
-  const Pair t3257 = t361*t173;
-  const Pair t3258 = t5*t3122;
-  const Pair t3259 = t22*t2992;
-  const Pair t3260 = t359*t3023;
-  const Pair t3261 = t238*t2992;
-  const Pair t3262 = t76*t3123;
-  const double t3263 = t3260[1] + t3260[0] + (t3261[1] - t3261[0]) - t240*t3141 - t1114*t3158
-      - (t1115*t3075 + t1113*t3154 + (t3196[0] + k109*qd[2] + t3188[0] + (t3196[1] + t3188[1]) + t3190[1] + t3262[0]
-                                      + (t3190[0] - t3262[1]))) - t1107*t3229 - t367*t3084 - t3165*t1109 - t1110*t3142
-      - t3232*t1064 - t3244*t1079 - t1081*t3251 - t3255*t1105;
-  const double t3264 = t3256[1] - t3256[0] + (t3259[0] - t3259[1]) - t1179*t3141 - (t3158*t1178 + t1177*t3154)
-      - ((t3257[1] + t3171[0] + (t3257[0] + t3171[1]) - t3170[0] - t3170[1] + (t3199[0] - t3199[1])
-          + (t3167[1] - t3167[0] - (t3258[0] + t3258[1]))) + t3075*t1191) - (t3084*t1180 + t57*t3229)
-      - (t1186*t3142 + t3165*t1187) - t3232*t1135 - t1140*t3244 - t3251*t1151 - t3255*t1166 - t3263*t1176;
-  const double t3265 = t3264*t1200;
-  const double t3266 = s_HL_HAA*t858 + c_HL_HAA*t611;
-  const double t3267 = qd[3]*k86;
-  const double t3268 = -t3267*s_HL_HAA;
-  const double t3269 = -qd[0];
-  const double t3270 = c_HL_HAA*(qd[5]*k85 + t3269);
-  const double t3271 = t3268 + t3270 - t3266*k62;
-  const double t3272 = s_HL_HFE*t3271;
-  const double t3273 = -(qd[12] + t859)*k62;
-  const double t3274 = t190 + (t522[0] + t520[0]) + c_HL_HAA*t3273;
-  const double t3275 = t3274*c_HL_HFE;
-  const double t3276 = -s_HL_HFE*t3274;
-  const double t3277 = t3271*c_HL_HFE;
-  const double t3278 = c_HL_HAA*t608;
-  const double t3279 = s_HL_HAA*c_HL_HFE;
-  const double t3280 = s_HL_HFE*s_HL_HAA;
-  const double t3281 = -t3279*s_HL_KFE - t3280*c_HL_KFE;
-  const double t3282 = t3281*t613;
-  const double t3283 = c_HL_HAA*qd[12];
-  const double t3284 = s_HL_HFE*t3283 + t3279*qd[13];
-  const double t3285 = -c_HL_HFE*t3283 + t3280*qd[13];
-  const double t3286 = t3284*s_HL_KFE - t3281*qd[14] + t3285*c_HL_KFE;
-  const double t3287 = s_HL_HAA*qd[12];
-  const double t3288 = t3281*t607;
-  const double t3289 = (s_HL_KFE*t3280 - t3279*c_HL_KFE)*t608;
-  const double t3290 = t3288 + t3289;
-  const double t3291 = c_HL_HAA*k88;
-  const double t3292 = (t2083*t3280 + (t3284*k88 + t3276 + t617*(-c_HL_HAA*k87 + t2070*s_HL_HAA)) + c_HL_HAA*t2069
-                        + t3277)*s_HL_KFE - (t3291*t619 - (t3275 + k88*t3285) - t3272
-                                             + (t3280*(t2084 + k87*t623) - k87*(t3287 + t3279*t619)))*c_HL_KFE;
-  const double t3293 = t3290*k25 - t3287*k56 + k84*(t3278 + (t3286 + t3282)) - t3292*k66;
-  const double t3294 = k7*(t3272 + t3275) + (t3276 + t3277)*k64
-      + (t623*(k68*c_HL_HAA + t2128*s_HL_HAA) - t3279*t624 + (k18*t3285 + t3287*k14 + t3284*k68
-      + (-t621*t3280 - t619*(t2123*s_HL_HAA + c_HL_HAA*k18)))) + t3290*k29 + k91*((t3278 + t3282) + t3286) + t3292*k66
-      + k87*(c_HL_KFE*((t3288 + t3287 + t3289)*k66) + s_HL_KFE*(k132*(c_HL_HAA*t613 + t3281*t608))) + t3293*t615;
-  const double t3295 = qd[6]*s_FL_HAA;
-  const Pair t3296 = t76*t837;
-  const Pair t3297 = -t4*(t76*t107) - t3296*t3;
-  const double t3298 = t3297[0];
-  const Pair t3299 = t76*t5;
-  const Pair t3300 = t2*t76;
-  const Pair t3301 = t4*t3299 - t3300*t3;
-  const double t3302 = t3301[0];
-  const Pair t3303 = t72*t88;
-  const Pair t3304 = t3300*t74 + t5*t3303;
-  const double t3305 = t3304[0];
-  const Pair t3306 = t3299*t74 - t2*t3303;
-  const double t3307 = t3306[0];
-  const double t3308 = t3299[0];
-  const double t3309 = qd[2] + t59 + t60 + c_FL_HAA*((qd[6] + t114)*k5);
-  const double t3310 = c_FL_HFE*t3309;
-  const double t3311 = -qd[3]*k32;
-  const double t3312 = t3311*s_FL_HAA;
-  const double t3313 = qd[5]*k31 + t3269;
-  const double t3314 = t3313*c_FL_HAA;
-  const double t3315 = c_FL_HAA*t115;
-  const double t3316 = t3312 + t3314 - k5*s_FL_HAA*t140 + t3315*k5;
-  const double t3317 = t3316*s_FL_HFE;
-  const double t3318 = t3300[0];
-  const double t3319 = t3309*s_FL_HFE;
-  const double t3320 = t3316*c_FL_HFE;
-  const double t3321 = k39*c_FL_HFE*s_FL_HAA + k37*c_FL_HAA;
-  const double t3322 = -(t3310 - t3307*k39 + t160*t3308 - t3317
-                         + (k39*(t116*c_FL_HAA + t133*t3308) - (t3318*t116 + t3295)*k37))*c_FL_KFE
-      + s_FL_KFE*(t3305*k39 + (t3319 - t133*t3321) + t3320 + t1756*t3308 - c_FL_HAA*t163);
-  const double t3323 = (k40*(t131*t3298 + t122*c_FL_HAA) + (t124*t3298 + t122*t3302)*k29)
-      + (k40*(t3305*s_FL_KFE + t3307*c_FL_KFE - t3298*qd[8]) + t3322*k2);
-  const double t3324 = k10*t3295 + t3323;
-  const double t3325 = s_FR_HAA*s_FR_HFE;
-  const double t3326 = c_FR_HFE*s_FR_HAA;
-  const double t3327 = t3325*c_FR_KFE + t3326*s_FR_KFE;
-  const double t3328 = k125*(c_FR_HAA*t283 + t3327*t278);
-  const double t3329 = t3328*s_FR_KFE;
-  const double t3330 = s_FR_HAA*qd[9];
-  const double t3331 = -t3326*c_FR_KFE + t3325*s_FR_KFE;
-  const double t3332 = t3331*t278 + t276*t3327;
-  const double t3333 = -t3330*k3 + t3332*k3;
-  const double t3334 = t3333*c_FR_KFE;
-  const double t3335 = s_FR_HAA*t2760;
-  const double t3336 = c_FR_HAA*t1876 + k7*t3330 + t274*t3335 - t3326*t569 + t3329 - t3334;
-  const double t3337 = t3328*c_FR_KFE;
-  const double t3338 = t3333*s_FR_KFE;
-  const double t3339 = c_FR_HAA*t1871 - (t3335*t266 + t3330*k9) - t3325*t569 + t3337 + t3338;
-  const double t3340 = c_FR_HAA*k43 + t3140*s_FR_HAA;
-  const double t3341 = c_FR_HAA*qd[9];
-  const double t3342 = s_FR_HFE*t3341 + t3326*qd[10];
-  const double t3343 = -c_FR_HFE*t3341 + t3325*qd[10];
-  const double t3344 = t3331*qd[11] - t3342*c_FR_KFE + t3343*s_FR_KFE;
-  const double t3345 = k46*qd[3];
-  const double t3346 = -c_FR_HAA*t3345;
-  const double t3347 = qd[5]*k45 + t3269;
-  const double t3348 = -k126*s_FR_HAA*t253 - s_FR_HAA*t3347;
-  const double t3349 = t3346 + t3348;
-  const double t3350 = c_FR_HAA*k19 + k28*s_FR_HAA*s_FR_HFE;
-  const double t3351 = c_FR_HFE*k42*s_FR_HAA + c_FR_HAA*k48;
-  const double t3352 = t3331*k40 + c_FR_HAA*k11;
-  const double t3353 = t3344*k26 + c_FR_HAA*t1858 + t3352*t276
-      - k3*(t3346 + k48*t3342 + t3348 + (k127*t3325*t266 - t3351*t274) + t3326*t298) + t3331*t582;
-  const double t3354 = t3330*k47 + (c_FR_HAA*k44 + t3352)*t278 + t1865*t3327;
-  const double t3355 = t289*t3350 - t3330*k21 - t274*t3340 + (t3342*k41 + k28*t3343) + t3349*k36 + c_FR_HAA*t296
-      + t3326*t580 + (t3344 + (c_FR_HAA*t276 + t3331*t283))*k3*k48 + c_FR_KFE*t3353 - t3354*s_FR_KFE
-      + k42*(t3337 + t3338);
-  const double t3356 = c_FR_HAA*t253;
-  const double t3357 = s_FR_HAA*k50*t252 + k83*t3356;
-  const double t3358 = s_FR_HAA*(-c_FR_HFE*k28 + s_FR_HFE*k41) + c_FR_HAA*k21;
-  const double t3359 = -t3329 + t3334;
-  const double t3360 = t580*t3325 - c_FR_HAA*t290 + (k52*t3330 + k28*t3342 + t3340*t266 - t289*t3358 + t3349*k9)
-      - t3353*s_FR_KFE - t3354*c_FR_KFE + k42*t3359;
-  const double t3361 = c_FR_HAA*t3347;
-  const double t3362 = -s_FR_HAA*t3345;
-  const double t3363 = -(k6*(s_FR_HFE*t3336 - c_FR_HFE*t3339)
-                         + (t3357 + ((k89*qd[9] + k90*t259)*s_FR_HAA + (t3361 + t3362)*k75)) - c_FR_HFE*t3355
-                         - s_FR_HFE*t3360);
-  const double t3364 = t245 + t246;
-  const double t3365 = t190 + t3364 - c_FR_HAA*(k6*(t259 + qd[9]));
-  const double t3366 = s_FR_HFE*t3365;
-  const double t3367 = t3361 + t3362 + s_FR_HAA*t257 + k6*t3356;
-  const double t3368 = c_FR_HFE*t3367;
-  const double t3369 = c_FR_HFE*t3365;
-  const double t3370 = s_FR_HFE*t3367;
-  const double t3371 = (t1967*t3325 + (t3366 + t289*t3351 - t3342*k42) - t3368 + c_FR_HAA*t298)*s_FR_KFE
-      + (t3325*t301 - (t3369 + k42*t3343) + (c_FR_HAA*t266 + t289*t3325)*k42 - (k48*(t3326*t266 + t3330) + t3370))*
+  const Pair t619 = t372*(t351*t530);
+  const Pair t620 = t618*t619;
+  const double t621 = t526[1];
+  const Pair t622 = t402*t530;
+  const Pair t623 = Pair{s_HL_HAA, -s_HR_HAA};
+  const Pair t624 = t622 + t623*t377;
+  const Pair t625 = (t350*t619 - t366*t530)*t354;
+  const Pair t626 = t397*(t624 - t381*t619 - t625*t384);
+  const double t627 = t626[1];
+  const double t628 = -t39[1];
+  const double t629 = k36*t292 + t300*k9;
+  const double t630 = t629*t292;
+  const double t631 = t322*t322;
+  const double t632 = (t318 + k9*t631) + t300*t629;
+  const double t633 = (-t630 + t319) + k7*t631;
+  const double t634 = k6*(t287*t287) + k6*(t281*t281);
+  const double t635 = -s_FR_HAA*t267 + t634;
+  const double t636 = t276 + t635;
+  const double t637 = t300*k19 + t322*k43 + k21*t292;
+  const double t638 = -t300*t637 + t322*t329;
+  const double t639 = t303*k40 + t315*k11;
+  const double t640 = t303*t639 + t316*k47;
+  const double t641 = t303*qd[11];
+  const double t642 = t295*s_FR_KFE - c_FR_KFE*t326 + t641;
+  const double t643 = t640 + t642*k26 - (k48*t326 + (t276 + t635) + t335)*k3;
+  const double t644 = t308*k44;
+  const double t645 = t639*t308;
+  const double t646 = t315*t644 + t645;
+  const double t647 = t646 + t296*k40;
+  const double t648 = t315*k3;
+  const double t649 = t303*t648;
+  const double t650 = t309*t648;
+  const double t651 = k89*t287;
+  const double t652 = k90*qd[9];
+  const double t653 = t637*t292;
+  const double t654 = t653 - t322*t323;
+  const double t655 = k6*(-c_FR_HFE*(t296*k9 + t314 + t633) + (t296*k36 - t313 + t632)*s_FR_HFE)
+      + ((t268 + t275)*k75 + (t279*k83 + (t651 + t652))*t281) - (c_FR_HFE*
+      (k36*t636 + k28*t295 + (t296*k21 + k41*t326) + t638 + k42*(t314 + t319) + c_FR_KFE*t643
+       + (k48*(t642*k3 + t649) - t647*s_FR_KFE)) + s_FR_HFE*(t654 + (k9*t636 + (t296*k19 + k28*t326)) + k42*t321
+      - t647*c_FR_KFE - t643*s_FR_KFE));
+  const double t656 = t40[1];
+  const double t657 = tau[9] - t343*t628 - t655 - t656*t345;
+  const Pair t658 = t402*t76;
+  const Pair t659 = t80*t18;
+  const Pair t660 = t658 - t659;
+  const Pair t661 = t58*(t660 - t0*t520*t14 - t41*t526);
+  const double t662 = t661[1];
+  const double t663 = t625[0];
+  const double t664 = t559[0];
+  const double t665 = t544[0];
+  const double t666 = t664*t665;
+  const double t667 = t666*k66;
+  const double t668 = t666*k132;
+  const double t669 = t532[0];
+  const double t670 = t669*qd[12];
+  const double t671 = t553[0];
+  const double t672 = s_HL_KFE*((t665*t665 + t671*t671)*k66);
+  const double t673 = t352[0];
+  const double t674 = t618[0];
+  const double t675 = t554[0];
+  const double t676 = t675*k18;
+  const double t677 = t541[0];
+  const double t678 = t677*k70;
+  const double t679 = t676 + t678;
+  const double t680 = k91*t671;
+  const double t681 = t537[0];
+  const double t682 = k23*t677 + k68*t675 + t681*k70;
+  const double t683 = t664*k29;
+  const double t684 = (-t679*t677 + t680*t665) + (t681*t682 + t665*t683);
+  const double t685 = k7*(t609[0] + t610[0]) + t568[0]*k68 + (t670*k14 + tau[13] + t565[0]*k18
+      + (-t603[0] + t590[0])*k64) + t684 + k91*t569[0] + ((t667 + t670*k66)*c_HL_KFE + t672)*k87 + t616[0]*k66
+      - t673*t674;
+  const double t686 = -t670;
+  const Pair t687 = t220*t7 + t76*t374 + t80*t522;
+  const Pair t688 = t76*t522 - t80*t374;
+  const Pair t689 = t24*t7;
+  const Pair t690 = t524*t687;
+  const Pair t691 = t23*t687;
+  const Pair t692 = t80*t26;
+  const Pair t693 = t76*t26;
+  const Pair t694 = t38*t76;
+  const Pair t695 = -t694;
+  const Pair t696 = t28*(Pair{-k31, -k45}*t18 + t692 + t80*t221*t31 + t695 - t22*t691);
+  const Pair t697 = (t692 + t695)*t80;
+  const Pair t698 = t76*t18;
+  const Pair t699 = t27*t696;
+  const Pair t700 = t699*t526;
+  const Pair t701 = Pair{k66, -k67};
+  const Pair t702 = t360*t617*t346 + t363*t701*t357;
+  const Pair t703 = t42*(t379*t360 + t363*(t357*k4) + t355*t702);
+  const Pair t704 = t350 + t573*t372;
+  const Pair t705 = Pair{k85, -k77};
+  const Pair t706 = t703*t530 + (t704*t398 + t705*t702);
+  const Pair t707 = t704*t530 - t703*t398;
+  const Pair t708 = t706*t351;
+  const Pair t709 = t573*t366;
+  const Pair t710 = t42*t378;
+  const Pair t711 = t710*t530;
+  const Pair t712 = t710*t398;
+  const Pair t713 = t347*t398;
+  const Pair t714 = (t709*t398 + t713 + t705*t377 + t711 - t350*t708)*t354;
+  const Pair t715 = (t711 + t713)*t398;
+  const Pair t716 = t347*t530;
+  const Pair t717 = Pair{k92, k82} + t370;
+  const Pair t718 = t717*t398;
+  const Pair t719 = t717*t530;
+  const Pair t720 = t573*t405;
+  const Pair t721 = t405*t571;
+  const Pair t722 = -t389*t360 + t557*t363;
+  const Pair t723 = k83 - t360*(t42*t557) - t376*t389;
+  const Pair t724 = -t42*t723*t398 + t378*t530;
+  const Pair t725 = t530*(t712 + t723*t530);
+  const Pair t726 = -t712;
+  const Pair t727 = t397*(t381*t708 - (t718 + t720 + t722*t404) - t714*t384);
+  const Pair t728 = t396*t727;
+  const Pair t729 = t728*t626;
+  const Pair t730 = Pair{k49, k89};
+  const Pair t731 = t37 + t730;
+  const Pair t732 = t731*t80;
+  const Pair t733 = t731*t76;
+  const Pair t734 = t402*t80;
+  const Pair t735 = t698 + t734;
+  const Pair t736 = t735*t221;
+  const Pair t737 = t2*t50 - t5*t54;
+  const Pair t738 = t2*t54 + k83 + t50*t5;
+  const Pair t739 = t80*t738 + t694;
+  const Pair t740 = t76*(-t76*(t42*t738) + t80*(t38*t42));
+  const Pair t741 = t38*t80;
+  const Pair t742 = (t42*t14*t691 - (t732 + t736 + t737*t76) - t41*t696)*t58;
+  const Pair t743 = t742*t57;
+  const Pair t744 = t743*t661;
+  const Pair t745 = t353*t714;
+  const Pair t746 = t625*t745;
+  const Pair t747 = t706*t619;
+  const Pair t748 = t691*t687;
+  const Pair t749 = t742*t743;
+  const Pair t750 = t728*t727;
+  const Pair t751 = t706*t708;
+  const Pair t752 = t714*t745;
+  const Pair t753 = t624*Pair{k93, k94};
+  const Pair t754 = Pair{k95, k96}*t660;
+  const double t755 = (t753[0] + t754[0]) + (t754[1] + t753[1]);
+  const Pair t756 = t699*t696;
+  const Pair t757 = Pair{k98, k99};
+  const Pair t758 = t757*t366;
+  const Pair t759 = qd[5]*t757;
+  const Pair t760 = Pair{k100, k101};
+  const Pair t761 = t31*t760;
+  const double t762 = (t758[1] + t761[1]) + (t758[0] + t761[0]);
+  const double t763 = t697[1] - t748[0] - t748[1] + (t697[0] + (k97 + t762) - t751[1] + t715[0])
+      + (t755 - t751[0] + t715[1]) + (t725[1] + t740[1]) - t756[1] + (t725[0] - t740[0] - t752[1] - (t756[0] + t752[0]))
+      - t749[0] - t749[1] - (t750[1] + t750[0]);
+  const Pair t764 = t220*t31;
+  const double t765 = 1.0/t763;
+  const double t766 = (t690[1] + t747[1] + (t747[0] + t690[0]) - t700[0] - t746[1] - (t746[0] + t700[1]) - t729[0]
+                       - t744[0] - (t744[1] + t729[1]))*t765;
+  const double t767 = t714[0];
+  const double t768 = t696[0];
+  const Pair t769 = t618*t708;
+  const Pair t770 = t559*t358;
+  const Pair t771 = t553*t770;
+  const Pair t772 = t544*t770 + t533*t701;
+  const Pair t773 = t356*t554;
+  const Pair t774 = t541*t773;
+  const Pair t775 = t360*t773;
+  const Pair t776 = t532*t532;
+  const Pair t777 = Pair{k35, k80};
+  const Pair t778 = t226*t777;
+  const Pair t779 = t776*t777;
+  const Pair t780 = t534*t534;
+  const Pair t781 = t777*t780;
+  const Pair t782 = k7*t537;
+  const Pair t783 = t554*t782;
+  const Pair t784 = t559*t552;
+  const Pair t785 = t784 - t568*t346 + t565*t357;
+  const double t786 = t784[0];
+  const Pair t787 = t785*t358;
+  const Pair t788 = t771 + t568*k36 + (t774 + (t779 + t781) + t783 + t356*t565) + t787;
+  const Pair t789 = t788*t530;
+  const Pair t790 = Pair{-k64, -k65};
+  const Pair t791 = t537*t790 + k7*t541;
+  const Pair t792 = t42*t537;
+  const Pair t793 = t791*t792;
+  const Pair t794 = t553*t553;
+  const Pair t795 = (t544*t544 + t794)*t358;
+  const Pair t796 = t570*t794;
+  const Pair t797 = Pair{k64, -k65};
+  const Pair t798 = t554*t554;
+  const Pair t799 = t797*t798;
+  const Pair t800 = k7*t798;
+  const Pair t801 = t772*t346 + (t104*t533 + t799 - t793) + t795*t539;
+  const Pair t802 = t376*t801;
+  const Pair t803 = t795*t346;
+  const Pair t804 = t541*t791;
+  const Pair t805 = t790*t533 + t800 + t804 - t772*t539 + t803;
+  const double t806 = t803[0];
+  const double t807 = t804[0];
+  const Pair t808 = t805*t360;
+  const Pair t809 = t402*t586;
+  const Pair t810 = k50*t586;
+  const Pair t811 = t809 - t802 + t808;
+  const Pair t812 = t811*t398;
+  const Pair t813 = t573*(t789 + t812);
+  const double t814 = qd[3]*k102;
+  const double t815 = qd[4]*k103;
+  const Pair t816 = Pair{k50, k83};
+  const Pair t817 = Pair{k74, k80};
+  const Pair t818 = t805*t42;
+  const Pair t819 = t805*t363;
+  const Pair t820 = t360*t801;
+  const Pair t821 = t554*k43 + t537*t33 + t541*t368;
+  const Pair t822 = t537*t821;
+  const Pair t823 = t597*t780;
+  const Pair t824 = t575*t398;
+  const Pair t825 = t402*(t530*t575 - t584*t398);
+  const Pair t826 = t584*t530;
+  const Pair t827 = t597*t776;
+  const Pair t828 = t776*t355;
+  const Pair t829 = t823 + t826 + t824 + t827;
+  const Pair t830 = t541*t385 + t554*t33;
+  const Pair t831 = t830*t554;
+  const Pair t832 = Pair{-k68, -k69};
+  const Pair t833 = t570*t559 + t553*t348;
+  const Pair t834 = t833*t559;
+  const Pair t835 = t537*t595;
+  const Pair t836 = t355*t780;
+  const Pair t837 = t796 - t834 + t358*(t607 + (t836 - t826 - t824 + t828) + t835 + t568*t612) + t785*k25;
+  const Pair t838 = k82*t780;
+  const double t839 = t834[0];
+  const Pair t840 = t544*(t553*k25);
+  const Pair t841 = t833*t544;
+  const Pair t842 = t555*t533 + t840 + t841;
+  const Pair t843 = Pair{-k88, k76};
+  const Pair t844 = k7*t829 + t832*t533 + t831 - t822 + (t565*t385 + t568*k23) + (t771 + t787)*t612 + t357*(t42*t842)
+      - t837*t346 + (-t42*t795*t346 + t357*t772)*t843;
+  const Pair t845 = t795*t357 + t42*t772*t346;
+  const double t846 = t771[0];
+  const Pair t847 = Pair{k82, k81};
+  const Pair t848 = t563*t847 + t534*k30;
+  const Pair t849 = t848*(t42*t563);
+  const Pair t850 = Pair{k104, k19};
+  const Pair t851 = Pair{-k64, k65};
+  const Pair t852 = t42*t821;
+  const Pair t853 = t541*t852;
+  const Pair t854 = Pair{k70, -k71};
+  const Pair t855 = t537*t385 + t554*t368 + t541*k23;
+  const Pair t856 = t855*t591;
+  const Pair t857 = t837*t539 + (t842*t346 + (t850*t533 + t851*t829 + t568*t854 - t856 + t853)) + t845*t843;
+  const Pair t858 = t816*t564 + (t817*(t164 + t601) + t838) - t849 + (t818*t363 + t820)*t355 - t857*t360 + t376*t844;
+  const double t859 = t853[0];
+  const Pair t860 = t530*t858;
+  const Pair t861 = t858*t398;
+  const Pair t862 = Pair{-k37, -k48};
+  const Pair t863 = t91*t190;
+  const Pair t864 = t219 + t230 + t30*t863;
+  const Pair t865 = t402*(t219 + t230);
+  const Pair t866 = t94 + t93;
+  const Pair t867 = t190*t866;
+  const Pair t868 = Pair{-k33, k33};
+  const Pair t869 = t210*t66 - qd[1]*t216 + t162*t868 + t214*qd[4] + t10*t867;
+  const Pair t870 = t66*t221;
+  const Pair t871 = t86*k40*t98;
+  const Pair t872 = Pair{k40, k47};
+  const Pair t873 = t91*(t94*k83);
+  const Pair t874 = t115*t869;
+  const Pair t875 = t864*t5;
+  const Pair t876 = Pair{k29, k44};
+  const Pair t877 = t876*t109;
+  const Pair t878 = Pair{k39, -k42};
+  const Pair t879 = t42*t239;
+  const Pair t880 = -t3*((t96*(t238*t95 + t82*t194) - t875 + (t107*t238 + t874 + t232*t237))*t42)
+      + (t864*t115 + Pair{-k37, k48}*t235 + t5*t869 + t193*t878 - t879*t82)*t4;
+  const Pair t881 = t205*t96;
+  const Pair t882 = Pair{k105, k30};
+  const Pair t883 = Pair{k49, k90}*t190 + t882*t94;
+  const Pair t884 = t883*(t91*t42);
+  const Pair t885 = t107*Pair{k38, k38} + t873 + t884 + t232*t33 + t871 + (t193*t35 - t881) + t877
+      + (t16*(t2*t864 + t42*t869*t5) + (t253*t95 + k7*(-t874 + t875))) + t872*(t4*t193 + t232*t3 - t85*t199) + t862*t120
+      + t234*t880;
+  const Pair t886 = t80*t885;
+  const Pair t887 = t76*t885;
+  const Pair t888 = t830*t42;
+  const Pair t889 = t534*t532;
+  const Pair t890 = t816*t889;
+  const Pair t891 = t889*t847;
+  const Pair t892 = Pair{k91, k40};
+  const Pair t893 = Pair{k68, -k69};
+  const Pair t894 = Pair{k18, k52};
+  const Pair t895 = Pair{k91, k47};
+  const Pair t896 = t848*(t42*t532);
+  const Pair t897 = Pair{k87, -k79};
+  const Pair t898 = Pair{k14, k38};
+  const Pair t899 = t894*t565 - t541*t888 + t855*t792 + k7*(t360*(t42*t602) + t363*t589)
+      + (t890 + t898*t533 + t896 + t568*t893 + t356*(t590 + t604) + t544*(t559*k29 + t553*t895)) + t569*t892 + t616*t358
+      + t845*t897;
+  const Pair t900 = t899*t398;
+  const Pair t901 = t530*t899;
+  const Pair t902 = Pair{k35, k75};
+  const Pair t903 = t902*t863;
+  const Pair t904 = k83*t863;
+  const Pair t905 = t903 + t116 + t121;
+  const Pair t906 = Pair{s_FL_HAA, -s_FR_HAA};
+  const Pair t907 = t16*t82*t96;
+  const Pair t908 = k7*t95;
+  const Pair t909 = t82*t908;
+  const Pair t910 = t224*t777;
+  const Pair t911 = t248 + (t907 + (t910 + t778) + t909) + (t16*t232 + t193*k36) + t244;
+  const Pair t912 = t224*t730;
+  const double t913 = t248[0];
+  const Pair t914 = t76*t911;
+  const Pair t915 = t80*t911;
+  const Pair t916 = (t905*t906 + t914)*t221;
+  const Pair t917 = Pair{-k31, k45};
+  const Pair t918 = Pair{s_FL_HFE, -s_FR_HFE};
+  const Pair t919 = t2*t53 - t49*t918;
+  const Pair t920 = t5*t53;
+  const Pair t921 = -t113*t918;
+  const Pair t922 = t917*(t817*t867 + t122 + t921);
+  const Pair t923 = t113*t5;
+  const Pair t924 = Pair{qd[4], -qd[4]};
+  const Pair t925 = t190*(t883*t42);
+  const Pair t926 = (t870 - t924*t212 + t164)*t777 + t912 + t192*k83 - t925 + t10*(t122 + t921) + t2*t256 - t5*t249;
+  const Pair t927 = t2*t249;
+  const Pair t928 = t256*t5;
+  const Pair t929 = t192*t402;
+  const Pair t930 = t76*t926;
+  const Pair t931 = t80*t926;
+  const Pair t932 = t534*t402;
+  const Pair t933 = t563*t932;
+  const Pair t934 = t402*t564;
+  const double t935 = t564[0];
+  const Pair t936 = t577*(t933 + t934 - t819 - t42*t801*t360);
+  const double t937 = t813[0] + (qd[4]*t814 - t815*qd[3] - t886[0] + t900[1]) + (t936[1] - t886[1] + t922[1]) + t916[1]
+      + t860[0] + (t936[0] - t900[0] + t922[0] + t813[1] + t916[0] - t860[1] - (t930[0] + t930[1]));
+  const double t938 = t727[1];
+  const double t939 = t691[0];
+  const double t940 = t691[1];
+  const double t941 = t696[1];
+  const double t942 = t727[0];
+  const double t943 = k81*qd[12];
+  const double t944 = t563[0];
+  const double t945 = t534[0];
+  const double t946 = t945*k82;
+  const double t947 = t382[0];
+  const double t948 = t383[0];
+  const double t949 = tau[12] + t947*t674 - (t669*(t943 + t946 + k50*t944) + k74*(t576[0] - t585[0])
+                                             + k62*(t802[0] - t808[0]) - s_HL_HFE*t857[0] - t844[0]*c_HL_HFE)
+      - t685*t948;
+  const Pair t950 = t857*t363;
+  const Pair t951 = t844*t360;
+  const double t952 = t742[1];
+  const double t953 = t742[0];
+  const double t954 = t714[1];
+  const double t955 = tau[5] - t769[1] - t769[0] - t685*t767 - t187*t768 - t938*t519 - t657*t952 - t937
+      - (t939*t186 + t343*t940 + t508*t954 + t941*t345 + t942*t949 + t953*t261);
+  const double t956 = t625[1];
+  const Pair t957 = t23*t688;
+  const Pair t958 = (t525*t221 + t693 + t741 - t22*t957)*t28;
+  const Pair t959 = t693 + t741;
+  const Pair t960 = t660*t221;
+  const Pair t961 = t58*(t0*t688*t14 - (t733 + t960 - t737*t80) - t41*t958);
+  const Pair t962 = t57*t961;
+  const Pair t963 = t962*t661;
+  const Pair t964 = t707*t351;
+  const Pair t965 = t354*(t726 + (t709*t530 + t716) - t350*t964);
+  const Pair t966 = t726 + t716;
+  const Pair t967 = t353*t965;
+  const Pair t968 = t625*t967;
+  const Pair t969 = t688*t524;
+  const Pair t970 = t573*t624;
+  const Pair t971 = t397*(t964*t381 - (t970 + t719 - t623*t722) - t965*t384);
+  const Pair t972 = t971*t396;
+  const Pair t973 = t626*t972;
+  const Pair t974 = t27*t958;
+  const Pair t975 = t974*t526;
+  const Pair t976 = t707*t619;
+  const Pair t977 = t706*t964;
+  const Pair t978 = t743*t961;
+  const Pair t979 = t957*t687;
+  const Pair t980 = t965*t745;
+  const Pair t981 = t728*t971;
+  const Pair t982 = t699*t958;
+  const Pair t983 = t724*t530;
+  const Pair t984 = t724*t398;
+  const Pair t985 = t735*t220;
+  const Pair t986 = (t0*t262*t14 - t735 - t41*t264)*t58;
+  const Pair t987 = t0*t521;
+  const Pair t988 = t28*(t22*t987 - (t37 + t525*t220));
+  const Pair t989 = t80*t959;
+  const Pair t990 = t76*t959;
+  const Pair t991 = t966*t398;
+  const Pair t992 = t966*t530;
+  const Pair t993 = t76*t739;
+  const double t994 = -(t977[0] + t977[1] + (t979[0] + t979[1]) + t980[0] + t980[1] + (t982[0] + t982[1])
+                        + (t983[1] + (t721[0] + (t985[0] + t985[1]) + t721[1] - (t989[0] + t989[1]) - t991[0] - t991[1]
+                                      + (t993[1] + t993[0])) - t983[0]) + t978[1] + t981[0] + (t978[0] + t981[1]));
+  const double t995 = t994*t765;
+  const Pair t996 = t80*t739;
+  const double t997 = t763*t995;
+  const double t998 = t969[0] - t365 + t969[1] + (t976[1] + t976[0]) - t975[1] - t968[1] - (t968[0] + t975[0]) - t963[0]
+      - t973[0] - (t973[1] + t963[1]) - t766*t997;
+  const Pair t999 = t688*t957;
+  const Pair t1000 = t974*t958;
+  const Pair t1001 = t964*t707;
+  const Pair t1002 = t962*t961;
+  const Pair t1003 = t971*t972;
+  const Pair t1004 = t965*t967;
+  const double t1005 = k106 + t762 - t999[1] + t990[0] - t1001[1] + t992[1] + t996[0] - t1000[1] - t1004[0]
+      + (t990[1] - t999[0] - t1001[0] + t992[0] + t996[1] - t1000[0] - t984[0] + (t984[1] - t1004[1])) - t1002[1]
+      - t1002[0] - (t1003[1] + t1003[0]) - t995*t997;
+  const double t1006 = 1.0/t1005;
+  const double t1007 = t998*t1006;
+  const Pair t1008 = Pair{c_FL_HAA, -c_FR_HAA};
+  const Pair t1009 = -t905*t1008 + t915;
+  const Pair t1010 = t1009*t221;
+  const Pair t1011 = t1009*t220;
+  const Pair t1012 = t618*t964;
+  const Pair t1013 = Pair{-k86, k78};
+  const Pair t1014 = -t42*t788*t398 + t811*t404;
+  const Pair t1015 = t788*t398;
+  const Pair t1016 = t811*t530;
+  const Pair t1017 = t1013*t1014;
+  const double t1018 = t965[0];
+  const double t1019 = t957[1];
+  const double t1020 = t957[0];
+  const double t1021 = t971[0];
+  const double t1022 = t961[1];
+  const double t1023 = t958[0];
+  const double t1024 = t965[1];
+  const double t1025 = t961[0];
+  const double t1026 = t958[1];
+  const double t1027 = t971[1];
+  const double t1028 = tau[4] + qd[5]*(t814 + qd[3]*k97) - t1012[0] - t901[1]
+      + (t901[0] - t1012[1] + (t887[0] + t887[1])) - t508*t1024 + (t1010[0] + (t1017[1] - t1018*t685)) - t1027*t519
+      + (t861[0] - t861[1] - (t931[1] + t931[0])) + (t1017[0] - (t343*t1019 + t1020*t186) + t1010[1]
+                                                     - (t1023*t187 + t1026*t345) - t1021*t949
+                                                     - (t657*t1022 + t261*t1025)) - t955*t995;
+  const double t1029 = t524[1];
+  const Pair t1030 = t530*t571;
+  const Pair t1031 = t1030*t372 + t380 + t375;
+  const Pair t1032 = t372*t530;
+  const Pair t1033 = t1031*t351;
+  const Pair t1034 = (-(t366*t1030 + t370) + t350*t1033)*t354;
+  const Pair t1035 = t397*(t395 + (t624*t571 - t381*t1033) - t384*t1034);
+  const Pair t1036 = t366*t571;
+  const Pair t1037 = t707*t1033;
+  const Pair t1038 = t988*t974;
+  const Pair t1039 = t23*t521;
+  const Pair t1040 = t58*(t220*t660 - t1039*t14 + t55 - t988*t41);
+  const Pair t1041 = t687*t1039;
+  const Pair t1042 = t745*t1034;
+  const Pair t1043 = t743*t1040;
+  const Pair t1044 = t706*t1033;
+  const Pair t1045 = t728*t1035;
+  const Pair t1046 = t393*t530;
+  const Pair t1047 = t393*t398;
+  const Pair t1048 = t919*t76;
+  const Pair t1049 = t919*t80;
+  const double t1050 = t1036[1] + t764[1] + (t764[0] + t1036[0]) + t960[0] + t960[1] + (t733[1] + t719[0]) + t1049[1]
+      + (t1047[1] - t1047[0]) + (t733[0] + t970[1] + (t719[1] + t970[0]) - t1049[0]);
+  const Pair t1051 = t988*t699;
+  const double t1052 = t1041[0] + t1044[1] + (t1044[0] - t1041[1])
+      - (t732[0] + t718[1] + t732[1] - t1046[1] + (t736[1] + t736[0] + t718[0] + (t720[1] + t720[0]) + t1046[0])
+         + (t1048[0] - t1048[1])) - t1042[1] - t1051[0] - (t1051[1] + t1042[0]) - t1043[1] - t1045[0]
+      - (t1045[1] + t1043[0]);
+  const double t1053 = t1052*t765;
+  const Pair t1054 = t967*t1034;
+  const Pair t1055 = t1035*t972;
+  const Pair t1056 = t962*t1040;
+  const Pair t1057 = t688*t1039;
+  const double t1058 = t1037[0] + t1037[1] + (t1057[0] - t1057[1]) - t1038[1] - (t1038[0] + t1050)
+      - (t1054[0] + t1054[1]) - t1055[0] - t1055[1] - (t1056[0] + t1056[1]) - t1053*t997;
+  const double t1059 = t1058*t1006;
+  const Pair t1060 = Pair{-k5, k6};
+  const Pair t1061 = t1060*(t116 + t121);
+  const Pair t1062 = Pair{k62, -k63};
+  const Pair t1063 = t1062*(-t818*t360 + t363*t801);
+  const Pair t1064 = Pair{k81, k82};
+  const Pair t1065 = t533*t1064;
+  const Pair t1066 = t94*t730;
+  const Pair t1067 = t91*t1066;
+  const Pair t1068 = t76*t1066;
+  const Pair t1069 = Pair{k51, k90};
+  const Pair t1070 = t107*t1069;
+  const Pair t1071 = Pair{-k85, k77};
+  const Pair t1072 = t1071*t1014;
+  const double t1073 = t1061[1] + (t825[1] + t1067[0] + (t825[0] + t865[0]) + (t810[1] + t865[1] + (t891[0] + t1065[1]))
+                                   + (t1067[1] + qd[5]*(qd[4]*k97 + t815) + t904[0] + (t904[1] + t1070[1])
+                                      + (t1065[0] + t1070[0] + (t891[1] + t810[0])))) + t1063[1]
+      + (t1061[0] + t1063[0] - t927[0]) + t1072[1] + (t1011[0] + (t950[1] - t950[0] - t927[1] - (t951[1] + t928[1])))
+      + (t1011[1] + (t1072[0] - (t951[0] + t928[0])));
+  const double t1074 = t988[1];
+  const double t1075 = t1040[1];
+  const double t1076 = t1040[0];
+  const double t1077 = t988[0];
+  const double t1078 = t1034[0];
+  const Pair t1079 = t618*t1033;
+  const double t1080 = t987[0];
+  const double t1081 = t1035[1];
+  const double t1082 = t1034[1];
+  const double t1083 = -t987[1];
+  const double t1084 = t1035[0];
+  const double t1085 = tau[3] + t1079[1] + t1079[0] - t1078*t685 - t1074*t345
+      + (t1080*t186 - t1083*t343 - t1082*t508 - t187*t1077) - t657*t1075 - (t1081*t519 + t949*t1084)
+      - (t1073 + t1076*t261) - t1053*t955 - t1028*t1059;
+  const Pair t1086 = t57*t1040;
+  const Pair t1087 = t1040*t1086;
+  const Pair t1088 = t988*t27;
+  const Pair t1089 = t1088*t988;
+  const double t1090 = t1005*t1059;
+  const Pair t1091 = t1033*t1031;
+  const Pair t1092 = t1035*t396;
+  const Pair t1093 = t1092*t1035;
+  const Pair t1094 = t353*t1034;
+  const Pair t1095 = t1034*t1094;
+  const double t1096 = t1053*t763;
+  const Pair t1097 = t521*t1039;
+  const double t1098 = k107 - t390[0] + t920[1] - (t920[0] + t51[0])
+      - (t1091[0] + (t51[1] + t394[0]) + (t1091[1] + (t390[1] + t394[1]))) + (t755 - (t1097[1] + t1097[0])) - t1095[1]
+      - t1095[0] - (t1089[0] + t1089[1]) - t1087[0] - t1093[0] - (t1087[1] + t1093[1]) - t1096*t1053 - t1090*t1059;
+  const double t1099 = 1.0/t1098;
+  const Pair t1100 = t619*t1031;
+  const Pair t1101 = t661*t1086;
+  const Pair t1102 = t626*t1092;
+  const Pair t1103 = t625*t1094;
+  const Pair t1104 = t398*t377;
+  const double t1105 = t658[1] + t622[0] + (t658[0] + t622[1]) - t659[0] - t659[1] + (t1104[0] - t1104[1]);
+  const Pair t1106 = t1088*t526;
+  const Pair t1107 = t521*t524;
+  const double t1108 = t1105 - (t1100[1] + t1100[0]) + (t1107[1] - t1107[0]) - t1103[1] - t1103[0]
+      - (t1106[0] + t1106[1]) - t1101[0] - t1101[1] - (t1102[1] + t1102[0]) - t1096*t766 - t1090*t1007;
+  const double t1109 = t1099*t1108;
+  const double t1110 = t524[0];
+  const Pair t1111 = t905*t76;
+  const Pair t1112 = t905*t80;
+  const double t1113 = t626[0];
+  const double t1114 = t661[0];
+  const double t1115 = t620[0] + tau[2] + t620[1] - t663*t685
+      - (t1015[1] + k108*t74 + t915[1] + (t1015[0] + t915[0]) - t1016[1] + t1111[1] - (t1111[0] + t1016[0]))
+      + (t343*t1029 + t1110*t186 - t956*t508) - t949*t1113 - t261*t1114
+      - (t187*t527 + t621*t345 + t627*t519 + t657*t662) - t766*t955 - t1007*t1028 - t1085*t1109;
+  const Pair t1116 = t401*t1094;
+  const Pair t1117 = t699*t264;
+  const Pair t1118 = t29*t699;
+  const Pair t1119 = t728*t406;
+  const Pair t1120 = t401*t745;
+  const Pair t1121 = t986*t743;
+  const Pair t1122 = t59*t743;
+  const Pair t1123 = t263*t687;
+  const Pair t1124 = t706*t400;
+  const double t1125 = t365 - t1123[0] - t1124[1] - (t1123[1] + t1124[0]) - t1117[1] - t1117[0] - (t1120[1] + t1120[0])
+      - t1119[0] - t1121[0] - (t1121[1] + t1119[1]);
+  const double t1126 = t1125*t765;
+  const Pair t1127 = t263*t521;
+  const Pair t1128 = t986*t1086;
+  const Pair t1129 = t59*t1086;
+  const Pair t1130 = t400*t1031;
+  const Pair t1131 = t1088*t264;
+  const Pair t1132 = t1088*t29;
+  const Pair t1133 = t1092*t406;
+  const Pair t1134 = t530*t377;
+  const double t1135 = t734[0] + t403[1] + (t403[0] + t734[1]) + t698[0] + t698[1] + (t1134[1] - t1134[0]);
+  const Pair t1136 = t263*t688;
+  const Pair t1137 = t400*t707;
+  const Pair t1138 = t974*t264;
+  const Pair t1139 = t29*t974;
+  const Pair t1140 = t986*t962;
+  const Pair t1141 = t962*t59;
+  const Pair t1142 = t972*t406;
+  const Pair t1143 = t401*t967;
+  const double t1144 = -(t1136[0] + t1136[1] + t1137[1] + t1137[0] + t1138[0] + t1138[1] + (t1143[1] + t1143[0])
+                         + t1140[1] + t1142[0] + (t1142[1] + t1140[0]) + t1126*t997);
+  const double t1145 = t1144*t1006;
+  const double t1146 = t1127[0] + (t1130[1] + t1130[0]) - (t1127[1] + t1135) - t1116[1] - t1116[0]
+      - (t1131[1] + t1131[0]) - t1128[0] - t1128[1] - (t1133[1] + t1133[0]) - t1096*t1126 - t1090*t1145;
+  const double t1147 = t1146*t1099;
+  const double t1148 = t1098*t1109;
+  const Pair t1149 = t57*t661;
+  const Pair t1150 = t1149*t986;
+  const Pair t1151 = t353*t625;
+  const Pair t1152 = t401*t1151;
+  const double t1153 = t1005*t1007;
+  const Pair t1154 = t263*t520;
+  const Pair t1155 = t27*t526;
+  const Pair t1156 = t1155*t264;
+  const Pair t1157 = t626*t396;
+  const Pair t1158 = t1157*t406;
+  const double t1159 = t766*t763;
+  const Pair t1160 = t400*t1032;
+  const double t1161 = t1154[0] + t1154[1] + (t1160[1] + t1160[0]) - t1152[1] - t1156[1] - (t1156[0] + t1152[0])
+      - t1150[1] - t1158[0] - (t1150[0] + t1158[1]) - t1159*t1126 - t1153*t1145 - t1147*t1148;
+  const Pair t1162 = t524*t520;
+  const Pair t1163 = t24*t520;
+  const Pair t1164 = t626*t1157;
+  const Pair t1165 = t1151*t625;
+  const Pair t1166 = t526*t1155;
+  const Pair t1167 = t29*t1155;
+  const Pair t1168 = t1149*t661;
+  const Pair t1169 = t1149*t59;
+  const Pair t1170 = t619*t1032;
+  const double t1171 = k108 - t1170[0] - t1162[1] - (t1162[0] + t1170[1]) - t1165[0] - t1166[0] - (t1166[1] + t1165[1])
+      - t1164[0] - t1168[0] - (t1164[1] + t1168[1]) - t1159*t766 - t1007*t1153 - t1109*t1148;
+  const double t1172 = 1.0/t1171;
+  const double t1173 = t1161*t1172;
+  const double t1174 = t986[0];
+  const Pair t1175 = t618*t400;
+  const double t1176 = t406[0];
+  const double t1177 = t986[1];
+  const double t1178 = t263[0];
+  const double t1179 = t263[1];
+  const double t1180 = t264[0];
+  const double t1181 = t401[0];
+  const double t1182 = t401[1];
+  const double t1183 = tau[1] - t1175[0] - t1175[1] - t1181*t685
+      - (t914[1] + t68*k108 + t789[0] + (t789[1] + t914[0]) + t812[0] + t812[1] + (t1112[0] - t1112[1])) - t1180*t187
+      - t949*t1176 - t657*t1177 - (t265*t345 + (t1178*t186 + t343*t1179 + t1182*t508) + t407*t519 + t1174*t261)
+      - t1126*t955 - t1028*t1145 - t1147*t1085 - t1115*t1173;
+  const Pair t1184 = t401*t353;
+  const Pair t1185 = t702*Pair{k60, -k61};
+  const Pair t1186 = (t350*t1185 - t42*t377)*t354;
+  const Pair t1187 = t1186*t745;
+  const Pair t1188 = t1186*t967;
+  const Pair t1189 = t1186*t1094;
+  const Pair t1190 = t1186*t1151;
+  const Pair t1191 = t1186*t353*t1186;
+  const Pair t1192 = t1184*t1186;
+  const Pair t1193 = t401*t1184;
+  const Pair t1194 = t702*t351;
+  const Pair t1195 = t397*(-t1186*t384 - t1194*(t42*t381));
+  const Pair t1196 = t972*t1195;
+  const Pair t1197 = t728*t1195;
+  const Pair t1198 = t1194*t1031;
+  const Pair t1199 = t1092*t1195;
+  const Pair t1200 = t1157*t1195;
+  const Pair t1201 = t1194*t1032;
+  const Pair t1202 = t618*t1194;
+  const Pair t1203 = t396*t406;
+  const Pair t1204 = t396*t1195*t1195;
+  const Pair t1205 = t1195*t1203;
+  const Pair t1206 = t406*t1203;
+  const Pair t1207 = t24*t688;
+  const Pair t1208 = t706*t1194;
+  const Pair t1209 = t24*t687;
+  const double t1210 = t1208[0] - t1105 - t1208[1] + (t1209[1] + t1209[0]) - t1118[0] - t1118[1] - (t1187[1] + t1187[0])
+      - t1197[0] - t1122[0] - (t1197[1] + t1122[1]);
+  const double t1211 = t1210*t765;
+  const Pair t1212 = t1194*t707;
+  const double t1213 = t1135 + t1207[0] + t1207[1] + (t1212[0] - t1212[1]) - t1139[1] - t1139[0] - (t1188[0] + t1188[1])
+      - t1196[1] - t1141[0] - (t1141[1] + t1196[0]) - t1211*t997;
+  const double t1214 = t1213*t1006;
+  const double t1215 = t1005*t1145;
+  const Pair t1216 = t1194*t399;
+  const double t1217 = t1147*t1098;
+  const Pair t1218 = t521*t24;
+  const double t1219 = t1218[1] + (t1198[1] - t1198[0]) - t1218[0] - t1189[1] - t1189[0] - (t1132[0] + t1132[1])
+      - t1199[1] - t1129[1] - (t1129[0] + t1199[0]) - t1096*t1211 - t1214*t1090;
+  const double t1220 = t1219*t1099;
+  const double t1221 = t1201[1] - t1163[1] - (t1201[0] + t1163[0]) - t1190[1] - t1190[0] - (t1167[1] + t1167[0])
+      - t1200[1] - t1169[0] - (t1200[0] + t1169[1]) - t1159*t1211 - t1214*t1153 - t1220*t1148;
+  const double t1222 = t1221*t1172;
+  const Pair t1223 = t986*t57;
+  const Pair t1224 = t59*t57*t59;
+  const Pair t1225 = t59*t1223;
+  const Pair t1226 = t986*t1223;
+  const Pair t1227 = t27*t264;
+  const Pair t1228 = t29*t27*t29;
+  const Pair t1229 = t29*t1227;
+  const Pair t1230 = t264*t1227;
+  const double t1231 = t1126*t763;
+  const Pair t1232 = t24*t262;
+  const double t1233 = t1171*t1173;
+  const double t1234 = t1216[0] - t1216[1] + (t1232[1] + t1232[0]) - t1192[0] - t1229[1] - (t1192[1] + t1229[0])
+      - t1205[1] - t1225[1] - (t1225[0] + t1205[0]) - t1231*t1211 - t1214*t1215 - t1217*t1220 - t1233*t1222;
+  const Pair t1235 = t263*t262;
+  const Pair t1236 = t400*t399;
+  const double t1237 = k108 - t1235[1] - t1235[0] - (t1236[1] + t1236[0]) - t1193[1] - t1230[0] - (t1230[1] + t1193[0])
+      - t1206[1] - t1206[0] - (t1226[0] + t1226[1]) - t1126*t1231 - t1215*t1145 - t1147*t1217 - t1233*t1173;
+  const double t1238 = 1.0/t1237;
+  const double t1239 = t1234*t1238;
+  const double t1240 = t29[0];
+  const double t1241 = t1186[0];
+  const double t1242 = t29[1];
+  const double t1243 = t1195[1];
+  const Pair t1244 = t94*t402;
+  const Pair t1245 = t190*t1244;
+  const double t1246 = t933[1] + k109*t164 + t933[0] + t934[1] + (t1245[0] + t1245[1] + t929[1] + (t934[0] + t929[0]))
+      + t820[1] - t819[0] - (t820[0] + t819[1]) + (t122[0] - t923[1] - (t923[0] + t122[1]));
+  const double t1247 = t59[1];
+  const double t1248 = t1195[0];
+  const double t1249 = t24[0];
+  const double t1250 = t24[1];
+  const double t1251 = t1186[1];
+  const double t1252 = t1250*t343 - t1241*t685 - t508*t1251 + (t1202[0] - t1246 + (tau[0] - t1202[1] + t1249*t186))
+      - t949*t1248 - t657*t1247 - (t60*t261 + (t187*t1240 + t1242*t345 + t1243*t519)) - t955*t1211 - t1214*t1028
+      - t1085*t1220 - t1222*t1115 - t1183*t1239;
+  const Pair t1253 = t1194*t702;
+  const double t1254 = k108 - t689[1] - t1253[1] - (t689[0] + t1253[0]) - t1228[1] - t1191[0] - (t1191[1] + t1228[0])
+      - t1224[1] - t1224[0] - (t1204[0] + t1204[1]) - t763*t1211*t1211 - t1214*t1005*t1214 - t1098*t1220*t1220
+      - t1222*t1171*t1222 - t1239*t1237*t1239;
+  const double t1255 = 1.0/t1254;
+  const double t1256 = t1252*t1255;
+  const double t1257 = -t1256*t1239 + t1183*t1238;
+  const double t1258 = t1115*t1172 - t1222*t1256 - t1257*t1173;
+  const double t1259 = t1099*t1085 - t1256*t1220 - t1147*t1257 - t1258*t1109;
+  const double t1260 = t1028*t1006 - t1214*t1256 - t1257*t1145 - t1007*t1258 - t1259*t1059;
+  const double t1261 = t765*t955 - t1256*t1211 - t1257*t1126 - t766*t1258 - t1053*t1259 - t995*t1260;
+  const double t1262 = t65 + t69 - t1257 - t1261*k32;
+  const double t1263 = (k85*t1261 + t600[0]) + t599[0];
+  const double t1264 = t141 + (s_FL_HAA*t1261 + c_FL_HAA*t1260);
+  const double t1265 = t1258 + t74;
+  const double t1266 = t1265 + (t574[0] + t572[0]) + t1259*k85 - k86*t1260;
+  const double t1267 = t1265 + t73 + t1259*k31 - t1260*k32;
+  const double t1268 = -t1256 + t164;
+  const double t1269 = t296 + s_FR_HAA*t1261;
+  const double t1270 = t68 + t1257;
+  const double t1271 = t578[0] + t583[0] + t1270 + t1261*k86;
+  const double t1272 = t1270 + t272 + k46*t1261;
+  const double t1273 = t1270 + t448 + k78*t1261;
+  const double t1274 = t1265 + t266 + t1259*k45 - k46*t1260;
+  const double t1275 = t443 + t1265 + t1259*k77 - k78*t1260;
+  const double t1276 = t1268 + t449;
+  const Pair t1277 = t42/t1254;
+  qdd[0] = t1256;  // base_vx
+  qdd[1] = t1257;  // base_vy
+  qdd[2] = t1258;  // base_vz
+  qdd[3] = t1259;  // base_wx
+  qdd[4] = t1260;  // base_wy
+  qdd[5] = t1261;  // base_wz
+  Minv[0] = t1255;  // (0, 0)
+  const double t1278 = t58[0];
+  const double t1279 = t261*t1278 - t60*t1256 - t1174*t1257 - t1258*t1114 - t1076*t1259 - t1025*t1260 - t953*t1261;
+  qdd[6] = t1279;  // FL_HAA
+  const double t1280 = t28[0];
+  const double t1281 = t1280*t187 - t1240*t1256 - t1180*t1257 - t1258*t527 - t1259*t1077 - t1023*t1260 - t768*t1261
+      - t1279*t188;
+  const double t1282 = t1256*t1249 + t186*k0 - t1257*t1178 + t1110*t1258 + t1259*t1080 - t1020*t1260 - t939*t1261
+      + t1279*t252 - t1281*t174;
+  const double t1283 = t1279 + t1259;
+  qdd[7] = t1281;  // FL_HFE
+  qdd[8] = t1282;  // FL_KFE
+  const double t1284 = t1264 + t1281 + t1282;
+  const double t1285 = t1284*k40 + (t203[0] - t200[0]);
+  const double t1286 = t1264 + t1281;
+  const double t1287 = t1284*k2 + t140;
+  const double t1288 = t1287*c_FL_KFE + t147;
+  const double t1289 = t103[0] + t117[0] + k7*t1286 + t1288;
+  const double t1290 = t1287*s_FL_KFE;
+  const double t1291 = t84[0] + t114 + t250 + k8*t1286 + t1290;
+  const double t1292 = t58[1];
+  const double t1293 = t657*t1292 - t1256*t1247 - t1257*t1177 - t662*t1258 - t1075*t1259 - t1022*t1260 - t952*t1261;
+  qdd[9] = t1293;  // FR_HAA
+  const double t1294 = t28[1];
+  const double t1295 = t1294*t345 - t1242*t1256 - t1257*t265 - t621*t1258 - t1259*t1074 - t1026*t1260 - t941*t1261
+      - t656*t1293;
+  const double t1296 = t343*k1 + t1250*t1256 - t1257*t1179 + t1258*t1029 - t1083*t1259 - t1019*t1260 - t940*t1261
+      - t628*t1293 - t1295*t344;
+  const double t1297 = t1293 + t1259;
+  qdd[10] = t1295;  // FR_HFE
+  const double t1298 = t1295 + t1269;
+  qdd[11] = t1296;  // FR_KFE
+  const double t1299 = t397[0];
+  const double t1300 = t949*t1299 - t1248*t1256 - t1257*t1176 - t1258*t1113 - t1259*t1084 - t1021*t1260 - t942*t1261;
+  qdd[12] = t1300;  // HL_HAA
+  const double t1301 = t354[0];
+  const double t1302 = t1301*t685 - t1256*t1241 - t1257*t1181 - t663*t1258 - t1078*t1259 - t1018*t1260 - t1261*t767
+      - t948*t1300;
+  qdd[13] = t1302;  // HL_HFE
+  const double t1303 = t400[0];
+  const double t1304 = t708[0];
+  const double t1305 = t619[0];
+  const double t1306 = t964[0];
+  const double t1307 = t1033[0];
+  const double t1308 = t1194[0];
+  const double t1309 = t947*t1300 + (t674*k60 + t1308*t1256 - t1257*t1303 + t1258*t1305 + t1307*t1259 - t1306*t1260
+                                     - t1304*t1261) - t673*t1302;
+  const double t1310 = t1259 + t1300;
+  qdd[14] = t1309;  // HL_KFE
+  const double t1311 = t397[1];
+  const double t1312 = t1311*t519 - t1256*t1243 - t407*t1257 - t1258*t627 - t1081*t1259 - t1027*t1260 - t938*t1261;
+  qdd[15] = t1312;  // HR_HAA
+  const double t1313 = t354[1];
+  const double t1314 = t508*t1313 - t1256*t1251 - t1182*t1257 - t956*t1258 - t1082*t1259 - t1024*t1260 - t954*t1261
+      - t1312*t509;
+  qdd[16] = t1314;  // HR_HFE
+  const double t1315 = t619[1];
+  const double t1316 = t964[1];
+  const double t1317 = t1033[1];
+  const double t1318 = t400[1];
+  const double t1319 = t1194[1];
+  const double t1320 = t708[1];
+  const double t1321 = t1312*t511 + (t1315*t1258 + (t505*k61 - t1256*t1319 - t1318*t1257) + t1259*t1317 - t1260*t1316
+                                     - t1320*t1261) - t1314*t507;
+  const double t1322 = t1312 + t1259;
+  qdd[17] = t1321;  // HR_KFE
+  const double t1323 = q[5]*0.5;
+  const double t1324 = q[6]*0.5;
+  const double t1325 = t1324*q[3];
+  const double t1326 = 4.0*(t1323*q[4] + t1325);
+  const double t1327 = t1326*k34;
+  const double t1328 = -0.5*q[3];
+  const double t1329 = q[4]*0.5;
+  const double t1330 = t1324*q[6];
+  const double t1331 = q[5]*t1323;
+  const double t1332 = t1328*q[3] - t1329*q[4] + (t1330 + t1331);
+  const double t1333 = t1332*k33;
+  const double t1334 = c_FL_HAA*t1327 + s_FL_HAA*t1333;
+  const double t1335 = c_FL_HAA*t1333 - s_FL_HAA*t1327;
+  const double t1336 = t1334*s_FL_HFE;
+  const double t1337 = -q[6]*t1323 + q[5]*t1324;
+  const double t1338 = t1337 - (t1329*q[3] + t1328*q[4]);
+  const double t1339 = -t1323*(q[3]*4.0) + 4.0*q[4]*t1324;
+  const double t1340 = -k33*t1338;
+  const double t1341 = c_FL_HFE*t1340;
+  const double t1342 = s_FL_HFE*t1340 + c_FL_HFE*t1334;
+  const double t1343 = -t174 + 1.0;
+  const double t1344 = s_FL_KFE*t1342 - (t1341 - t1336)*c_FL_KFE;
+  const double t1345 = t1344*k2;
+  const double t1346 = k7*(t1336 - t1341) + k8*t1342 + t1343*t1345;
+  const double t1347 = k33;
+  const Pair t1348 = Pair{-k33, t1347};
+  const Pair t1349 = Pair{k33, t1347};
+  const Pair t1350 = Pair{k34, -k34};
+  const Pair t1351 = -t1332*t1348*t398 + t1326*t1350*t530;
+  const double t1352 = k33*t1338;
+  const Pair t1353 = t1351*t360 - t1352*t376;
+  const Pair t1354 = t376*t1351;
+  const Pair t1355 = t1352*t360;
+  const Pair t1356 = t1353*t357 - t42*(-t1354 - t1355)*t346;
+  const Pair t1357 = t1356*t358;
+  const Pair t1358 = t1194*t1357;
+  const double t1359 = -k33*t1332;
+  const double t1360 = t1359*s_HR_HAA;
+  const double t1361 = c_HR_HAA*t1327;
+  const double t1362 = t1360 - t1361;
+  const double t1363 = c_HR_HFE*t1362 + t1352*s_HR_HFE;
+  const double t1364 = -c_HR_HFE*t1352 + t1362*s_HR_HFE;
+  const double t1365 = s_HR_KFE*t1363 + t1364*c_HR_KFE;
+  const double t1366 = k67*t1365;
+  const double t1367 = t507*t1366 - (k65*t1363 + k7*t1364 + t1366);
+  const Pair t1368 = t708*t1357;
+  const double t1369 = t1335*k2;
+  const double t1370 = t252*t1345 + (t1334*k35 + (-c_FL_KFE*t1369 + t1335*k36)*c_FL_HFE
+                                     + (s_FL_KFE*t1369 + t1335*k8)*s_FL_HFE) - t1346*t188;
+  const double t1371 = t1357[0];
+  const double t1372 = s_HL_HAA*t1327;
+  const double t1373 = t1359*c_HL_HAA;
+  const double t1374 = t1372 + t1373;
+  const double t1375 = (-t1373 - t1372)*k66;
+  const double t1376 = -t673 + 1.0;
+  const double t1377 = t1376*t1371 + (t1353[0]*k64 + k7*(t1354[0] + t1355[0]));
+  const double t1378 = t947*t1371 - (k74*t1351[0] - (k7*t1374 - t1375*c_HL_KFE)*c_HL_HFE
+                                     - (s_HL_KFE*t1375 - k64*t1374)*s_HL_HFE) - t1377*t948;
+  const Pair t1379 = t215*t1332;
+  const Pair t1380 = t1379*t906 + t76*t1327;
+  const Pair t1381 = t1379*t1008 - t80*t1327;
+  const Pair t1382 = t1380*t5;
+  const double t1383 = -k33;
+  const Pair t1384 = Pair{-k33, t1383}*t1338;
+  const Pair t1385 = Pair{k33, t1383};
+  const Pair t1386 = t356*t1353 + k7*(t363*t1351 + t1385*t1338*t360) + t1357;
+  const Pair t1387 = t2*t1384;
+  const Pair t1388 = t1380*t2 + t5*t1384;
+  const Pair t1389 = t4*(t1338*t868*t5 + t1380*t115) - (-t1382 + t1387)*t118;
+  const Pair t1390 = t1382 - t1387;
+  const Pair t1391 = t1389*t6;
+  const double t1392 = t1391[1];
+  const Pair t1393 = t6*t1381;
+  const Pair t1394 = t16*t1381 + t1393*t4;
+  const Pair t1395 = t1381*k36 - t1393*t3;
+  const double t1396 = t1392*t344 - (t1390[1]*k36 - t1388[1]*k9 + t1392);
+  const Pair t1397 = k7*t1390 + t1388*t16 + t234*t1389;
+  const double t1398 = t628*t1392 - (t1380[1]*k75 - t1394[1]*s_FR_HFE - c_FR_HFE*t1395[1]) - t1396*t656;
+  const Pair t1399 = t1380*t402;
+  const Pair t1400 = t1386*t398;
+  const Pair t1401 = t1386*t530;
+  const Pair t1402 = t80*t1397;
+  const Pair t1403 = t1397*t76;
+  const Pair t1404 = Pair{k110, k111};
+  const Pair t1405 = t1338*t1404 - t1395*t5 + t2*t1394;
+  const Pair t1406 = t2*t1395;
+  const Pair t1407 = t5*t1394;
+  const Pair t1408 = t76*t1405;
+  const Pair t1409 = t80*t1405;
+  const Pair t1410 = t1359*t530;
+  const Pair t1411 = t1327*t398;
+  const Pair t1412 = t1410 + t1411;
+  const Pair t1413 = (-t1410 - t1411)*t358;
+  const Pair t1414 = t851*t1412 + t1413*t539;
+  const Pair t1415 = -t1413*t346 + k7*t1412;
+  const Pair t1416 = Pair{-k110, k111};
+  const Pair t1417 = t1416*t1338 - t1414*t360 + t1415*t376;
+  const Pair t1418 = t1415*t360;
+  const Pair t1419 = t363*t1414;
+  const Pair t1420 = t1417*t530;
+  const Pair t1421 = t1417*t398;
+  const double t1422 = s_HR_HAA*t1327;
+  const Pair t1423 = (t530*t1327 - t1359*t398)*t402;
+  const double t1424 = t1359*c_HR_HAA;
+  const double t1425 = k67*(-t1422 - t1424);
+  const double t1426 = t1422 + t1424;
+  const double t1427 = k80*(t1361 - t1360) - s_HR_HFE*(-s_HR_KFE*t1425 + t1426*k65)
+      + c_HR_HFE*(k7*t1426 - t1425*c_HR_KFE) - t511*t1366 - t509*t1367;
+  const Pair t1428 = t1391*t691;
+  const double t1429 = t1368[1] - t1368[0] + (t1428[1] - t1428[0]) - t954*t1367
+      - ((t1400[1] - (t1402[1] + t1408[1]) - (t1408[0] + t1420[1]) + (t1420[0] - t1402[0] - t1400[0])) + t1396*t941)
+      - (t1377*t767 + t1346*t768) - t1370*t953 - t938*t1427 - (t942*t1378 + t1398*t952);
+  const Pair t1430 = t524*t1391;
+  const Pair t1431 = t619*t1357;
+  const Pair t1432 = t964*t1357;
+  const Pair t1433 = t1391*t957;
+  const double t1434 = t1421[0] + t1433[1] + (t1403[0] - t1421[1]) - (t1432[0] + (t1409[0] + t1409[1]))
+      + (t1432[1] + (t1403[1] - t1433[0]) + (t1401[0] - t1401[1])) - t1024*t1367
+      - (t1396*t1026 + t1346*t1023 + t1377*t1018) - t1370*t1025 - t1427*t1027 - (t1021*t1378 + t1022*t1398)
+      - t1429*t995;
+  const Pair t1435 = t1391*t1039;
+  const Pair t1436 = t1033*t1357;
+  const double t1437 = t1435[0] + t1436[0] + (t1435[1] - t1436[1])
+      - (t1399[0] + t1423[1] + (t1399[1] + t1423[0]) - t1418[0] - t1407[1] - (t1406[1] + t1407[0])
+         + (t1419[1] - t1418[1] - (t1406[0] + t1419[0]))) - (t1082*t1367 + t1078*t1377) - (t1346*t1077 + t1396*t1074)
+      - t1378*t1084 - t1081*t1427 - (t1075*t1398 + t1370*t1076) - t1429*t1053 - t1434*t1059;
+  const double t1438 = t1430[0] + t1326*k112 - t1430[1] + (t1431[0] - t1431[1]) - t956*t1367
+      - (t1346*t527 + t1396*t621 + t1377*t663) - t1370*t1114 - t1427*t627 - (t662*t1398 + t1378*t1113) - t766*t1429
+      - t1434*t1007 - t1437*t1109;
+  const Pair t1439 = t400*t1357;
+  const Pair t1440 = t24*t1391;
+  const Pair t1441 = t263*t1391;
+  const double t1442 = t1332*k114 - t1441[0] + t1441[1] + (t1439[1] - t1439[0]) - t1182*t1367
+      - (t1396*t265 + t1346*t1180 + t1377*t1181) - t1370*t1174 - t407*t1427 - (t1378*t1176 + t1177*t1398) - t1429*t1126
+      - t1434*t1145 - t1147*t1437 - t1438*t1173;
+  const double t1443 = t1358[0] - t1440[1] + (t1440[0] + k113*t1338 + t1358[1]) - t1367*t1251
+      - (t1346*t1240 + t1396*t1242 + t1377*t1241) - t1370*t60 - t1398*t1247 - (t1378*t1248 + t1427*t1243) - t1429*t1211
+      - t1214*t1434 - t1437*t1220 - t1222*t1438 - t1442*t1239;
+  const double t1444 = t1443*t1255;
+  const double t1445 = -t1239*t1444 + t1442*t1238;
+  const double t1446 = t1438*t1172 - t1222*t1444 - t1445*t1173;
+  const double t1447 = t1437*t1099 - t1444*t1220 - t1147*t1445 - t1446*t1109;
+  const double t1448 = t1434*t1006 - t1214*t1444 - t1445*t1145 - t1446*t1007 - t1447*t1059;
+  const double t1449 = t1429*t765 - t1211*t1444 - t1445*t1126 - t766*t1446 - t1053*t1447 - t995*t1448;
+  const double t1450 = t1370*t1278 - t60*t1444 - t1174*t1445 - t1446*t1114 - t1076*t1447 - t1025*t1448 - t953*t1449;
+  const double t1451 = t1346*t1280 - t1240*t1444 - t1180*t1445 - t1446*t527 - t1447*t1077 - t1023*t1448 - t1449*t768
+      - t1450*t188;
+  dqdd_dq[147] = t1447*t1080 + (t1344*k142 + t1249*t1444 - t1445*t1178 + t1446*t1110) - t1020*t1448 - t1449*t939
+      + t1450*t252 - t1451*t174;  // (8, 3)
+  dqdd_dq[111] = t1450;  // (6, 3)
+  dqdd_dq[129] = t1451;  // (7, 3)
+  const double t1452 = t1398*t1292 - t1247*t1444 - t1445*t1177 - t662*t1446 - t1075*t1447 - t1022*t1448 - t1449*t952;
+  const double t1453 = t1396*t1294 - t1242*t1444 - t1445*t265 - t1446*t621 - t1447*t1074 - t1026*t1448 - t1449*t941
+      - t1452*t656;
+  dqdd_dq[201] = t1389[1]*k143 + t1250*t1444 - t1445*t1179 + t1446*t1029 - t1083*t1447 - t1019*t1448 - t1449*t940
+      - t1452*t628 - t1453*t344;  // (11, 3)
+  dqdd_dq[165] = t1452;  // (9, 3)
+  dqdd_dq[183] = t1453;  // (10, 3)
+  const double t1454 = t1299*t1378 - t1248*t1444 - t1445*t1176 - t1446*t1113 - t1447*t1084 - t1021*t1448 - t942*t1449;
+  const double t1455 = t1301*t1377 - t1241*t1444 - t1445*t1181 - t663*t1446 - t1078*t1447 - t1018*t1448 - t1449*t767
+      - t948*t1454;
+  dqdd_dq[255] = t1356[0]*k142 + t1308*t1444 - t1445*t1303 + t1446*t1305 + t1307*t1447 - t1306*t1448 - t1304*t1449
+      + t947*t1454 - t673*t1455;  // (14, 3)
+  dqdd_dq[219] = t1454;  // (12, 3)
+  dqdd_dq[237] = t1455;  // (13, 3)
+  const double t1456 = t1427*t1311 - t1243*t1444 - t407*t1445 - t1446*t627 - t1081*t1447 - t1027*t1448 - t938*t1449;
+  const double t1457 = t1313*t1367 - t1444*t1251 - t1445*t1182 - t1446*t956 - t1082*t1447 - t1024*t1448 - t1449*t954
+      - t1456*t509;
+  dqdd_dq[309] = t1456*t511 + (t1365*k143 - t1319*t1444 - t1318*t1445 + t1446*t1315 + t1447*t1317 - t1448*t1316
+                               - t1449*t1320) - t507*t1457;  // (17, 3)
+  dqdd_dq[3] = t1444;  // (0, 3)
+  dqdd_dq[21] = t1445;  // (1, 3)
+  dqdd_dq[39] = t1446;  // (2, 3)
+  dqdd_dq[57] = t1447;  // (3, 3)
+  dqdd_dq[75] = t1448;  // (4, 3)
+  dqdd_dq[93] = t1449;  // (5, 3)
+  dqdd_dq[273] = t1456;  // (15, 3)
+  dqdd_dq[291] = t1457;  // (16, 3)
+  const double t1458 = q[3]*0.5;
+  const double t1459 = -0.5*q[4];
+  const double t1460 = t1458*q[3] - t1459*q[4] - (t1331 + t1330);
+  const double t1461 = t1337 + (t1458*q[4] + t1459*q[3]);
+  const Pair t1462 = t1460*t868;
+  const double t1463 = t1339*k34;
+  const Pair t1464 = -t1348*t1461*t398 + t1463*t404;
+  const Pair t1465 = t1008*(t215*t1461) - t80*t1463;
+  const Pair t1466 = t1461*t1349;
+  const Pair t1467 = t76*t1463 + t80*t1466;
+  const double t1468 = t1466[0]*c_FL_HAA - s_FL_HAA*t1463;
+  const Pair t1469 = t1462*t5 + t115*t1467;
+  const Pair t1470 = t5*t1467;
+  const Pair t1471 = t1462*t115;
+  const Pair t1472 = t1469*t4 - t118*(-t1470 + t1471);
+  const Pair t1473 = (t1470 - t1471)*k7 + (t1462*t918 + t2*t1467)*t16 + t234*t1472;
+  const Pair t1474 = t1472*t6;
+  const Pair t1475 = t1474*t1039;
+  const double t1476 = t1460*k33;
+  const double t1477 = t1476*s_FR_HFE;
+  const double t1478 = -k33*t1461;
+  const double t1479 = -s_FR_HAA*t1478 + c_FR_HAA*t1463;
+  const double t1480 = c_FR_HFE*t1479;
+  const double t1481 = s_FR_HFE*t1479;
+  const double t1482 = t1476*c_FR_HFE;
+  const double t1483 = s_FR_KFE*(t1477 - t1480) + (-t1481 - t1482)*c_FR_KFE;
+  const double t1484 = t1483*k3;
+  const double t1485 = t1484*t344 - (k36*(t1482 + t1481) - (t1480 - t1477)*k9 + t1484);
+  const double t1486 = -c_FR_HAA*t1478 - s_FR_HAA*t1463;
+  const double t1487 = t1486*k3;
+  const double t1488 = t628*t1484 - (k75*t1479 - c_FR_HFE*(-t1487*c_FR_KFE + t1486*k36)
+                                     - s_FR_HFE*(t1486*k9 + t1487*s_FR_KFE)) - t1485*t656;
+  const Pair t1489 = t1460*t1385;
+  const Pair t1490 = t1464*t360 - t1489*t363;
+  const Pair t1491 = (t1490*t357 - (-t376*t1464 - t1476*t360)*t42*t346)*t358;
+  const Pair t1492 = t1491 + (k7*(t1464*t363 + t1489*t360) + t356*t1490);
+  const Pair t1493 = t1491*t1033;
+  const Pair t1494 = t1463*t398;
+  const Pair t1495 = t530*t1478;
+  const Pair t1496 = t1494 + t1495;
+  const Pair t1497 = (-t1495 - t1494)*t358;
+  const Pair t1498 = k7*t1496 - t1497*t346;
+  const Pair t1499 = t1497*t539 + t851*t1496;
+  const Pair t1500 = t1460*t1416 + t376*t1498 - t1499*t360;
+  const Pair t1501 = t360*t1498;
+  const Pair t1502 = t1499*t363;
+  const Pair t1503 = t1500*t530;
+  const Pair t1504 = t1500*t398;
+  const Pair t1505 = t80*t1473;
+  const Pair t1506 = t76*t1473;
+  const Pair t1507 = t1492*t398;
+  const Pair t1508 = t1492*t530;
+  const Pair t1509 = t6*t1465;
+  const Pair t1510 = -t1509*t3 + k36*t1465;
+  const Pair t1511 = t16*t1465 + t1509*t4;
+  const Pair t1512 = t1460*t1404 - t5*t1510 + t2*t1511;
+  const Pair t1513 = t2*t1510;
+  const Pair t1514 = t5*t1511;
+  const Pair t1515 = t76*t1512;
+  const Pair t1516 = t80*t1512;
+  const Pair t1517 = t1491*t708;
+  const double t1518 = t1474[0];
+  const double t1519 = t1469[0]*k8 + k7*(-t1471[0] + t1470[0]) + t1518*t1343;
+  const double t1520 = c_HL_HAA*t1463 - s_HL_HAA*t1478;
+  const double t1521 = t1520*c_HL_HFE - t1476*s_HL_HFE;
+  const double t1522 = s_HL_HFE*t1520;
+  const double t1523 = t1476*c_HL_HFE;
+  const double t1524 = -(-t1523 - t1522)*c_HL_KFE + s_HL_KFE*t1521;
+  const double t1525 = t1524*k66;
+  const double t1526 = t1521*k64 + k7*(t1522 + t1523) + t1525*t1376;
+  const double t1527 = s_HL_HAA*t1463;
+  const double t1528 = c_HL_HAA*t1478;
+  const double t1529 = t1527 + t1528;
+  const double t1530 = (-t1527 - t1528)*k66;
+  const double t1531 = t1525*t947 - (k74*t1520 - s_HL_HFE*(-k64*t1529 + t1530*s_HL_KFE)
+                                     - (-t1530*c_HL_KFE + k7*t1529)*c_HL_HFE) - t1526*t948;
+  const Pair t1532 = t1474*t691;
+  const double t1533 = t1468*k2;
+  const double t1534 = t1467[0]*k35 + c_FL_HFE*(t1468*k36 - t1533*c_FL_KFE) + (t1533*s_FL_KFE + t1468*k8)*s_FL_HFE
+      + t1518*t252 - t1519*t188;
+  const Pair t1535 = t402*t1467;
+  const double t1536 = t1478*s_HR_HAA;
+  const double t1537 = c_HR_HAA*t1463;
+  const double t1538 = t1536 - t1537;
+  const double t1539 = t1476*s_HR_HFE + c_HR_HFE*t1538;
+  const double t1540 = -c_HR_HFE*t1476 + s_HR_HFE*t1538;
+  const double t1541 = s_HR_KFE*t1539 + c_HR_KFE*t1540;
+  const double t1542 = k67*t1541;
+  const double t1543 = t1542*t507 - (t1542 + (t1539*k65 + k7*t1540));
+  const double t1544 = t1463*s_HR_HAA;
+  const Pair t1545 = t402*(t1463*t530 - t1478*t398);
+  const double t1546 = c_HR_HAA*t1478;
+  const double t1547 = t1544 + t1546;
+  const double t1548 = k67*(-t1544 - t1546);
+  const double t1549 = c_HR_HFE*(k7*t1547 - t1548*c_HR_KFE) + (t1537 - t1536)*k80
+      - s_HR_HFE*(-s_HR_KFE*t1548 + k65*t1547) - t1542*t511 - t1543*t509;
+  const double t1550 = t1517[1] - t1517[0] + (t1532[1] - t1532[0])
+      - (t1507[1] - (t1503[1] + t1505[0] + t1507[0]) + (t1503[0] - t1515[0] - (t1515[1] + t1505[1])))
+      - (t1519*t768 + t1526*t767) - (t1485*t941 + t1543*t954) - t942*t1531 - t938*t1549 - (t1488*t952 + t953*t1534);
+  const Pair t1551 = t964*t1491;
+  const Pair t1552 = t1474*t957;
+  const double t1553 = t1508[0] - t1551[0] - (t1516[1] + t1504[1] + t1508[1]) - t1485*t1026 - t1543*t1024
+      + (t1506[1] - t1552[0] + (t1506[0] + t1552[1]) + (t1551[1] + (t1504[0] - t1516[0])) - t1519*t1023 - t1526*t1018)
+      - t1534*t1025 - t1022*t1488 - (t1027*t1549 + t1021*t1531) - t1550*t995;
+  const double t1554 = t1475[0] - t1493[1] + (t1475[1] + t1493[0])
+      - (t1545[1] + t1535[0] + (t1535[1] + t1545[0]) - t1513[1] - t1514[1] - (t1501[0] + t1502[0])
+         + (t1502[1] - t1514[0] - (t1513[0] + t1501[1]))) - t1519*t1077 - (t1078*t1526 + t1543*t1082 + t1485*t1074)
+      - t1075*t1488 - t1084*t1531 - (t1081*t1549 + t1076*t1534) - t1053*t1550 - t1059*t1553;
+  const Pair t1555 = t1474*t24;
+  const Pair t1556 = t1194*t1491;
+  const Pair t1557 = t400*t1491;
+  const Pair t1558 = t1491*t619;
+  const Pair t1559 = t1474*t524;
+  const double t1560 = t1559[0] + t1339*k112 - t1559[1] + (t1558[0] - t1558[1]) - (t663*t1526 + t1485*t621)
+      - (t1543*t956 + t1519*t527) - t1534*t1114 - t1531*t1113 - (t662*t1488 + t627*t1549) - t766*t1550 - t1007*t1553
+      - t1554*t1109;
+  const Pair t1561 = t263*t1474;
+  const double t1562 = t1557[1] + t1561[1] + (t1461*k114 - t1561[0] - t1557[0]) - (t1519*t1180 + t1181*t1526)
+      - (t1543*t1182 + t1485*t265) - t1177*t1488 - t407*t1549 - (t1176*t1531 + t1174*t1534) - t1550*t1126 - t1553*t1145
+      - t1147*t1554 - t1560*t1173;
+  const double t1563 = t1460*k113 - t1555[1] + t1555[0] + (t1556[0] + t1556[1]) - (t1485*t1242 + t1543*t1251)
+      - (t1526*t1241 + t1519*t1240) - t1488*t1247 - t1248*t1531 - (t1243*t1549 + t60*t1534) - t1550*t1211 - t1214*t1553
+      - t1554*t1220 - t1222*t1560 - t1239*t1562;
+  const double t1564 = t1563*t1255;
+  const double t1565 = -t1564*t1239 + t1238*t1562;
+  const double t1566 = t1560*t1172 - t1564*t1222 - t1565*t1173;
+  const double t1567 = t1099*t1554 - t1564*t1220 - t1147*t1565 - t1566*t1109;
+  const double t1568 = t1006*t1553 - t1214*t1564 - t1565*t1145 - t1566*t1007 - t1567*t1059;
+  const double t1569 = t1550*t765 - t1564*t1211 - t1565*t1126 - t1566*t766 - t1053*t1567 - t1568*t995;
+  const double t1570 = t1278*t1534 - t60*t1564 - t1174*t1565 - t1566*t1114 - t1076*t1567 - t1568*t1025 - t953*t1569;
+  const double t1571 = t1519*t1280 - t1240*t1564 - t1180*t1565 - t1566*t527 - t1567*t1077 - t1023*t1568 - t768*t1569
+      - t188*t1570;
+  dqdd_dq[148] = t1566*t1110 + (t1564*t1249 + k142*t1472[0] - t1565*t1178) + t1567*t1080 - t1568*t1020 - t939*t1569
+      + t1570*t252 - t174*t1571;  // (8, 4)
+  dqdd_dq[112] = t1570;  // (6, 4)
+  dqdd_dq[130] = t1571;  // (7, 4)
+  const double t1572 = t1488*t1292 - t1564*t1247 - t1565*t1177 - t662*t1566 - t1075*t1567 - t1022*t1568 - t952*t1569;
+  const double t1573 = t1485*t1294 - t1242*t1564 - t1565*t265 - t1566*t621 - t1567*t1074 - t1026*t1568 - t941*t1569
+      - t1572*t656;
+  dqdd_dq[202] = t1483*k143 + t1250*t1564 - t1565*t1179 + t1566*t1029 - t1083*t1567 - t1568*t1019 - t940*t1569
+      - t1572*t628 - t1573*t344;  // (11, 4)
+  dqdd_dq[166] = t1572;  // (9, 4)
+  dqdd_dq[184] = t1573;  // (10, 4)
+  const double t1574 = t1299*t1531 - t1564*t1248 - t1565*t1176 - t1566*t1113 - t1567*t1084 - t1021*t1568 - t942*t1569;
+  const double t1575 = t1301*t1526 - t1564*t1241 - t1565*t1181 - t1566*t663 - t1078*t1567 - t1568*t1018 - t1569*t767
+      - t1574*t948;
+  dqdd_dq[256] = t1307*t1567 + (t1564*t1308 + t1524*k142 - t1565*t1303 + t1566*t1305) - t1306*t1568 - t1304*t1569
+      + t1574*t947 - t673*t1575;  // (14, 4)
+  dqdd_dq[220] = t1574;  // (12, 4)
+  dqdd_dq[238] = t1575;  // (13, 4)
+  const double t1576 = t1311*t1549 - t1564*t1243 - t407*t1565 - t1566*t627 - t1081*t1567 - t1568*t1027 - t938*t1569;
+  const double t1577 = t1543*t1313 - t1564*t1251 - t1565*t1182 - t1566*t956 - t1082*t1567 - t1568*t1024 - t954*t1569
+      - t1576*t509;
+  dqdd_dq[310] = k143*t1541 - t1564*t1319 - t1318*t1565 + t1566*t1315 + t1567*t1317 - t1568*t1316 - t1320*t1569
+      + t1576*t511 - t507*t1577;  // (17, 4)
+  dqdd_dq[4] = t1564;  // (0, 4)
+  dqdd_dq[22] = t1565;  // (1, 4)
+  dqdd_dq[40] = t1566;  // (2, 4)
+  dqdd_dq[58] = t1567;  // (3, 4)
+  dqdd_dq[76] = t1568;  // (4, 4)
+  dqdd_dq[94] = t1569;  // (5, 4)
+  dqdd_dq[274] = t1576;  // (15, 4)
+  dqdd_dq[292] = t1577;  // (16, 4)
+  const double t1578 = 4.0*q[3]*t1329 - t1458*(q[4]*4.0);
+  const double t1579 = t1578*k34;
+  const double t1580 = -q[5]*0.5;
+  const double t1581 = t1324*q[4] - q[5]*t1458 + (t1329*q[6] + t1580*q[3]);
+  const double t1582 = t1329*q[5] + t1458*q[6] + (t1325 - t1580*q[4]);
+  const Pair t1583 = t1349*t1581;
+  const Pair t1584 = t1582*t868;
+  const double t1585 = -k33*t1581;
+  const Pair t1586 = -t623*t1585 + t1578*t1350*t530;
+  const Pair t1587 = t1579*t530 - t1585*t398;
+  const Pair t1588 = t402*t1587;
+  const double t1589 = t1588[0];
+  const Pair t1590 = t530*t1585;
+  const Pair t1591 = t1579*t398;
+  const Pair t1592 = (-t1590 - t1591)*t358;
+  const Pair t1593 = t1591 + t1590;
+  const Pair t1594 = t1592*t539 + t851*t1593;
+  const Pair t1595 = -t1592*t346 + k7*t1593;
+  const Pair t1596 = t1582*t1416 - t1594*t360 + t363*(t42*t1595);
+  const Pair t1597 = t1594*t363;
+  const Pair t1598 = t1595*t360;
+  const double t1599 = -t1597[0] - t1598[0];
+  const double t1600 = t1598[1];
+  const double t1601 = t1597[1];
+  const double t1602 = t1579*c_HL_HAA - s_HL_HAA*t1585;
+  const double t1603 = t1579*c_FR_HAA - s_FR_HAA*t1585;
+  const double t1604 = s_HL_HFE*t1602;
+  const double t1605 = t1582*k33;
+  const double t1606 = -s_HL_HFE*t1605 + t1602*c_HL_HFE;
+  const double t1607 = t1605*c_HL_HFE;
+  const double t1608 = -(-t1607 - t1604)*c_HL_KFE + t1606*s_HL_KFE;
+  const double t1609 = t1608*k66;
+  const double t1610 = (t1604 + t1607)*k7 + t1606*k64 + t1609*t1376;
+  const double t1611 = t1609*t947 - (t1589 + t1599) - t1610*t948;
+  const double t1612 = t1603*s_FR_HFE;
+  const double t1613 = c_FR_HFE*t1603;
+  const double t1614 = t1605*c_FR_HFE;
+  const double t1615 = t1605*s_FR_HFE;
+  const double t1616 = (-t1612 - t1614)*c_FR_KFE + (t1615 - t1613)*s_FR_KFE;
+  const double t1617 = t1616*k3;
+  const double t1618 = t344*t1617 - ((t1614 + t1612)*k36 - (t1613 - t1615)*k9 + t1617);
+  const Pair t1619 = -t1579*t80 + t76*t1583;
+  const Pair t1620 = t80*t1583 + t1579*t76;
+  const Pair t1621 = t1619*t6;
+  const Pair t1622 = t1619*k36 - t1621*t3;
+  const Pair t1623 = t16*t1619 + t1621*t4;
+  const Pair t1624 = t1582*t1404 + t2*t1623 - t5*t1622;
+  const Pair t1625 = t2*t1622;
+  const Pair t1626 = t5*t1623;
+  const double t1627 = -t1625[1];
+  const double t1628 = t1625[0];
+  const Pair t1629 = t402*t1620;
+  const double t1630 = t1629[1] - t1626[1];
+  const double t1631 = t628*t1617 - (t1627 + t1630) - t656*t1618;
+  const double t1632 = t1626[0];
+  const Pair t1633 = t5*t1620;
+  const Pair t1634 = t1584*t115;
+  const Pair t1635 = t1584*t5 + t115*t1620;
+  const Pair t1636 = -t3*((-t1633 + t1634)*t42) + t4*t1635;
+  const Pair t1637 = k7*(-t1634 + t1633) + t16*(t1584*t918 + t2*t1620) + t234*t1636;
+  const Pair t1638 = t1636*t6;
+  const double t1639 = t1638[0];
+  const double t1640 = t1635[0]*k8 + k7*(t1633[0] - t1634[0]) + t1639*t1343;
+  const double t1641 = t1639*t252 + (t1632 + t1620[0]*k35 + t1628) - t188*t1640;
+  const Pair t1642 = -t1605*t360 - t1586*t376;
+  const Pair t1643 = t1586*t360 - t1605*t376;
+  const Pair t1644 = -t1642*t42*t346 + t357*t1643;
+  const Pair t1645 = t1644*t358;
+  const Pair t1646 = k7*(t1385*t1582*t360 + t1586*t363) + t356*t1643 + t1645;
+  const Pair t1647 = t708*t1645;
+  const double t1648 = t1645[1];
+  const double t1649 = -(k7*t1642[1] + t1643[1]*k65 + t1648) + t1648*t507;
+  const double t1650 = t1600 + t1587[1]*k80 - t1601 - t1648*t511 - t509*t1649;
+  const Pair t1651 = t1638*t691;
+  const Pair t1652 = t80*t1637;
+  const Pair t1653 = t76*t1637;
+  const Pair t1654 = t1646*t398;
+  const Pair t1655 = t1646*t530;
+  const Pair t1656 = t1596*t530;
+  const Pair t1657 = t1596*t398;
+  const Pair t1658 = t1624*t76;
+  const double t1659 = t1647[1] + t1651[1] - (t1651[0] + t1647[0]) - t1618*t941 - (t954*t1649 + t768*t1640)
+      - (t1610*t767 + (t1656[0] - t1658[1] - (t1656[1] + t1658[0]) - (t1652[0] + t1654[0]) + (t1654[1] - t1652[1])))
+      - t942*t1611 - t1650*t938 - (t952*t1631 + t953*t1641);
+  const Pair t1660 = t1624*t80;
+  const Pair t1661 = t964*t1645;
+  const Pair t1662 = t1638*t957;
+  const double t1663 = t1661[1] - t1655[1] - t1023*t1640 + (t1653[0] - (t1660[1] + t1660[0]) + (t1662[1] - t1662[0])
+                                                            + (t1653[1] + t1655[0] + (t1657[0] - t1657[1] - t1661[0])))
+      - (t1649*t1024 + t1026*t1618 + t1018*t1610) - t1025*t1641 - t1650*t1027 - (t1021*t1611 + t1022*t1631)
+      - t1659*t995;
+  const Pair t1664 = t1194*t1645;
+  const Pair t1665 = t1638*t24;
+  const Pair t1666 = t619*t1645;
+  const Pair t1667 = t1638*t524;
+  const Pair t1668 = t1033*t1645;
+  const Pair t1669 = t400*t1645;
+  const Pair t1670 = t1638*t1039;
+  const double t1671 = t1670[0] - t1668[1] - t1078*t1610 + (t1668[0] + t1670[1]
+                                                            - (t1589 + t1629[0] + t1588[1] - t1632 + (t1627 + t1601)
+      + t1599 + (t1630 - (t1628 + t1600))) - t1082*t1649) - (t1640*t1077 + t1618*t1074) - t1076*t1641 - t1650*t1081
+      - (t1611*t1084 + t1075*t1631) - t1053*t1659 - t1663*t1059;
+  const double t1672 = t1578*k112 - t1666[1] + t1667[0] - t1618*t621 + (t1666[0] - t1667[1] - t663*t1610)
+      - (t956*t1649 + t1640*t527) - t662*t1631 - t1114*t1641 - (t1650*t627 + t1611*t1113) - t766*t1659 - t1007*t1663
+      - t1671*t1109;
+  const Pair t1673 = t263*t1638;
+  const double t1674 = k114*t1581 - t1673[0] - t1669[0] - t1181*t1610 + (t1673[1] + t1669[1] - t1618*t265)
+      - (t1182*t1649 + t1180*t1640) - t1611*t1176 - t407*t1650 - (t1177*t1631 + t1174*t1641) - t1126*t1659 - t1663*t1145
+      - t1147*t1671 - t1672*t1173;
+  const double t1675 = t1582*k113 + t1664[1] + t1664[0] - t1610*t1241 + (t1665[0] - t1665[1] - t1242*t1618)
+      - (t1649*t1251 + t1240*t1640) - t60*t1641 - t1650*t1243 - (t1611*t1248 + t1247*t1631) - t1659*t1211 - t1214*t1663
+      - t1671*t1220 - t1222*t1672 - t1674*t1239;
+  const double t1676 = t1675*t1255;
+  const double t1677 = -t1676*t1239 + t1238*t1674;
+  const double t1678 = t1672*t1172 - t1222*t1676 - t1677*t1173;
+  const double t1679 = t1671*t1099 - t1676*t1220 - t1147*t1677 - t1678*t1109;
+  const double t1680 = t1663*t1006 - t1214*t1676 - t1677*t1145 - t1678*t1007 - t1059*t1679;
+  const double t1681 = t1659*t765 - t1676*t1211 - t1677*t1126 - t766*t1678 - t1053*t1679 - t1680*t995;
+  const double t1682 = t1278*t1641 - t60*t1676 - t1174*t1677 - t1678*t1114 - t1076*t1679 - t1680*t1025 - t953*t1681;
+  const double t1683 = t1280*t1640 - t1240*t1676 - t1180*t1677 - t1678*t527 - t1077*t1679 - t1023*t1680 - t1681*t768
+      - t188*t1682;
+  dqdd_dq[149] = t1636[0]*k142 + t1249*t1676 - t1677*t1178 + t1110*t1678 + t1080*t1679 - t1680*t1020 - t1681*t939
+      + t1682*t252 - t1683*t174;  // (8, 5)
+  dqdd_dq[113] = t1682;  // (6, 5)
+  dqdd_dq[131] = t1683;  // (7, 5)
+  const double t1684 = t1292*t1631 - t1676*t1247 - t1677*t1177 - t662*t1678 - t1075*t1679 - t1022*t1680 - t1681*t952;
+  const double t1685 = t1618*t1294 - t1242*t1676 - t1677*t265 - t1678*t621 - t1074*t1679 - t1026*t1680 - t1681*t941
+      - t656*t1684;
+  dqdd_dq[203] = t1678*t1029 + (t1616*k143 + t1250*t1676 - t1677*t1179) - t1083*t1679 - t1019*t1680 - t1681*t940
+      - t1684*t628 - t1685*t344;  // (11, 5)
+  dqdd_dq[167] = t1684;  // (9, 5)
+  dqdd_dq[185] = t1685;  // (10, 5)
+  const double t1686 = t1611*t1299 - t1248*t1676 - t1677*t1176 - t1678*t1113 - t1084*t1679 - t1021*t1680 - t942*t1681;
+  const double t1687 = t1301*t1610 - t1241*t1676 - t1677*t1181 - t663*t1678 - t1078*t1679 - t1018*t1680 - t1681*t767
+      - t1686*t948;
+  dqdd_dq[257] = t947*t1686 + (t1678*t1305 + (t1608*k142 + t1308*t1676 - t1677*t1303) + t1307*t1679 - t1306*t1680
+                               - t1304*t1681) - t1687*t673;  // (14, 5)
+  dqdd_dq[221] = t1686;  // (12, 5)
+  dqdd_dq[239] = t1687;  // (13, 5)
+  const double t1688 = t1650*t1311 - t1676*t1243 - t407*t1677 - t1678*t627 - t1081*t1679 - t1027*t1680 - t1681*t938;
+  const double t1689 = t1313*t1649 - t1676*t1251 - t1677*t1182 - t956*t1678 - t1082*t1679 - t1680*t1024 - t1681*t954
+      - t1688*t509;
+  dqdd_dq[311] = t1644[1]*k143 - t1319*t1676 - t1318*t1677 + t1678*t1315 + t1317*t1679 - t1680*t1316 - t1681*t1320
+      + t1688*t511 - t507*t1689;  // (17, 5)
+  dqdd_dq[5] = t1676;  // (0, 5)
+  dqdd_dq[23] = t1677;  // (1, 5)
+  dqdd_dq[41] = t1678;  // (2, 5)
+  dqdd_dq[59] = t1679;  // (3, 5)
+  dqdd_dq[77] = t1680;  // (4, 5)
+  dqdd_dq[95] = t1681;  // (5, 5)
+  dqdd_dq[275] = t1688;  // (15, 5)
+  dqdd_dq[293] = t1689;  // (16, 5)
+  const double t1690 = c_FL_HFE*t155;
+  const double t1691 = t155*s_FL_HFE;
+  const double t1692 = t1690*s_FL_KFE + t1691*c_FL_KFE;
+  const double t1693 = t1690*c_FL_KFE - t1691*s_FL_KFE;
+  const double t1694 = t137*t1692 + t133*t1693;
+  const double t1695 = s_FL_HAA*t1260;
+  const double t1696 = c_FL_HAA*t1261;
+  const double t1697 = t1695 + t156 - t1696;
+  const double t1698 = t155*qd[6] - t1695 + t1696;
+  const double t1699 = t163 + t1256 - k31*t1261 + t1697*k5;
+  const double t1700 = -k2*t1694 + t1698*k2;
+  const double t1701 = c_FL_KFE*t1700;
+  const double t1702 = s_FL_KFE*t1700;
+  const double t1703 = k115*(t145*t125 + t133*t1692);
+  const double t1704 = -t1703*s_FL_KFE;
+  const double t1705 = t1703*c_FL_KFE;
+  const double t1706 = t1701 + t1704;
+  const double t1707 = -t1264*c_FL_HFE - t1691*qd[7];
+  const double t1708 = -t1690*qd[7] + t1264*s_FL_HFE;
+  const double t1709 = t1264 + t125*t123;
+  const double t1710 = k5*t1709;
+  const double t1711 = t1710*s_FL_HFE;
+  const double t1712 = t1710*c_FL_HFE;
+  const double t1713 = k37*t125;
+  const double t1714 = -k39*c_FL_HFE*t155 + t1713;
+  const double t1715 = t1691*t126;
+  const double t1716 = t155*t154 + t125*t125;
+  const double t1717 = -t1267*s_FL_HAA + c_FL_HAA*t1262;
+  const double t1718 = t1267*c_FL_HAA;
+  const double t1719 = t1262*s_FL_HAA;
+  const double t1720 = t1718 + t166 + t1719 + t1283*k5;
+  const double t1721 = -t1718 - t1719;
+  const double t1722 = t1716*k5 + t1717;
+  const double t1723 = t1722*c_FL_HFE;
+  const double t1724 = t1722*s_FL_HFE;
+  const double t1725 = s_FL_KFE*(t1711 + (t1715*k116 - t146*t1714 - t125*t179) + (k39*t1708 + t1723))
+      - c_FL_KFE*(k37*t1698 + (t126*(k39*t125 + t1690*k37) + t1691*(-k37*t130 - k39*t146)) - k39*t1707
+                  + (t1712 - t1724));
+  const double t1726 = (k40*(t133*t125 + t145*t1692) + (t1707*c_FL_KFE - t1692*qd[8] + t1708*s_FL_KFE)*k40)
+      + (t1725*k2 + k29*t1694);
+  const double t1727 = t125*k20;
+  const double t1728 = k27*c_FL_HFE;
+  const double t1729 = k117*s_FL_HFE + t1728;
+  const double t1730 = t1727 + t155*t1729;
+  const double t1731 = k18*t125;
+  const double t1732 = -k27*s_FL_HFE;
+  const double t1733 = t1731 + t1732*t155;
+  const double t1734 = (-k37*t1706 + (t1726 + t1708*k20)) + (((((t1730*t130 + t1690*t148) + k38*t1698)
+      + (k7*(t1724 - t1712) + t1707*k18)) + (t1711 + t1723)*k8) + (t151*t1691 - t1733*t126));
+  const double t1735 = t1726 - k10*t1698;
+  const double t1736 = t1734 - t174*t1735;
+  const double t1737 = t105[0];
+  const double t1738 = t155*(s_FL_HFE*k36 - k8*c_FL_HFE);
+  const double t1739 = t125*t146;
+  const double t1740 = t1701 + (t1690*t1737 + (t1738*t130 - t1739*k118) + t1704 + k7*t1698);
+  const double t1741 = t1739*k119 + t126*t1738 - t1691*t1737 + t1705 + t1698*k8 + t1702;
+  const double t1742 = s_FL_HFE*t1740;
+  const double t1743 = c_FL_HFE*t1740;
+  const double t1744 = t1741*c_FL_HFE;
+  const double t1745 = -t1741*s_FL_HFE;
+  const double t1746 = k74*t1709 + t1745 + t1743;
+  const double t1747 = t1742 + t1744;
+  const double t1748 = t1716*k35 + t1742 + t1744;
+  const double t1749 = t195[0];
+  const double t1750 = -s_FL_HFE*k20 + c_FL_HFE*k18;
+  const double t1751 = k43*t125 + t155*t1750;
+  const double t1752 = -k10*t125;
+  const double t1753 = t1752 + t1693*k40;
+  const double t1754 = t145*k25;
+  const double t1755 = t198[0];
+  const double t1756 = t1754 - t1755;
+  const double t1757 = t133*(-t1753 + t125*k25) + t1756*t1692 + k40*t1698;
+  const double t1758 = t155*k120*t125;
+  const double t1759 = t1721 + t1758;
+  const double t1760 = t145*k122;
+  const double t1761 = t1693*qd[8] - t1708*c_FL_KFE + t1707*s_FL_KFE;
+  const double t1762 = k2*(t1708*k37 + (t1721 + (t1758 - t130*t1714 - t1715*k121 - t1690*t179)))
+      + (t1693*t1755 + (t137*t1753 + t1760*t125)) + t1761*k25;
+  const double t1763 = t126*t1751 - t1730*t146 - t148*t125 - t1691*t1749 + t1698*k18 + c_FL_KFE*t1757 + t1759*k8
+      + k27*t1708 + k39*t1706 + s_FL_KFE*t1762;
+  const double t1764 = k2*(t145*t1693 + t137*t125);
+  const double t1765 = t1761*k2;
+  const double t1766 = t1759*k36 + t1708*k23 + (t1733*t146 - t1751*t130 + t151*t125 - t1690*t1749 + t1698*k20
+                                                + s_FL_KFE*t1757 + k27*t1707) + k39*(t1702 + t1705) - c_FL_KFE*t1762
+      + k37*(t1764 + t1765);
+  const double t1767 = t1763*s_FL_HFE;
+  const double t1768 = t1766*c_FL_HFE;
+  const double t1769 = t252*t1735 + (k49*t1698 + (t155*(t258 + t259) + k50*t125*t125) + t1717*k35 + k5*t1747 + t1767
+                                     + t1768) - t1736*t188;
+  const double t1770 = k49*t125;
+  const double t1771 = t884[0];
+  const double t1772 = t884[1];
+  const double t1773 = c_FL_HFE*t1699;
+  const double t1774 = t1699*s_FL_HFE;
+  const double t1775 = s_FL_HFE*t1720;
+  const double t1776 = c_FL_HFE*t1720;
+  const double t1777 = t1697*s_FL_HFE + c_FL_HFE*t1283;
+  const double t1778 = t172 + t1777;
+  const double t1779 = t1776 + (t1774 + t180) + t1778*k39;
+  const double t1780 = t131*qd[7] + t1777;
+  const double t1781 = c_FL_HFE*t1697;
+  const double t1782 = t1283*s_FL_HFE;
+  const double t1783 = t153 - t1781 + t1782;
+  const double t1784 = t1781 - t153 - t1782;
+  const double t1785 = t1773 - t1775;
+  const double t1786 = t177 - t1783*k39 + k37*t1286 + t1785;
+  const double t1787 = t1776 + t1774;
+  const double t1788 = t1778*s_FL_KFE + t1783*c_FL_KFE;
+  const double t1789 = k7*(-t1773 + t1775) + (k43*t1286 + (t152 + (t873[0] + t1771) + t182 + k49*t1283)) + t1787*k8
+      + (t1778*k20 + t1783*k18 - k10*t1284) + (t1788 + t184)*k40 + (s_FL_KFE*t1779 - c_FL_KFE*t1786)*k2 - k37*t1288;
+  const double t1790 = -(t1264*k83 - (t154*t1770 + t1771) + (t1745 + t1743)*k5 + c_FL_HFE*t1763 - t1766*s_FL_HFE)
+      - t1789;
+  const double t1791 = t1788 + qd[8]*t134;
+  const double t1792 = t883[0];
+  const double t1793 = t1734 + ((t1792 + k83*t123)*t155 + t125*t1770);
+  const double t1794 = s_FL_KFE*t1285;
+  const double t1795 = t1717 + t229;
+  const double t1796 = t1783*s_FL_KFE;
+  const double t1797 = t1778*c_FL_KFE;
+  const double t1798 = t1796 + t245 - t1797;
+  const double t1799 = t246 + t100[0] + t1798*k25 + (t236[0] + t229 - t240[0] + t1717 + t1778*k37)*k2;
+  const double t1800 = t1798*k2;
+  const double t1801 = s_FL_KFE*t1799 + c_FL_KFE*t1285;
+  const double t1802 = c_FL_KFE*t1799;
+  const double t1803 = t1794 + (t1795*k36 + (t206[0] - t196[0]) + t1778*k23 + (k27*t1783 + k20*t1286))
+      + k37*(t913 + t1800) + k39*(t1290 + t250) - t1802;
+  const double t1804 = k39*t1288 + (t1778*k27 + t1795*k8 + (k18*t1286 + (t257 - t254[0]))) + t1801;
+  const double t1805 = t913 + (t907[0] + (t910[0] + t778[0]) + t909[0]) + t1783*k8 + t1778*k36 + t1800;
+  const double t1806 = t1803*s_FL_HFE;
+  const double t1807 = c_FL_HFE*t1804;
+  const double t1808 = -t1806 + t1807;
+  const double t1809 = -s_FL_HFE*t1291;
+  const double t1810 = c_FL_HFE*t1291;
+  const double t1811 = c_FL_HFE*t1289;
+  const double t1812 = (t870[0] - t161 + t1268 + k31*t1261)*k35 + (t912[0] - t925[0]) + k83*t1697 + k5*(t1809 + t1811)
+      + t1808;
+  const double t1813 = t1289*s_FL_HFE;
+  const double t1814 = ((k7*t130 + k123*t155 + t126*k8)*t125 + (-k8*t1691 + t1690*k7)*t146 + t1764 + t1708*k36
+                        + t1707*k8 + t1765) + (t903[0] + t1283*k35 + t1810 + t1813);
+  const double t1815 = c_FL_HAA*t1814 + s_FL_HAA*(t1748 - t1805);
+  const double t1816 = t1814*s_FL_HAA + c_FL_HAA*(-t1748 + t1805);
+  const double t1817 = -(t768*t1736 + t939*t1735 + t953*t1769
+                         + (c_FL_HAA*t1790 - t1746*k31 + k32*t1815 + (-t1793 + t1812)*s_FL_HAA));
+  const double t1818 = c_FL_HAA*(t1793 - t1812) - t1023*t1736 + (k32*t1816 + (t1790*s_FL_HAA - t1020*t1735))
+      - t1025*t1769 - t1817*t995;
+  const double t1819 = t1080*t1735 - t1736*t1077 - (k51*t1698 + (k49*t123*t155 + k83*t1716) + k74*t1717 - k5*t1747
+                                                    - t1767 - t1768 + t1816*k31) - t1076*t1769 - t1817*t1053
+      - t1818*t1059;
+  const double t1820 = t1110*t1735 - t1816 - t1736*t527 - t1114*t1769 - t766*t1817 - t1818*t1007 - t1819*t1109;
+  const double t1821 = -(t1817*t1126 + (t1180*t1736 + (t1178*t1735 + t1815) + t1174*t1769) + t1818*t1145 + t1147*t1819
+                         + t1820*t1173);
+  const double t1822 = (t1249*t1735 - t1746 - t1240*t1736 - t60*t1769 - t1817*t1211 - t1214*t1818 - t1819*t1220
+                        - t1222*t1820 - t1821*t1239)*t1255;
+  const double t1823 = -t1822*t1239 + t1821*t1238;
+  const double t1824 = t1820*t1172 - t1822*t1222 - t1823*t1173;
+  const double t1825 = t1099*t1819 - t1822*t1220 - t1147*t1823 - t1824*t1109;
+  const double t1826 = t1818*t1006 - t1214*t1822 - t1823*t1145 - t1824*t1007 - t1825*t1059;
+  const double t1827 = t1817*t765 - t1822*t1211 - t1823*t1126 - t766*t1824 - t1053*t1825 - t1826*t995;
+  const double t1828 = t1278*t1769 - t60*t1822 - t1174*t1823 - t1824*t1114 - t1076*t1825 - t1826*t1025 - t953*t1827;
+  const double t1829 = t1280*t1736 - t1822*t1240 - t1180*t1823 - t1824*t527 - t1825*t1077 - t1826*t1023 - t768*t1827
+      - t1828*t188;
+  dqdd_dq[150] = k0*t1735 + t1822*t1249 - t1823*t1178 + t1824*t1110 + t1825*t1080 - t1826*t1020 - t1827*t939
+      + t1828*t252 - t1829*t174;  // (8, 6)
+  dqdd_dq[114] = t1828;  // (6, 6)
+  dqdd_dq[132] = t1829;  // (7, 6)
+  dqdd_dq[6] = t1822;  // (0, 6)
+  dqdd_dq[24] = t1823;  // (1, 6)
+  dqdd_dq[42] = t1824;  // (2, 6)
+  dqdd_dq[60] = t1825;  // (3, 6)
+  dqdd_dq[78] = t1826;  // (4, 6)
+  dqdd_dq[96] = t1827;  // (5, 6)
+  const double t1830 = t137*t138 + t133*t135;
+  const double t1831 = -t1830*k2;
+  const double t1832 = t1831*c_FL_KFE;
+  const double t1833 = t1831*s_FL_KFE;
+  const double t1834 = t133*k115;
+  const double t1835 = t138*t1834;
+  const double t1836 = -s_FL_KFE*t1835;
+  const double t1837 = c_FL_KFE*t1835;
+  const double t1838 = t1832 + t1836;
+  const double t1839 = t135*qd[8] - t1784*c_FL_KFE + t1780*s_FL_KFE;
+  const double t1840 = k40*t135;
+  const double t1841 = k39*t126;
+  const double t1842 = -t179;
+  const double t1843 = s_FL_KFE*k2*(t178 - k37*t146 + t1842) + t133*k40;
+  const double t1844 = t1755*t135 + t1840*t137 + (t1841*t130 + t126*(t1842 + t131*k121) + k37*t1784)*k2 + t1839*k25;
+  const double t1845 = t1756*t138 - t133*t1840;
+  const double t1846 = k2*t1839;
+  const double t1847 = t150 + t131*k23;
+  const double t1848 = t126*k18 + t131*k20;
+  const double t1849 = k39*t1838 + (t126*t1848 - t146*t1847 + t131*t1749) + t1845*c_FL_KFE + k27*t1784 + s_FL_KFE*t1844;
+  const double t1850 = t145*k2;
+  const double t1851 = t1850*t135;
+  const double t1852 = k27*t131;
+  const double t1853 = t1852*t146 - t1848*t130 - t257 + k39*(t1837 + t1833) + t1845*s_FL_KFE + t1784*k23 + k27*t1780
+      + k37*(t1851 + t1846) - c_FL_KFE*t1844;
+  const double t1854 = t146*(k7*t126 + t131*k8) + t1851 + t1784*k36 + t1780*k8 + t1846;
+  const double t1855 = k7*t131 - k8*t126;
+  const double t1856 = t1855*t130 + t114 + t1836 + t1832;
+  const double t1857 = t126*t1855 + t131*t1737 + t1837 + t1833;
+  const double t1858 = c_FL_HFE*t1856 - s_FL_HFE*t1857 - t1810 - t1813;
+  const double t1859 = t1809 + (c_FL_HFE*t1857 + s_FL_HFE*t1856) + t1811;
+  const double t1860 = (-t1803 + t1849)*c_FL_HFE + k5*t1858 + (-t1804 - t1853)*s_FL_HFE;
+  const double t1861 = t1849*s_FL_HFE;
+  const double t1862 = c_FL_HFE*t1853;
+  const double t1863 = t1854*c_FL_HAA + t1859*s_FL_HAA;
+  const double t1864 = -c_FL_HAA*t1859 + t1854*s_FL_HAA;
+  const double t1865 = t181*t138;
+  const double t1866 = (((t1784*k20 + t130*t1847) + t126*t148) + t1865)
+      + (t1787*k7 + ((t1780*k18 + k8*t1785) + (-t1852*t126 + (-t1838*k37 - t151*t131))));
+  const double t1867 = t137*t181;
+  const double t1868 = -t126*k116;
+  const double t1869 = -((t131*t130 + t126*t126)*k37 + t131*t175 - t1774 - t1776 - t1780*k39)*c_FL_KFE
+      + s_FL_KFE*(k39*t1784 + (t131*t1868 + t1841*t146) + t1785);
+  const double t1870 = ((t1784*s_FL_KFE - qd[8]*t138 + t1780*c_FL_KFE)*k40 + t1830*k29) + t1869*k2;
+  const double t1871 = t1870 + t1865;
+  const double t1872 = t1866 + t1870;
+  const double t1873 = t1866 + t1870 - t1871*t174;
+  const double t1874 = t1871*t252 + t1861 + t1862 + t1859*k5 + (t1808 - t1873*t188);
+  const double t1875 = -((k32*t1863 - (s_FL_HAA*t1872 + k31*t1858) - c_FL_HAA*t1860)
+                         + (t953*t1874 + (t768*t1873 + t939*t1871)));
+  const double t1876 = c_FL_HAA*t1872 - t1871*t1020 - t1023*t1873 + k32*t1864 - t1874*t1025 - s_FL_HAA*t1860
+      - t1875*t995;
+  const double t1877 = t1871*t1080 - t1873*t1077 - (t1864*k31 + (t1806 - (t1861 + t1862) - (k5*t1859 + t1807)))
+      - t1076*t1874 - t1875*t1053 - t1876*t1059;
+  const double t1878 = t1110*t1871 - t1873*t527 - t1864 - t1874*t1114 - t766*t1875 - t1007*t1876 - t1877*t1109;
+  const double t1879 = -(t1875*t1126 + (t1180*t1873 + t1178*t1871 + t1863 + t1174*t1874) + t1876*t1145 + t1147*t1877
+                         + t1878*t1173);
+  const double t1880 = (t1249*t1871 - t1858 - t1240*t1873 - t60*t1874 - t1875*t1211 - t1214*t1876 - t1877*t1220
+                        - t1878*t1222 - t1879*t1239)*t1255;
+  const double t1881 = -t1239*t1880 + t1238*t1879;
+  const double t1882 = t1878*t1172 - t1222*t1880 - t1881*t1173;
+  const double t1883 = t1877*t1099 - t1220*t1880 - t1147*t1881 - t1882*t1109;
+  const double t1884 = t1876*t1006 - t1214*t1880 - t1881*t1145 - t1882*t1007 - t1883*t1059;
+  const double t1885 = t1875*t765 - t1211*t1880 - t1126*t1881 - t766*t1882 - t1053*t1883 - t995*t1884;
+  const double t1886 = t1874*t1278 - t60*t1880 - t1174*t1881 - t1882*t1114 - t1076*t1883 - t1025*t1884 - t953*t1885;
+  const double t1887 = t1280*t1873 - t1240*t1880 - t1180*t1881 - t1882*t527 - t1883*t1077 - t1023*t1884 - t768*t1885
+      - t188*t1886;
+  dqdd_dq[151] = t1883*t1080 + (t1249*t1880 + t1871*k0 - t1881*t1178 + t1882*t1110) - t1020*t1884 - t1885*t939
+      + t1886*t252 - t174*t1887;  // (8, 7)
+  dqdd_dq[115] = t1886;  // (6, 7)
+  dqdd_dq[133] = t1887;  // (7, 7)
+  dqdd_dq[7] = t1880;  // (0, 7)
+  dqdd_dq[25] = t1881;  // (1, 7)
+  dqdd_dq[43] = t1882;  // (2, 7)
+  dqdd_dq[61] = t1883;  // (3, 7)
+  dqdd_dq[79] = t1884;  // (4, 7)
+  dqdd_dq[97] = t1885;  // (5, 7)
+  const double t1888 = t137*t137 + t133*t134;
+  const double t1889 = ((c_FL_KFE*t1779 + s_FL_KFE*t1786)*k2 + k40*(t1797 - (t245 + t1796))) + t1888*k29;
+  const double t1890 = -t1888*k2;
+  const double t1891 = c_FL_KFE*t1890 - s_FL_KFE*t183 - t250 - t1290;
+  const double t1892 = t1288 + (s_FL_KFE*t1890 + c_FL_KFE*t183);
+  const double t1893 = -s_FL_HFE*t1892 + c_FL_HFE*t1891;
+  const double t1894 = t1889 + t1867;
+  const double t1895 = -k37*t1891 + t1867;
+  const double t1896 = t1895 + t1889 - t1894*t174;
+  const double t1897 = t1895 + t1889;
+  const double t1898 = k2*(t1791 + t145*t134);
+  const double t1899 = s_FL_HFE*t1891 + c_FL_HFE*t1892;
+  const double t1900 = t1898*c_FL_HAA + t1899*s_FL_HAA;
+  const double t1901 = k40*t134;
+  const double t1902 = t1755*t134 + t137*t1901 + t1791*k25;
+  const double t1903 = t137*t1754 - t133*t1901 - t246;
+  const double t1904 = s_FL_KFE*t1902 + (t1903*c_FL_KFE - t1794) + (t1802 + k39*t1891);
+  const double t1905 = k39*t1892 - c_FL_KFE*t1902 + (t1898*k37 + t1903*s_FL_KFE + t1801);
+  const double t1906 = -t1899*c_FL_HAA + t1898*s_FL_HAA;
+  const double t1907 = k5*t1893 + c_FL_HFE*t1904 - s_FL_HFE*t1905;
+  const double t1908 = c_FL_HFE*t1905;
+  const double t1909 = s_FL_HFE*t1904;
+  const double t1910 = t1894*t252 + (t1899*k5 + t1909) + t1908 - t1896*t188;
+  const double t1911 = -(t768*t1896 + t1894*t939 + (k32*t1900 - (t1897*s_FL_HAA + k31*t1893) - c_FL_HAA*t1907)
+                         + t1910*t953);
+  const double t1912 = k32*t1906 + (c_FL_HAA*t1897 - t1894*t1020) - t1023*t1896 - t1907*s_FL_HAA - t1910*t1025
+      - t995*t1911;
+  const double t1913 = t1894*t1080 - (t1906*k31 - (k5*t1899 + t1909 + t1908)) - t1896*t1077 - t1910*t1076 - t1053*t1911
+      - t1912*t1059;
+  const double t1914 = t1894*t1110 - t1906 - t1896*t527 - t1910*t1114 - t766*t1911 - t1912*t1007 - t1109*t1913;
+  const double t1915 = -(t1914*t1173 + (t1174*t1910 + (t1180*t1896 + (t1900 + t1894*t1178)) + t1126*t1911 + t1912*t1145
+                                        + t1147*t1913));
+  const double t1916 = (t1894*t1249 - t1893 - t1240*t1896 - t1910*t60 - t1211*t1911 - t1214*t1912 - t1220*t1913
+                        - t1222*t1914 - t1915*t1239)*t1255;
+  const double t1917 = -t1239*t1916 + t1915*t1238;
+  const double t1918 = t1914*t1172 - t1222*t1916 - t1917*t1173;
+  const double t1919 = t1099*t1913 - t1916*t1220 - t1147*t1917 - t1918*t1109;
+  const double t1920 = t1912*t1006 - t1214*t1916 - t1917*t1145 - t1918*t1007 - t1919*t1059;
+  const double t1921 = t765*t1911 - t1211*t1916 - t1917*t1126 - t766*t1918 - t1919*t1053 - t995*t1920;
+  const double t1922 = t1910*t1278 - t60*t1916 - t1174*t1917 - t1918*t1114 - t1919*t1076 - t1025*t1920 - t953*t1921;
+  const double t1923 = t1280*t1896 - t1240*t1916 - t1180*t1917 - t1918*t527 - t1919*t1077 - t1023*t1920 - t768*t1921
+      - t1922*t188;
+  dqdd_dq[152] = t1918*t1110 + (t1249*t1916 + t1894*k0 - t1917*t1178) + t1919*t1080 - t1020*t1920 - t1921*t939
+      + t1922*t252 - t1923*t174;  // (8, 8)
+  dqdd_dq[116] = t1922;  // (6, 8)
+  dqdd_dq[134] = t1923;  // (7, 8)
+  dqdd_dq[8] = t1916;  // (0, 8)
+  dqdd_dq[26] = t1917;  // (1, 8)
+  dqdd_dq[44] = t1918;  // (2, 8)
+  dqdd_dq[62] = t1919;  // (3, 8)
+  dqdd_dq[80] = t1920;  // (4, 8)
+  dqdd_dq[98] = t1921;  // (5, 8)
+  const double t1924 = c_FR_HFE*t280;
+  const double t1925 = c_FR_HAA*t1261;
+  const double t1926 = s_FR_HAA*t1260;
+  const double t1927 = t1926 + t294 - t1925;
+  const double t1928 = t280*qd[9] - t1926 + t1925;
+  const double t1929 = t280*s_FR_HFE;
+  const double t1930 = c_FR_HAA*t1260;
+  const double t1931 = t1930 + t1269;
+  const double t1932 = t1296 + (t1930 + t1298);
+  const double t1933 = t1930 + t1298;
+  const double t1934 = t1932*k3 + t311;
+  const double t1935 = t1932*k40 + t646;
+  const double t1936 = -t1929*qd[10] - c_FR_HFE*t1931;
+  const double t1937 = t287*t281 + t1931;
+  const double t1938 = -k6*t1937;
+  const double t1939 = c_FR_HFE*t1938;
+  const double t1940 = t1938*s_FR_HFE;
+  const double t1941 = t279*t280 + t281*t281;
+  const double t1942 = -c_FR_HAA*t1272 - s_FR_HAA*t1274;
+  const double t1943 = s_FR_HAA*t1272;
+  const double t1944 = c_FR_HAA*t1274;
+  const double t1945 = t1944 + t282 - t1943 + k6*t1297;
+  const double t1946 = t1943 + k126*t280*t281;
+  const double t1947 = -t1944;
+  const double t1948 = k6*t1941 + t1942;
+  const double t1949 = s_FR_HFE*t1948;
+  const double t1950 = c_FR_HFE*t1948;
+  const double t1951 = s_FR_HFE*t1931 - t1924*qd[10];
+  const double t1952 = t1929*t292;
+  const double t1953 = k48*t281;
+  const double t1954 = -c_FR_HFE*k42*t280 + t1953;
+  const double t1955 = (k48*(t1924*t292 + t1928) + (t1929*(-k48*t300 - t322*k42) + k42*t281*t292) - k42*t1936
+                        - (t1939 + t1949))*c_FR_KFE + (t322*t1954 - k124*t1952 + t281*t331 - t1950
+                                                       + (t1940 - k42*t1951))*s_FR_KFE;
+  const double t1956 = t1949 + t1939;
+  const double t1957 = -t1940 + t1950;
+  const double t1958 = t1924*c_FR_KFE - t1929*s_FR_KFE;
+  const double t1959 = t1958*t308;
+  const double t1960 = -t1929*c_FR_KFE - t1924*s_FR_KFE;
+  const double t1961 = t1960*t303;
+  const double t1962 = c_FR_KFE*t1936 + t1960*qd[11] + t1951*s_FR_KFE;
+  const double t1963 = ((t1955*k3 + (t1959 + t1961)*k26) + (t308*t281 + t1960*t315)*k47) + k40*t1962;
+  const double t1964 = (t1959 + t1961 + t1928)*k3;
+  const double t1965 = t1963 + k11*t1928;
+  const double t1966 = t281*k19;
+  const double t1967 = t1966 - t280*(s_FR_HFE*k28);
+  const double t1968 = t1967*t292;
+  const double t1969 = t1964*c_FR_KFE;
+  const double t1970 = t1964*s_FR_KFE;
+  const double t1971 = (t315*t281 + t1960*t308)*k125;
+  const double t1972 = t1971*s_FR_KFE;
+  const double t1973 = t1971*c_FR_KFE;
+  const double t1974 = t1969 - t1972;
+  const double t1975 = t1924*t323;
+  const double t1976 = t1929*t329;
+  const double t1977 = k28*c_FR_HFE;
+  const double t1978 = t281*k21;
+  const double t1979 = t280*(s_FR_HFE*k24 + t1977) + t1978;
+  const double t1980 = t1979*t300;
+  const double t1981 = t1965*t344 - (k36*t1956 + k48*t1974 + (t1968 - t1980 - t1976 - t1975 + k53*t1928 + k52*t1936
+      - k21*t1951 - k9*t1957) + t1963);
+  const double t1982 = t281*k11;
+  const double t1983 = t1982 + k40*t1958;
+  const double t1984 = t315*k122;
+  const double t1985 = t1958*qd[11] - t1951*c_FR_KFE + t1936*s_FR_KFE;
+  const double t1986 = t303*t1983 + t281*t1984 + t639*t1958 - (t1946 + (t1947 - (t300*t1954 + t1952*k127 + t1924*t331))
+      + k48*t1951)*k3 + t1985*k26;
+  const double t1987 = t1946 + t1947;
+  const double t1988 = t1985*k3;
+  const double t1989 = t639 + t315*k44;
+  const double t1990 = t308*(t281*k44 + t1983) + t1960*t1989 + k40*t1928;
+  const double t1991 = (c_FR_HFE*k19 - s_FR_HFE*k21)*t280 + k43*t281;
+  const double t1992 = t1991*t292 - t322*t1979 - t281*t323 - t1929*t637 + k19*t1928 - c_FR_KFE*t1990 + k28*t1951
+      + t1987*k9 + k42*t1974 - t1986*s_FR_KFE;
+  const double t1993 = t322*k119;
+  const double t1994 = (c_FR_HFE*k9 + k7*s_FR_HFE)*t280;
+  const double t1995 = t1929*t629 + (t1993*t281 - t1994*t292) + t1973 + k9*t1928 + t1970;
+  const double t1996 = -c_FR_HFE*t1995;
+  const double t1997 = s_FR_HFE*t1995;
+  const double t1998 = k128*t322;
+  const double t1999 = t1998*t281 + t300*t1994 + t1924*t629 + t1972 + k36*t1928 - t1969;
+  const double t2000 = s_FR_HFE*t1999;
+  const double t2001 = c_FR_HFE*t1999;
+  const double t2002 = k89*t287*t280 + ((-s_FR_HFE*t1992 + k83*t1941) + k6*(t1996 + t2000));
+  const double t2003 = t1996 + k75*t1941 + t2000;
+  const double t2004 = (t303*t281 + t315*t1958)*k3;
+  const double t2005 = t1986*c_FR_KFE + (t1987*k36 + (t322*t1967 - t300*t1991 + t329*t281 - t1924*t637 + k21*t1928
+                                                      - s_FR_KFE*t1990) + (t1973 + t1970)*k42 + (k28*t1936 + t1951*k41))
+      + k48*(t1988 + t2004);
+  const double t2006 = (k90*t1928 - c_FR_HFE*t2005) + k75*t1942;
+  const double t2007 = t628*t1965 - (t2002 + t2006) - t656*t1981;
+  const double t2008 = s_FR_HFE*t1297;
+  const double t2009 = c_FR_HFE*t1927;
+  const double t2010 = t293 - t2009 + t2008;
+  const double t2011 = t2009 - t293 - t2008;
+  const double t2012 = t1927*s_FR_HFE + c_FR_HFE*t1297;
+  const double t2013 = t2012 + t325;
+  const double t2014 = c_FR_KFE*t2010 + t339 + t2013*s_FR_KFE;
+  const double t2015 = t2012 + t301*qd[10];
+  const double t2016 = t1934*c_FR_KFE;
+  const double t2017 = t1934*s_FR_KFE;
+  const double t2018 = t633 + t1933*k9 + t2017;
+  const double t2019 = t1933*k36 + t632 - t2016;
+  const double t2020 = t2016 + t320;
+  const double t2021 = t1261*k45 + t1268;
+  const double t2022 = t2021 + t288 - k6*t1927;
+  const double t2023 = s_FR_HFE*t2022;
+  const double t2024 = c_FR_HFE*t2022;
+  const double t2025 = c_FR_HFE*t1945;
+  const double t2026 = s_FR_HFE*t1945;
+  const double t2027 = -t2023 + t2025;
+  const double t2028 = -t2025 + t2023;
+  const double t2029 = t2028 + t334 - t2013*k42;
+  const double t2030 = -t2024;
+  const double t2031 = -t2026;
+  const double t2032 = t2030 + t338 - k42*t2010 + t2031 + k48*t1933;
+  const double t2033 = t873[1] + t1772 - t881[1] + t324 + t871[1] + t877[1] + k89*t1297 + k19*t2010 + t2013*k21
+      + k43*t1933 + k7*(t2026 + t2024) + (t2014*k47 + (k9*t2027 - t1932*k11)) - k48*t2020
+      - (t2029*s_FR_KFE + t2032*c_FR_KFE)*k3;
+  const double t2034 = t2030 + t2031;
+  const double t2035 = t2029*c_FR_KFE - t2032*s_FR_KFE;
+  const double t2036 = k89*t281;
+  const double t2037 = -t2033 - (k83*t1931 - (t1772 + t2036*t279) - k6*(t1997 + t2001) + c_FR_HFE*t1992
+                                 - s_FR_HFE*t2005);
+  const double t2038 = t2013*c_FR_KFE;
+  const double t2039 = s_FR_KFE*t2010;
+  const double t2040 = t641 + t2039 - t2038;
+  const double t2041 = t640 - (t335 + t634 + t1942 + k48*t2013)*k3 + t2040*k26;
+  const double t2042 = t634 + t1942;
+  const double t2043 = t2038 + (t305*qd[11] - t2039);
+  const double t2044 = t2040*k3;
+  const double t2045 = t2044 + (t649 + (t907[1] + (t910[1] + t778[1]) + t909[1]) + k9*t2010 + t2013*k36);
+  const double t2046 = k9*t292;
+  const double t2047 = c_FR_HFE*t2018;
+  const double t2048 = t2018*s_FR_HFE;
+  const double t2049 = s_FR_HFE*t2019;
+  const double t2050 = c_FR_HFE*t2019;
+  const double t2051 = -t2047 + t2049;
+  const double t2052 = (t1988 + ((t280*k129 + k7*t300 + t2046)*t281 + t322*(t1924*k7 - t1929*k9) + t2004 + k9*t1936
+                                 + t1951*k36)) - (t2051 + (t903[1] + k75*t1297));
+  const double t2053 = t301*k36 + t2046;
+  const double t2054 = (-t2045 - t2003)*s_FR_HAA + c_FR_HAA*t2052;
+  const double t2055 = s_FR_HAA*t2052 + c_FR_HAA*(t2003 + t2045);
+  const double t2056 = t287*k83;
+  const double t2057 = t883[1];
+  const double t2058 = k40*t281;
+  const double t2059 = t315*k40 + t303*k44;
+  const double t2060 = t280*(t2056 - t2057) + t1976 + (t1980 + t2036*t281 - t1968) + ((t1958*k44 + t2058)*t308 + t1975)
+      + t2059*t1960 + k38*t1928 + k19*t1936 + t1951*k21 - k48*t1974 + k47*t1962 + (k9*t1957 + k7*t1956) - t1955*k3;
+  const double t2061 = t1935*s_FR_KFE;
+  const double t2062 = -t2041*s_FR_KFE - t1935*c_FR_KFE;
+  const double t2063 = t2062 + (t1933*k19 + (t654 + t2042*k9) + k28*t2013 + t2020*k42);
+  const double t2064 = t2041*c_FR_KFE;
+  const double t2065 = t638 + k28*t2010 + t2042*k36 + (t1933*k21 + t2013*k41) - t2061 + (t2044 + t649)*k48
+      + k42*(t2017 + t319) + t2064;
+  const double t2066 = s_FR_HFE*t2065;
+  const double t2067 = c_FR_HFE*t2063;
+  const double t2068 = t912[1] - t925[1] + k83*t1927 + k80*(t2021 + t273) - k6*(t2048 + t2050) - t2066 + t2067;
+  const double t2069 = t1965*t940 - t1981*t941 - t2007*t952 - (k46*t2054
+      + ((t1997 + k80*t1937 + t2001)*k45 + c_FR_HAA*t2037) + s_FR_HAA*(-t2060 + t2068));
+  const double t2070 = s_FR_HAA*t2037 + t1965*t1019 - t1026*t1981 + k46*t2055 + (-t2068 + t2060)*c_FR_HAA - t1022*t2007
+      - t2069*t995;
+  const double t2071 = t1083*t1965 - t1981*t1074 - (t2055*k45 + (t2002 + t2006)) - t2007*t1075 - t1053*t2069
+      - t2070*t1059;
+  const double t2072 = -(t662*t2007 + (t2055 + t1965*t1029 + t1981*t621) + t766*t2069 + t2070*t1007 + t2071*t1109);
+  const double t2073 = t1965*t1179 - t2054 - t1981*t265 - t2007*t1177 - t2069*t1126 - t2070*t1145 - t1147*t2071
+      - t2072*t1173;
+  const double t2074 = -(t2071*t1220 + ((t1937*k75 - t1997 - t2001) + t1250*t1965 + t1242*t1981 + t2007*t1247
+                                        + t2069*t1211 + t1214*t2070) + t1222*t2072 + t1239*t2073);
+  const double t2075 = t1255*t2074;
+  const double t2076 = t1238*t2073 - t2075*t1239;
+  const double t2077 = t2072*t1172 - t1222*t2075 - t2076*t1173;
+  const double t2078 = t1099*t2071 - t2075*t1220 - t2076*t1147 - t2077*t1109;
+  const double t2079 = t2070*t1006 - t1214*t2075 - t2076*t1145 - t2077*t1007 - t2078*t1059;
+  const double t2080 = t2069*t765 - t2075*t1211 - t2076*t1126 - t766*t2077 - t1053*t2078 - t2079*t995;
+  const double t2081 = t2007*t1292 - t2075*t1247 - t2076*t1177 - t662*t2077 - t1075*t2078 - t1022*t2079 - t952*t2080;
+  const double t2082 = t1981*t1294 - t1242*t2075 - t2076*t265 - t2077*t621 - t2078*t1074 - t1026*t2079 - t941*t2080
+      - t656*t2081;
+  dqdd_dq[207] = t2077*t1029 + (t1250*t2075 - k1*t1965 - t2076*t1179) - t1083*t2078 - t2079*t1019 - t940*t2080
+      - t628*t2081 - t2082*t344;  // (11, 9)
+  dqdd_dq[171] = t2081;  // (9, 9)
+  dqdd_dq[189] = t2082;  // (10, 9)
+  dqdd_dq[9] = t2075;  // (0, 9)
+  dqdd_dq[27] = t2076;  // (1, 9)
+  dqdd_dq[45] = t2077;  // (2, 9)
+  dqdd_dq[63] = t2078;  // (3, 9)
+  dqdd_dq[81] = t2079;  // (4, 9)
+  dqdd_dq[99] = t2080;  // (5, 9)
+  const double t2083 = t2011*s_FR_KFE + t306*qd[11] + c_FR_KFE*t2015;
+  const double t2084 = k42*t292;
+  const double t2085 = k124*t292;
+  const double t2086 = (t2028 + (t337*t301 + k48*(t292*t292 + t300*t301)) - k42*t2015)*c_FR_KFE
+      + (t2026 + (t2085*t301 - t322*t2084 + t2024) - t2011*k42)*s_FR_KFE;
+  const double t2087 = (k40*t2083 + t2086*k3) + t340*t306;
+  const double t2088 = t328 + t301*k41;
+  const double t2089 = t300*t2088;
+  const double t2090 = t323*t292;
+  const double t2091 = t303*t306 + t308*t309;
+  const double t2092 = t2091*k26;
+  const double t2093 = t2091*k3;
+  const double t2094 = k28*t301;
+  const double t2095 = t2094*t292;
+  const double t2096 = c_FR_KFE*t2093;
+  const double t2097 = s_FR_KFE*t2093;
+  const double t2098 = t308*k125;
+  const double t2099 = t2098*t306;
+  const double t2100 = t2099*s_FR_KFE;
+  const double t2101 = t300*t2053 + t630 + t2100 - t2096;
+  const double t2102 = t2096 - t2100;
+  const double t2103 = t2099*c_FR_KFE;
+  const double t2104 = t2103 - (t2053*t292 + t301*t629) + t2097;
+  const double t2105 = s_FR_HFE*t2101 - t2104*c_FR_HFE + t2048 + t2050;
+  const double t2106 = t2104*s_FR_HFE;
+  const double t2107 = c_FR_HFE*t2101;
+  const double t2108 = t2106 + t2107 + t2047 - t2049;
+  const double t2109 = t329*t301;
+  const double t2110 = t2011*k21 + (t2090 - t2109 + (t2089 - t2095 + t309*t644) + t2059*t306 - k48*t2102) + k19*t2015
+      + k9*t2034 + k7*t2027 + k47*t2083 - t2086*k3;
+  const double t2111 = t2087 + t2092;
+  const double t2112 = -(k52*t2015 + (t2095 - t2089 + t2109 - t2090 + t2092 + k48*t2102 - t2011*k21) - k9*t2034
+                         + k36*t2027 + t2087) + t2111*t344;
+  const double t2113 = qd[11]*t309 - t2011*c_FR_KFE + s_FR_KFE*t2015;
+  const double t2114 = t2113*k3;
+  const double t2115 = t650 + t322*(t301*k9 + k7*t292) + t2011*k36 + k9*t2015 + t2114;
+  const double t2116 = c_FR_HAA*t2115 - s_FR_HAA*t2105;
+  const double t2117 = t2115*s_FR_HAA + c_FR_HAA*t2105;
+  const double t2118 = k6*t2105;
+  const double t2119 = t301*k21 + k19*t292;
+  const double t2120 = k40*t309;
+  const double t2121 = t303*t2120 + t639*t309 - (t292*(k127*t301 - t331) + t300*t2084 + k48*t2011)*k3 + k26*t2113;
+  const double t2122 = t2120*t308 + t1989*t306;
+  const double t2123 = k28*t2015 + (t322*t2094 - t300*t2119 - t653 - t2122*s_FR_KFE + k42*(t2103 + t2097) + t2011*k41)
+      + t2121*c_FR_KFE + k48*(t650 + t2114);
+  const double t2124 = k42*t2102 + (t2119*t292 - t322*t2088 + t637*t301) - t2122*c_FR_KFE + k28*t2011 - t2121*s_FR_KFE;
+  const double t2125 = c_FR_HFE*(t2124 - t2065) - k6*t2108 + s_FR_HFE*(-t2123 - t2063);
+  const double t2126 = (-t2124*s_FR_HFE - t2067) + (t2066 - t2123*c_FR_HFE);
+  const double t2127 = t628*t2111 - t656*t2112 - (t2118 + t2126);
+  const double t2128 = t940*t2111 - t2112*t941 - (t2108*k45 - s_FR_HAA*t2110 + t2116*k46 - c_FR_HAA*t2125) - t2127*t952;
+  const double t2129 = t1019*t2111 + c_FR_HAA*t2110 + k46*t2117 - t1026*t2112 - s_FR_HAA*t2125 - t2127*t1022
+      - t2128*t995;
+  const double t2130 = t1083*t2111 - t2112*t1074 - (t2117*k45 + t2118 + t2126) - t2127*t1075 - t1053*t2128
+      - t2129*t1059;
+  const double t2131 = -(t1029*t2111 + t2117 + t2112*t621 + t662*t2127 + t766*t2128 + t2129*t1007 + t2130*t1109);
+  const double t2132 = t2111*t1179 - t2116 - t2112*t265 - t2127*t1177 - t1126*t2128 - t2129*t1145 - t1147*t2130
+      - t2131*t1173;
+  const double t2133 = -(t2128*t1211 + (t1242*t2112 + (t1250*t2111 + (t2051 - (t2106 + t2107))) + t2127*t1247)
+                         + t1214*t2129 + t2130*t1220 + t2131*t1222 + t2132*t1239);
+  const double t2134 = t2133*t1255;
+  const double t2135 = -t2134*t1239 + t2132*t1238;
+  const double t2136 = t2131*t1172 - t1222*t2134 - t2135*t1173;
+  const double t2137 = t1099*t2130 - t2134*t1220 - t1147*t2135 - t2136*t1109;
+  const double t2138 = t2129*t1006 - t1214*t2134 - t2135*t1145 - t1007*t2136 - t2137*t1059;
+  const double t2139 = t2128*t765 - t2134*t1211 - t1126*t2135 - t766*t2136 - t1053*t2137 - t2138*t995;
+  const double t2140 = t2127*t1292 - t2134*t1247 - t1177*t2135 - t662*t2136 - t1075*t2137 - t1022*t2138 - t2139*t952;
+  const double t2141 = t2112*t1294 - t1242*t2134 - t2135*t265 - t621*t2136 - t1074*t2137 - t1026*t2138 - t2139*t941
+      - t656*t2140;
+  dqdd_dq[208] = t1029*t2136 + (t1250*t2134 - k1*t2111 - t2135*t1179) - t1083*t2137 - t2138*t1019 - t2139*t940
+      - t628*t2140 - t2141*t344;  // (11, 10)
+  dqdd_dq[172] = t2140;  // (9, 10)
+  dqdd_dq[190] = t2141;  // (10, 10)
+  dqdd_dq[10] = t2134;  // (0, 10)
+  dqdd_dq[28] = t2135;  // (1, 10)
+  dqdd_dq[46] = t2136;  // (2, 10)
+  dqdd_dq[64] = t2137;  // (3, 10)
+  dqdd_dq[82] = t2138;  // (4, 10)
+  dqdd_dq[100] = t2139;  // (5, 10)
+  const double t2142 = t2098*t305;
+  const double t2143 = t2142*s_FR_KFE;
+  const double t2144 = t308*t308 + t303*t305;
+  const double t2145 = (t2144*k26 + k40*t2043) + t340*t305;
+  const double t2146 = t2144*k3;
+  const double t2147 = c_FR_KFE*t2142 + t2146*s_FR_KFE + t320 + t2016;
+  const double t2148 = c_FR_KFE*t2146;
+  const double t2149 = t2148 - t2143 - t319 - t2017;
+  const double t2150 = t2143 + t319 - t2148 + t2017;
+  const double t2151 = k47*t2043 + (t308*t644 + t2059*t305) - k48*t2149 - t2035*k3;
+  const double t2152 = t2035*k3;
+  const double t2153 = t2145 + t2152;
+  const double t2154 = -(k48*t2149 + t2145 + t2152) + t2153*t344;
+  const double t2155 = k3*(t2014 + t315*t308);
+  const double t2156 = -c_FR_HFE*t2147 + s_FR_HFE*t2150;
+  const double t2157 = c_FR_HFE*t2150;
+  const double t2158 = s_FR_HAA*t2155 + c_FR_HAA*t2156;
+  const double t2159 = k40*t308;
+  const double t2160 = t303*t2159 + t645 + k26*t2014;
+  const double t2161 = t1989*t305 + t308*t2159;
+  const double t2162 = t2061 - t2161*c_FR_KFE - t2160*s_FR_KFE - t2064 + k42*t2149;
+  const double t2163 = t2062 + k42*t2147 + (k48*t2155 - t2161*s_FR_KFE + c_FR_KFE*t2160);
+  const double t2164 = s_FR_HFE*t2147;
+  const double t2165 = -s_FR_HAA*t2156 + c_FR_HAA*t2155;
+  const double t2166 = -t2162*s_FR_HFE + k6*t2156;
+  const double t2167 = -c_FR_HFE*t2163;
+  const double t2168 = t2153*t628 - t2154*t656 - (t2167 + t2166);
+  const double t2169 = t2164 + t2157;
+  const double t2170 = t2162*c_FR_HFE - t2169*k6 - s_FR_HFE*t2163;
+  const double t2171 = t2153*t940 - t2154*t941 - t2168*t952 - (t2169*k45 - t2151*s_FR_HAA + k46*t2165 - c_FR_HAA*t2170);
+  const double t2172 = k46*t2158 + (t2153*t1019 + t2151*c_FR_HAA) - t2154*t1026 - s_FR_HAA*t2170 - t2168*t1022
+      - t2171*t995;
+  const double t2173 = t2153*t1083 - t2154*t1074 - (t2167 + t2158*k45 + t2166) - t2168*t1075 - t1053*t2171
+      - t2172*t1059;
+  const double t2174 = -(t2154*t621 + (t2153*t1029 + t2158) + t662*t2168 + t766*t2171 + t1007*t2172 + t2173*t1109);
+  const double t2175 = t2153*t1179 - t2165 - t2154*t265 - t2168*t1177 - t1126*t2171 - t2172*t1145 - t1147*t2173
+      - t2174*t1173;
+  const double t2176 = -(t1222*t2174 + (t2173*t1220 + (t2154*t1242 + ((-t2157 - t2164) + t2153*t1250) + t2168*t1247
+                                                       + t2171*t1211 + t1214*t2172)) + t2175*t1239)*t1255;
+  const double t2177 = -t2176*t1239 + t1238*t2175;
+  const double t2178 = t2174*t1172 - t1222*t2176 - t2177*t1173;
+  const double t2179 = t1099*t2173 - t2176*t1220 - t1147*t2177 - t2178*t1109;
+  const double t2180 = t2172*t1006 - t1214*t2176 - t2177*t1145 - t2178*t1007 - t2179*t1059;
+  const double t2181 = t765*t2171 - t2176*t1211 - t2177*t1126 - t2178*t766 - t2179*t1053 - t995*t2180;
+  const double t2182 = t2168*t1292 - t2176*t1247 - t2177*t1177 - t662*t2178 - t2179*t1075 - t1022*t2180 - t952*t2181;
+  const double t2183 = t2154*t1294 - t1242*t2176 - t2177*t265 - t2178*t621 - t2179*t1074 - t1026*t2180 - t941*t2181
+      - t2182*t656;
+  dqdd_dq[209] = t1250*t2176 - t2153*k1 - t2177*t1179 + t2178*t1029 - t1083*t2179 - t1019*t2180 - t940*t2181
+      - t2182*t628 - t2183*t344;  // (11, 11)
+  dqdd_dq[173] = t2182;  // (9, 11)
+  dqdd_dq[191] = t2183;  // (10, 11)
+  dqdd_dq[11] = t2176;  // (0, 11)
+  dqdd_dq[29] = t2177;  // (1, 11)
+  dqdd_dq[47] = t2178;  // (2, 11)
+  dqdd_dq[65] = t2179;  // (3, 11)
+  dqdd_dq[83] = t2180;  // (4, 11)
+  dqdd_dq[101] = t2181;  // (5, 11)
+  const double t2184 = t531[0] - t529[0];
+  const Pair t2185 = t531 - t529;
+  const double t2186 = t2184*t665;
+  const double t2187 = c_HL_HFE*t944;
+  const double t2188 = s_HL_HAA*t1261 + c_HL_HAA*t1260;
+  const double t2189 = t1302 + t2188;
+  const double t2190 = t2184*qd[12] + t2188;
+  const double t2191 = t686 + t2189 + t1309;
+  const double t2192 = t686 + t2189;
+  const double t2193 = t841[0] + t840[0] + k91*t2191;
+  const double t2194 = t667 - t2191*k66;
+  const double t2195 = qd[13]*t2187 + s_HL_HFE*t2190;
+  const double t2196 = s_HL_HFE*t944;
+  const double t2197 = qd[13]*t2196 - t2190*c_HL_HFE;
+  const double t2198 = -c_HL_KFE*t2196 - s_HL_KFE*t2187;
+  const double t2199 = s_HL_KFE*t2195 - qd[14]*t2198 + t2197*c_HL_KFE;
+  const double t2200 = t2198*t671;
+  const double t2201 = t595[0];
+  const double t2202 = s_HL_KFE*(t593[0] - t681*k88 + t2201);
+  const double t2203 = -k88*c_HL_HFE;
+  const double t2204 = t2203*t944 - t2184*k87;
+  const double t2205 = t2190 + t2184*t945;
+  const double t2206 = -t2205*k62;
+  const double t2207 = -s_HL_HFE*t2206;
+  const double t2208 = t2206*c_HL_HFE;
+  const double t2209 = t944*t944 + t2184*t669;
+  const double t2210 = c_HL_HAA*t1271;
+  const double t2211 = t1271*s_HL_HAA;
+  const double t2212 = t1266*s_HL_HAA;
+  const double t2213 = t827[0] + t823[0] + t2212 + t2210;
+  const double t2214 = -t2210 - t2212;
+  const double t2215 = t1266*c_HL_HAA;
+  const double t2216 = -t2209*k62 + t2214;
+  const double t2217 = t2216*c_HL_HFE;
+  const double t2218 = s_HL_HFE*t2216;
+  const double t2219 = -k130*t677;
+  const double t2220 = k88*t675;
+  const double t2221 = c_HL_HAA*t1261;
+  const double t2222 = s_HL_HAA*t1260;
+  const double t2223 = t2221 - (t935 + t2222);
+  const double t2224 = t935 + t2222 - t2221;
+  const double t2225 = t1268 + t598[0] + t1263 - k62*t2224;
+  const double t2226 = s_HL_KFE*(t2184*t2201 + (t2204*t675 + t2219*t2196) + t2207 + (t2217 + k88*t2195))
+      - ((t2184*k88 - k87*t2187)*t677 + t2220*t2196 + k87*(t2223 + t681*t2196) - t2197*k88 - (t2218 + t2208))*c_HL_KFE;
+  const double t2227 = s_HL_KFE*t2196 - c_HL_KFE*t2187;
+  const double t2228 = t664*t2198 + t2227*t665;
+  const double t2229 = k84*(t2186 + t2200 + t2199) + (t2228*k25 + t2223*k56) - t2226*k66;
+  const double t2230 = (s_HL_HFE*k7 + c_HL_HFE*k64)*t944;
+  const double t2231 = t791[0];
+  const double t2232 = t2228*k66 - t2223*k66;
+  const double t2233 = t2232*c_HL_KFE;
+  const double t2234 = s_HL_KFE*t2232;
+  const double t2235 = t2184*t675;
+  const double t2236 = k132*(t2184*t671 + t2198*t665);
+  const double t2237 = s_HL_KFE*t2236;
+  const double t2238 = t2236*c_HL_KFE;
+  const double t2239 = k131*t2235 - t681*t2230 + t2231*t2187 + t2237 + t2223*k36 + t2233;
+  const double t2240 = t677*t2230 + t2235*k119 + t2231*t2196 + t2238 + t2223*k64 - t2234;
+  const double t2241 = t2233 + t2237;
+  const double t2242 = s_HL_HFE*t2239;
+  const double t2243 = t2239*c_HL_HFE;
+  const double t2244 = t2240*c_HL_HFE;
+  const double t2245 = s_HL_HFE*t2240;
+  const double t2246 = k74*t2205 - t2243 - t2245;
+  const double t2247 = (t2227*t671 + t2184*t664)*k66;
+  const double t2248 = qd[14]*t2227 + t2197*s_HL_KFE - t2195*c_HL_KFE;
+  const double t2249 = t2248*k66;
+  const double t2250 = k84*t2227 + t2184*k56;
+  const double t2251 = t833[0];
+  const double t2252 = k25*t671 + t2251;
+  const double t2253 = t2223*k91 + ((t2184*k25 + t2250)*t665 + t2252*t2198);
+  const double t2254 = t669*t944;
+  const double t2255 = t2248*k25 + (t2184*k135*t671 - t664*t2250 - t2227*t2251
+                                    + (t681*t2204 + t2254*k134 + k133*t2196*t677 - t2201*t2187 - t2215 + t2211
+                                       + k87*t2195)*k66);
+  const double t2256 = t2215 - t2211;
+  const double t2257 = t2256 + t588[0] + k62*t1310;
+  const double t2258 = t2256 - k134*t2254;
+  const double t2259 = t2184*k7*t681 + k123*t2254 + t2247 + k36*(t675*t2187 + t2195)
+      + (t675*t2196 + t2184*t677 + t2197)*k64 + t2249;
+  const double t2260 = t821[0];
+  const double t2261 = (k104*c_HL_HFE + s_HL_HFE*k68)*t944 + t2184*k43;
+  const double t2262 = s_HL_HFE*k70;
+  const double t2263 = t2262*t944 + t2184*k18;
+  const double t2264 = t2197*k70 + (s_HL_KFE*t2253 + (t2223*k68
+                                                      + (t2260*t2187 + (t675*t2263 - t2261*t681 + t2184*t679))))
+      - (-t2238 + t2234)*k88 + (k7*t2258 + k23*t2195) + k87*(t2247 + t2249) - t2255*c_HL_KFE;
+  const double t2265 = t945*t944;
+  const double t2266 = (k74*t2214 + k62*(t2242 - t2244)) + (-t2264*c_HL_HFE + (k50*t2209 + t2265*k82));
+  const double t2267 = k74*t2209 - t2242 + t2244;
+  const double t2268 = -k70*c_HL_HFE + s_HL_HFE*k23;
+  const double t2269 = t2268*t944 + t2184*k68;
+  const double t2270 = (t2223*k38 + ((k91*(t2186 + t2200) + (t2226*k66 + k68*t2195)) + (-t679*t2196 - t677*t2263)))
+      + (((((t2207 + t2217)*k64 + t2197*k18) + (((-t682*t2187 + t2269*t681) + t2228*k29) + (t2208 + t2218)*k7))
+          + t2241*k87) + k91*t2199);
+  const double t2271 = t2261*t677 - t2269*t675 - t2184*t682 + t2260*t2196 + t2223*k18 + t2253*c_HL_KFE + k70*t2195
+      - k64*t2258 - t2241*k88 + s_HL_KFE*t2255;
+  const double t2272 = t2223*k82 - s_HL_HFE*t2271;
+  const double t2273 = t2270 + t673*t2229;
+  const double t2274 = -((t2266 + t2272) + t947*t2229 + t2273*t948);
+  const double t2275 = c_HL_HFE*t2224;
+  const double t2276 = s_HL_HFE*t1310;
+  const double t2277 = t566 - t2275 + t2276;
+  const double t2278 = t2275 - t566 - t2276;
+  const double t2279 = t1310*c_HL_HFE + s_HL_HFE*t2224;
+  const double t2280 = t2279 - t567[0];
+  const double t2281 = t2279 + qd[13]*t538;
+  const double t2282 = t2280*c_HL_KFE;
+  const double t2283 = s_HL_KFE*t2277;
+  const double t2284 = t786 + t2283 - t2282;
+  const double t2285 = t2284*k25 + (t796[0] - t839) + (t607[0] + (t836[0] + t828[0]) + t835[0] + t2214 + k87*t2280)*k66;
+  const double t2286 = t2282 - (t786 + t2283);
+  const double t2287 = t2284*k66;
+  const double t2288 = t781[0] + t779[0] + t774[0] + t783[0] + t846 + k64*t2277 + k36*t2280 + t2287;
+  const double t2289 = t2288*c_HL_HAA;
+  const double t2290 = s_HL_HAA*t2259;
+  const double t2291 = s_HL_KFE*t2194;
+  const double t2292 = t2194*c_HL_KFE;
+  const double t2293 = -t2291 + t806;
+  const double t2294 = t800[0] + t807 + t2192*k64 + t2293;
+  const double t2295 = t2294*c_HL_HFE;
+  const double t2296 = s_HL_HFE*t2294;
+  const double t2297 = t2292 + t672;
+  const double t2298 = t799[0] - t793[0] + t2192*k36 + t2297;
+  const double t2299 = s_HL_HFE*t2298;
+  const double t2300 = c_HL_HFE*t2298;
+  const double t2301 = t2295 - t2299;
+  const double t2302 = t809[0] + t1310*k35 + t2301;
+  const double t2303 = s_HL_HAA*(-t2288 + t2267) + c_HL_HAA*(t2302 + t2259);
+  const double t2304 = t2302*s_HL_HAA;
+  const double t2305 = c_HL_HAA*t2267;
+  const double t2306 = t2305 - t2289 - t2290 - t2304;
+  const double t2307 = t849[0];
+  const double t2308 = -t849[1];
+  const double t2309 = t2184*k82;
+  const double t2310 = t2307 + (t2309*t669 + k50*t2265) + t2270;
+  const double t2311 = s_HL_KFE*t2193;
+  const double t2312 = t2193*c_HL_KFE + s_HL_KFE*t2285;
+  const double t2313 = t2285*c_HL_KFE;
+  const double t2314 = t2213*k7 + (t831[0] - t822[0]) + k70*t2277 + k23*t2280 + k68*t2192 + t2311 + k87*(t2287 + t846)
+      - (-t806 + t2291)*k88 - t2313;
+  const double t2315 = t859 - t856[0] - t2213*k64 + t2192*k18 + k70*t2280 - t2297*k88 + t2312;
+  const double t2316 = s_HL_HFE*t2314;
+  const double t2317 = -t2315*c_HL_HFE;
+  const double t2318 = k50*t2224 + (t838[0] - t2307) + k74*(t1268 + t1263) + (t2296 + t2300)*k62 + (t2316 + t2317);
+  const double t2319 = t2257*c_HL_HFE;
+  const double t2320 = s_HL_HFE*t2257;
+  const double t2321 = s_HL_HFE*t2225;
+  const double t2322 = t2225*c_HL_HFE;
+  const double t2323 = -t2321;
+  const double t2324 = k88*t2280 + t2319 + (t606[0] + t596[0] + t2323);
+  const double t2325 = t2319 + t2323;
+  const double t2326 = c_HL_KFE*t2277 + s_HL_KFE*t2280;
+  const double t2327 = -t2322 - t2320;
+  const double t2328 = t2327 + (t2192*k87 + (t614[0] + t611[0] - k88*t2277));
+  const double t2329 = t2192*k43 - t2191*k56 + (k68*t2280 + (t684 + (t890[0] + t896[0]) + k81*t1310 + k18*t2277))
+      + (t2325*k64 + k7*(t2322 + t2320)) + (t2326 - t561[0])*k91 + k66*(-t2328*c_HL_KFE + s_HL_KFE*t2324) + t2297*k87;
+  const double t2330 = -t2329 + (t2190*k50 - (t2309*t944 + t2184*t848[0]) + (t2243 + t2245)*k62 - t2271*c_HL_HFE
+                                 + s_HL_HFE*t2264);
+  const double t2331 = c_HL_KFE*t2324 + s_HL_KFE*t2328;
+  const double t2332 = t2326 + t546*qd[14];
+  const double t2333 = t1304*t2229 - t2273*t767 - t942*t2274
+      - (t2303*k86 + (c_HL_HAA*t2330 - k85*t2246) + (-t2310 - t2318)*s_HL_HAA);
+  const double t2334 = c_HL_HAA*(t2310 + t2318) - t1021*t2274
+      + (t2330*s_HL_HAA + t1306*t2229 - (k86*t2306 + t2273*t1018)) - t2333*t995;
+  const double t2335 = -(t1053*t2333 + (t1307*t2229 + t1078*t2273 + (t2266 + t2272 - t2306*k85) + t2274*t1084)
+                         + t2334*t1059);
+  const double t2336 = -(t766*t2333 + ((t2289 - t2305 + t2290 + t2304) + t2229*t1305 + t2273*t663 + t2274*t1113)
+                         + t2334*t1007 + t2335*t1109);
+  const double t2337 = t2229*t1303 - t2303 - t2273*t1181 - t2274*t1176 - t2333*t1126 - t2334*t1145 - t1147*t2335
+      - t2336*t1173;
+  const double t2338 = -(t1308*t2229 + t2246 + t2273*t1241 + t1248*t2274 + t2333*t1211 + t1214*t2334 + t2335*t1220
+                         + t1222*t2336 + t2337*t1239)*t1255;
+  const double t2339 = -t2338*t1239 + t2337*t1238;
+  const double t2340 = t2336*t1172 - t2338*t1222 - t2339*t1173;
+  const double t2341 = t1099*t2335 - t2338*t1220 - t1147*t2339 - t2340*t1109;
+  const double t2342 = t2334*t1006 - t1214*t2338 - t2339*t1145 - t2340*t1007 - t2341*t1059;
+  const double t2343 = t2333*t765 - t2338*t1211 - t2339*t1126 - t766*t2340 - t1053*t2341 - t995*t2342;
+  const double t2344 = t1299*t2274 - t2338*t1248 - t2339*t1176 - t2340*t1113 - t2341*t1084 - t1021*t2342 - t942*t2343;
+  const double t2345 = t1301*t2273 - t2338*t1241 - t2339*t1181 - t663*t2340 - t1078*t2341 - t1018*t2342 - t767*t2343
+      - t2344*t948;
+  dqdd_dq[264] = t2338*t1308 - t2229*k60 - t2339*t1303 + t2340*t1305 + t1307*t2341 - t1306*t2342 - t1304*t2343
+      + t947*t2344 - t673*t2345;  // (14, 12)
+  dqdd_dq[228] = t2344;  // (12, 12)
+  dqdd_dq[246] = t2345;  // (13, 12)
+  dqdd_dq[12] = t2338;  // (0, 12)
+  dqdd_dq[30] = t2339;  // (1, 12)
+  dqdd_dq[48] = t2340;  // (2, 12)
+  dqdd_dq[66] = t2341;  // (3, 12)
+  dqdd_dq[84] = t2342;  // (4, 12)
+  dqdd_dq[102] = t2343;  // (5, 12)
+  const double t2346 = k132*t560*t665;
+  const double t2347 = t2346*c_HL_KFE;
+  const double t2348 = s_HL_KFE*t2346;
+  const double t2349 = -k64*t677 + k7*t538;
+  const double t2350 = t547*t665;
+  const double t2351 = (t2350 + t664*t560)*k66;
+  const double t2352 = t2351*s_HL_KFE;
+  const double t2353 = t2347 + (t2231*t538 + t2349*t677) - t2352;
+  const double t2354 = t2351*c_HL_KFE;
+  const double t2355 = t2348 - (t807 + t2349*t681) + t2354;
+  const double t2356 = t2348 + t2354;
+  const double t2357 = s_HL_HFE*t2353;
+  const double t2358 = c_HL_HFE*t2353;
+  const double t2359 = t2355*c_HL_HFE;
+  const double t2360 = t2299 - (t2295 + (t2359 + t2357));
+  const double t2361 = s_HL_HFE*t2355;
+  const double t2362 = k68*t538 + t677*k18;
+  const double t2363 = k70*t538;
+  const double t2364 = qd[14]*t547 - t2278*c_HL_KFE + s_HL_KFE*t2281;
+  const double t2365 = t2364*k66;
+  const double t2366 = t547*(t671*k66);
+  const double t2367 = k84*t547;
+  const double t2368 = t665*t2367 + t2252*t560;
+  const double t2369 = t677*k88;
+  const double t2370 = t2364*k25 + ((t681*t2369 + (t2201 + k133*t538)*t677 + k87*t2278)*k66
+                                    - (t547*t2251 + t664*t2367));
+  const double t2371 = t2363*t675 - t681*t2362 - t859 + t2368*s_HL_KFE - (-t2347 + t2352)*k88 + k23*t2278 + k70*t2281
+      + k87*(t2365 + t2366) - t2370*c_HL_KFE;
+  const double t2372 = -(t2321 + (t2220*t538 + k87*(t677*t677 + t681*t538)) - t2319 - k88*t2281)*c_HL_KFE
+      + s_HL_KFE*(t2327 + (t2219*t538 + t675*t2369 + k88*t2278));
+  const double t2373 = t2278*k36 + ((t538*k64 + k7*t677)*t675 + t2366) + t2281*k64 + t2365;
+  const double t2374 = t2316 - t2371*c_HL_HFE;
+  const double t2375 = k23*t538 + t678;
+  const double t2376 = t2368*c_HL_KFE + (t677*t2362 - t2375*t675 + t2260*t538) - t2356*k88 + k70*t2278 + s_HL_KFE*t2370;
+  const double t2377 = k62*(t2357 + t2359 + t2301) + (t2315 + t2371)*s_HL_HFE + (t2314 - t2376)*c_HL_HFE;
+  const double t2378 = (-s_HL_HFE*t2376 + t2317) + (t2361 - t2358 + t2296 + t2300)*k62;
+  const double t2379 = t2358 - t2361 - t2300 - t2296;
+  const double t2380 = t2375*t681;
+  const double t2381 = t664*k25 + k84*t671;
+  const double t2382 = c_HL_KFE*t2281 + (s_HL_KFE*t2278 - qd[14]*t560);
+  const double t2383 = ((t560*t683 + ((t2327*k64 + t677*t682)
+                                      + (((-t2363*t677 + (k29*t2350 + (k18*t2281 - t679*t538))) + t680*t560)
+                                         + k68*t2278))) + t2382*k91) + t2372*k66;
+  const double t2384 = t2381*t560 + t2350*k25 + t2382*k84 - t2372*k66;
+  const double t2385 = t2383 + (k87*t2356 + t2325*k7);
+  const double t2386 = t673*t2384 + t2380 + t2385;
+  const double t2387 = t2380 + t2385;
+  const double t2388 = -(t2386*t948 + ((t2374 + t2378) + t947*t2384));
+  const double t2389 = t2379*s_HL_HAA + c_HL_HAA*t2373;
+  const double t2390 = t2373*s_HL_HAA;
+  const double t2391 = t2379*c_HL_HAA;
+  const double t2392 = t1304*t2384 - t2386*t767 - t942*t2388
+      - (t2389*k86 - k85*t2360 - t2387*s_HL_HAA + t2377*c_HL_HAA);
+  const double t2393 = -t2390 + t2391;
+  const double t2394 = t2377*s_HL_HAA + (t1306*t2384 - k86*t2393) + (c_HL_HAA*t2387 - t1018*t2386) - t1021*t2388
+      - t2392*t995;
+  const double t2395 = -(t1084*t2388 + (t1078*t2386 + t1307*t2384 + (t2374 + t2378 - k85*t2393)) + t2392*t1053
+                         + t2394*t1059);
+  const double t2396 = -(t2392*t766 + (t2384*t1305 + (-t2391 + t2390) + t663*t2386 + t1113*t2388) + t2394*t1007
+                         + t2395*t1109);
+  const double t2397 = t2384*t1303 - t2389 - t1181*t2386 - t1176*t2388 - t2392*t1126 - t2394*t1145 - t1147*t2395
+      - t2396*t1173;
+  const double t2398 = -t1255*(t1214*t2394 + (t2392*t1211 + (t1248*t2388 + (t2384*t1308 + t2360 + t1241*t2386)))
+                               + t2395*t1220 + t2396*t1222 + t2397*t1239);
+  const double t2399 = -t2398*t1239 + t2397*t1238;
+  const double t2400 = t2396*t1172 - t2398*t1222 - t1173*t2399;
+  const double t2401 = t1099*t2395 - t2398*t1220 - t1147*t2399 - t2400*t1109;
+  const double t2402 = t2394*t1006 - t2398*t1214 - t2399*t1145 - t1007*t2400 - t2401*t1059;
+  const double t2403 = t2392*t765 - t2398*t1211 - t1126*t2399 - t766*t2400 - t1053*t2401 - t2402*t995;
+  const double t2404 = t1299*t2388 - t2398*t1248 - t1176*t2399 - t2400*t1113 - t2401*t1084 - t1021*t2402 - t942*t2403;
+  const double t2405 = t1301*t2386 - t2398*t1241 - t1181*t2399 - t663*t2400 - t1078*t2401 - t2402*t1018 - t2403*t767
+      - t2404*t948;
+  dqdd_dq[265] = t1307*t2401 + (t2398*t1308 - t2384*k60 - t1303*t2399 + t2400*t1305) - t1306*t2402 - t1304*t2403
+      + t947*t2404 - t673*t2405;  // (14, 13)
+  dqdd_dq[229] = t2404;  // (12, 13)
+  dqdd_dq[247] = t2405;  // (13, 13)
+  dqdd_dq[13] = t2398;  // (0, 13)
+  dqdd_dq[31] = t2399;  // (1, 13)
+  dqdd_dq[49] = t2400;  // (2, 13)
+  dqdd_dq[67] = t2401;  // (3, 13)
+  dqdd_dq[85] = t2402;  // (4, 13)
+  dqdd_dq[103] = t2403;  // (5, 13)
+  const double t2406 = t546*t665;
+  const double t2407 = t664*t2381 + t2406*k25 + t2286*k84 - t2331*k66;
+  const double t2408 = t2406*k29 + (t2331*k66 + t680*t664);
+  const double t2409 = (t2406 + t664*t664)*k66;
+  const double t2410 = t2293 + (t2409*c_HL_KFE + s_HL_KFE*t668);
+  const double t2411 = (t664*t683 + t2286*k91) + k87*t2410;
+  const double t2412 = t668*c_HL_KFE;
+  const double t2413 = s_HL_KFE*t2409;
+  const double t2414 = t2412 - t2413 - t672 - t2292;
+  const double t2415 = t2411 + t673*t2407 + t2408;
+  const double t2416 = t2411 + t2408;
+  const double t2417 = t546*k84;
+  const double t2418 = t2332*k25 - (t546*t2251 + t664*t2417);
+  const double t2419 = t664*(k25*t671) + t839 + t665*t2417;
+  const double t2420 = t2313 + (t2419*c_HL_KFE - t2311) + s_HL_KFE*t2418 - t2410*k88;
+  const double t2421 = (t2332 + t546*t671)*k66;
+  const double t2422 = k87*t2421 + s_HL_KFE*t2419 + t2312 - ((t2297 + (t2413 - t2412))*k88 + c_HL_KFE*t2418);
+  const double t2423 = k84*t665 + t2417 - t2202*k66;
+  const double t2424 = t546*k91;
+  const double t2425 = s_HL_HFE*t2410;
+  const double t2426 = t2410*c_HL_HFE;
+  const double t2427 = t2414*c_HL_HFE;
+  const double t2428 = s_HL_HFE*t2414;
+  const double t2429 = -s_HL_HFE*t2420 + k62*(t2425 - t2427);
+  const double t2430 = -t2425 + t2427;
+  const double t2431 = k62*(t2426 + t2428) - t2420*c_HL_HFE + s_HL_HFE*t2422;
+  const double t2432 = -t2428 - t2426;
+  const double t2433 = -t2422*c_HL_HFE;
+  const double t2434 = -(t2415*t948 + t947*t2407 + (t2429 + t2433));
+  const double t2435 = c_HL_HAA*t2421 + t2430*s_HL_HAA;
+  const double t2436 = c_HL_HAA*t2430;
+  const double t2437 = t2421*s_HL_HAA;
+  const double t2438 = t1304*t2407 - t2415*t767 - (t2435*k86 - (k85*t2432 + t2416*s_HL_HAA) + t2431*c_HL_HAA)
+      - t942*t2434;
+  const double t2439 = t2436 - t2437;
+  const double t2440 = t1306*t2407 + c_HL_HAA*t2416 - t2439*k86 - t2415*t1018 + t2431*s_HL_HAA - t1021*t2434
+      - t2438*t995;
+  const double t2441 = -(t2438*t1053 + (t1307*t2407 + t1078*t2415 + (t2429 + t2433 - t2439*k85) + t2434*t1084)
+                         + t2440*t1059);
+  const double t2442 = -((-t2436 + t2437) + t2407*t1305 + t663*t2415 + t2434*t1113 + t766*t2438 + t2440*t1007
+                         + t2441*t1109);
+  const double t2443 = t1303*t2407 - t2435 - t1181*t2415 - t2434*t1176 - t2438*t1126 - t2440*t1145 - t1147*t2441
+      - t2442*t1173;
+  const double t2444 = -(t1308*t2407 + t2432 + t2415*t1241 + t2434*t1248 + t2438*t1211 + t1214*t2440 + t2441*t1220
+                         + t2442*t1222 + t2443*t1239)*t1255;
+  const double t2445 = -t1239*t2444 + t2443*t1238;
+  const double t2446 = t2442*t1172 - t1222*t2444 - t2445*t1173;
+  const double t2447 = t1099*t2441 - t2444*t1220 - t1147*t2445 - t1109*t2446;
+  const double t2448 = t2440*t1006 - t1214*t2444 - t2445*t1145 - t1007*t2446 - t2447*t1059;
+  const double t2449 = t2438*t765 - t2444*t1211 - t2445*t1126 - t766*t2446 - t1053*t2447 - t2448*t995;
+  const double t2450 = t2434*t1299 - t1248*t2444 - t2445*t1176 - t1113*t2446 - t1084*t2447 - t1021*t2448 - t942*t2449;
+  const double t2451 = t1301*t2415 - t1241*t2444 - t2445*t1181 - t663*t2446 - t1078*t2447 - t1018*t2448 - t2449*t767
+      - t2450*t948;
+  dqdd_dq[266] = t1308*t2444 - k60*t2407 - t2445*t1303 + t1305*t2446 + t1307*t2447 - t1306*t2448 - t1304*t2449
+      + t947*t2450 - t673*t2451;  // (14, 14)
+  dqdd_dq[230] = t2450;  // (12, 14)
+  dqdd_dq[248] = t2451;  // (13, 14)
+  dqdd_dq[14] = t2444;  // (0, 14)
+  dqdd_dq[32] = t2445;  // (1, 14)
+  dqdd_dq[50] = t2446;  // (2, 14)
+  dqdd_dq[68] = t2447;  // (3, 14)
+  dqdd_dq[86] = t2448;  // (4, 14)
+  dqdd_dq[104] = t2449;  // (5, 14)
+  const double t2452 = c_HR_HFE*t457;
+  const double t2453 = s_HR_HFE*t457;
+  const double t2454 = s_HR_KFE*t2452 + t2453*c_HR_KFE;
+  const double t2455 = -t2452*c_HR_KFE + s_HR_KFE*t2453;
+  const double t2456 = t2455*t426;
+  const double t2457 = t2454*t421;
+  const double t2458 = t1261*s_HR_HAA + c_HR_HAA*t1260;
+  const double t2459 = s_HR_HAA*t1260;
+  const double t2460 = t2458 - t412;
+  const double t2461 = t2458 + t411*qd[15];
+  const double t2462 = t1321 + (t2460 + t1314);
+  const double t2463 = t2460 + t1314;
+  const double t2464 = k67*t2462 + t429;
+  const double t2465 = t464 + t2462*k40;
+  const double t2466 = t2453*qd[16] - c_HR_HFE*t2461;
+  const double t2467 = t411*t413 + t2461;
+  const double t2468 = -k63*t2467;
+  const double t2469 = -c_HR_HFE*t2468;
+  const double t2470 = t2468*s_HR_HFE;
+  const double t2471 = t410*t411 + t457*t457;
+  const double t2472 = t1273*c_HR_HAA;
+  const double t2473 = t1273*s_HR_HAA;
+  const double t2474 = t1275*s_HR_HAA;
+  const double t2475 = t1275*c_HR_HAA;
+  const double t2476 = t2472 + t2474;
+  const double t2477 = -t2474;
+  const double t2478 = -t2472;
+  const double t2479 = t2476 + t455;
+  const double t2480 = k63*t2471 + t2476;
+  const double t2481 = s_HR_HFE*t2480;
+  const double t2482 = c_HR_HFE*t2480;
+  const double t2483 = c_HR_HAA*t1261;
+  const double t2484 = k77*t1261;
+  const double t2485 = t2483 - (t2459 + t458);
+  const double t2486 = t458 + t2459 - t2483;
+  const double t2487 = t492 + t1276 + t2484 - k63*t2486;
+  const double t2488 = t2452*qd[16] + s_HR_HFE*t2461;
+  const double t2489 = k136*t419;
+  const double t2490 = -k76*t2452 - k79*t411;
+  const double t2491 = ((t411*k76 - k79*t2452)*t419 + t2453*t501 + k79*(t2485 + t416*t2453) - t2466*k76
+                        + (t2469 + t2481))*c_HR_KFE + s_HR_KFE*(t2489*t2453 - t437*t2490 - t471*t411 - k76*t2488
+      + (t2470 + t2482));
+  const double t2492 = (t411*t426 + t2454*t436)*k47 + (k29*(t2456 + t2457)
+                                                       + (k67*t2491 + k40*(t2466*c_HR_KFE + t2454*qd[17]
+      + s_HR_KFE*t2488)));
+  const double t2493 = k67*(t2485 + (t2456 + t2457));
+  const double t2494 = t2492 + t2485*k57;
+  const double t2495 = t2464*c_HR_KFE;
+  const double t2496 = t2495 + (t518 + k7*t2463);
+  const double t2497 = s_HR_KFE*t2464;
+  const double t2498 = k65*t2463 + t516 + t2497;
+  const double t2499 = -t2495 + t440;
+  const double t2500 = t2496*s_HR_HFE;
+  const double t2501 = c_HR_HFE*t2496;
+  const double t2502 = c_HR_HFE*t2498;
+  const double t2503 = -s_HR_HFE*t2498;
+  const double t2504 = t2455*qd[17] - t2488*c_HR_KFE + s_HR_KFE*t2466;
+  const double t2505 = k67*t2504;
+  const double t2506 = k67*(t2455*t436 + t411*t421);
+  const double t2507 = (t2500 + (k80*t1322 + t809[1]) + t2502)
+      + (t2505 + (t496*k129 + k7*t411*t416 + t2506 + k65*(t2466 + (t411*t419 + t437*t2453))
+                  + (t437*t2452 + t2488)*k36));
+  const double t2508 = t437*t411;
+  const double t2509 = (t2454*t426 + t436*t411)*k137;
+  const double t2510 = t2509*c_HR_KFE;
+  const double t2511 = s_HR_KFE*t2509;
+  const double t2512 = k65*t2452;
+  const double t2513 = k7*t2453;
+  const double t2514 = t2512 + t2513;
+  const double t2515 = s_HR_KFE*t2493;
+  const double t2516 = t2493*c_HR_KFE;
+  const double t2517 = t2508*k119 + t419*t2514 + t2453*t513 + t2510 + t2485*k65 + t2515;
+  const double t2518 = t416*t2514 - k138*t2508 - t2452*t513 - t2511 + t2485*k7 + t2516;
+  const double t2519 = t2511 - t2516;
+  const double t2520 = c_HR_HFE*t2517;
+  const double t2521 = -s_HR_HFE*t2517;
+  const double t2522 = t2518*s_HR_HFE;
+  const double t2523 = c_HR_HFE*t2518;
+  const double t2524 = t2467*k75 + t2521 + t2523;
+  const double t2525 = t2520 + k75*t2471 + t2522;
+  const double t2526 = t2520 + t2522;
+  const double t2527 = c_HR_HFE*t2486;
+  const double t2528 = s_HR_HFE*t1322;
+  const double t2529 = t467 - t2527 + t2528;
+  const double t2530 = t2527 - t467 - t2528;
+  const double t2531 = s_HR_KFE*t2529;
+  const double t2532 = c_HR_HFE*t1322 + s_HR_HFE*t2486;
+  const double t2533 = t2532 + t459;
+  const double t2534 = t2529*c_HR_KFE + t503 + s_HR_KFE*t2533;
+  const double t2535 = t417*qd[16] + t2532;
+  const double t2536 = t2533*c_HR_KFE;
+  const double t2537 = t2531 + t466 - t2536;
+  const double t2538 = t2537*k25 + t462 + k67*(t474 + t2477 + t2478 + k79*t2533);
+  const double t2539 = t2477 + t2478;
+  const double t2540 = k67*t2537;
+  const double t2541 = t781[1] + t779[1] + t774[1] + t783[1] + t487 + t2529*k65 + t2533*k36 + t2540;
+  const double t2542 = t2507*s_HR_HAA + c_HR_HAA*(-t2525 + t2541);
+  const double t2543 = c_HR_HAA*t2507 + (t2525 - t2541)*s_HR_HAA;
+  const double t2544 = (s_HR_HFE*k23 - c_HR_HFE*k71)*t457 + k69*t411;
+  const double t2545 = t411*k19 + t2453*k71;
+  const double t2546 = (((-t416*t2544 + t480*t2452) + ((t2492 + k65*(t2470 + t2482))
+                                                       + (-k69*t2488 + (t419*t2545 + t484*t2453)))) + t2485*k139)
+      + k7*(t2469 + t2481);
+  const double t2547 = -k79*t2519 + k52*t2466;
+  const double t2548 = t2494*t507 - (t2546 + t2547);
+  const double t2549 = -t2475 + t2473;
+  const double t2550 = t2475 - t496*k140 - t2473;
+  const double t2551 = t497 - k63*t1322 + t2549;
+  const double t2552 = s_HR_HFE*t2487 + c_HR_HFE*t2551;
+  const double t2553 = c_HR_HFE*t2487;
+  const double t2554 = s_HR_HFE*t2551;
+  const double t2555 = t476 - t2533*k76 + t2552;
+  const double t2556 = -t2553;
+  const double t2557 = t502 + t2556 - t2529*k76 + k79*t2463 + t2554;
+  const double t2558 = t2462*k57 - k69*t2533 + (k52*t2529 + (t896[1] + t890[1] + t506 + k81*t1322) - k43*t2463)
+      + t2534*k40 + (k65*t2552 + k7*(t2556 + t2554)) + k67*(t2557*c_HR_KFE + s_HR_KFE*t2555) - k79*t2499;
+  const double t2559 = k67*(-s_HR_KFE*t2557 + t2555*c_HR_KFE);
+  const double t2560 = -t2554;
+  const double t2561 = k43*t411 + t457*(s_HR_HFE*k69 + c_HR_HFE*k52);
+  const double t2562 = t411*k57 + t2455*k40;
+  const double t2563 = k67*(k141*t2453*t419 + t496*k140 + t416*t2490 - t471*t2452 + t2549 + k79*t2488)
+      - (t2562*t421 + k122*t411*t436 + t2455*t461) + t2504*k25;
+  const double t2564 = t436*k25 + t461;
+  const double t2565 = (t411*k25 + t2562)*t426 + t2454*t2564 + t2485*k40;
+  const double t2566 = t2485*k69 + (t437*t2545 - t416*t2561 + t484*t411 + t477*t2452) + k7*t2550 - s_HR_KFE*t2565
+      + (t2510 + t2515)*k76 + (k23*t2488 + t2466*k71) + (t2505 + t2506)*k79 - t2563*c_HR_KFE;
+  const double t2567 = t437*t2544 - t2561*t419 - t477*t2453 + t480*t411 + k52*t2485 + k65*t2550 + t2565*c_HR_KFE
+      - k71*t2488 + t2519*k76 - s_HR_KFE*t2563;
+  const double t2568 = t2485 + t413*t457;
+  const double t2569 = t411*k82;
+  const double t2570 = t2558 - (k63*(t2521 + t2523) + (k83*t2461 + (t411*t848[1] - t457*t2569)) - c_HR_HFE*t2567
+                                - s_HR_HFE*t2566);
+  const double t2571 = t2546 + (k83*t413*t457 + t410*t2569 - t2308 + t2547);
+  const double t2572 = c_HR_HFE*t2566;
+  const double t2573 = t2567*s_HR_HFE;
+  const double t2574 = t2539*k80 + (k83*t2471 + t2568*k82) + k63*t2526 - t2573 + t2572 - t2494*t511 - t2548*t509;
+  const double t2575 = -s_HR_KFE*t2465 - t2538*c_HR_KFE;
+  const double t2576 = t2529*k71 + t485 + (k69*t2463 + k7*t2479) + k23*t2533 + (t2540 + t487)*k79 + (t441 + t2497)*k76
+      + t2575;
+  const double t2577 = s_HR_KFE*t2538;
+  const double t2578 = t2465*c_HR_KFE;
+  const double t2579 = k52*t2463 + t481 + k65*t2479 - k71*t2533 + t2578 + t2499*k76 - t2577;
+  const double t2580 = s_HR_HFE*t2576;
+  const double t2581 = c_HR_HFE*t2579;
+  const double t2582 = -t2580 - t2581;
+  const double t2583 = t2582 + (k63*(t2501 + t2503) + (k83*t2486 + (t2308 + t838[1]) + (t2484 + t1276)*k80));
+  const double t2584 = t1320*t2494 - t2548*t954 - (c_HR_HAA*t2570 - k77*t2524 + t2543*k78 + (t2583 + t2571)*s_HR_HAA)
+      - t938*t2574;
+  const double t2585 = t2494*t1316 + t2570*s_HR_HAA + k78*t2542 - t2548*t1024 + (-t2583 - t2571)*c_HR_HAA - t2574*t1027
+      - t2584*t995;
+  const double t2586 = -(t1081*t2574 + (t2548*t1082 + (t2494*t1317
+                                                       + (k77*t2542 + (k81*t2568 + k50*t2471 + t2539*k75 - k63*t2526
+      + t2573 - t2572)))) + t1053*t2584 + t2585*t1059);
+  const double t2587 = -(t766*t2584 + (t2548*t956 + (t2494*t1315 + t2542) + t2574*t627) + t2585*t1007 + t2586*t1109);
+  const double t2588 = t1318*t2494 - t2543 - t2548*t1182 - t407*t2574 - t1126*t2584 - t2585*t1145 - t1147*t2586
+      - t2587*t1173;
+  const double t2589 = (t2494*t1319 - t2524 - t2548*t1251 - t2574*t1243 - t2584*t1211 - t1214*t2585 - t2586*t1220
+                        - t1222*t2587 - t2588*t1239)*t1255;
+  const double t2590 = t2588*t1238 - t2589*t1239;
+  const double t2591 = t2587*t1172 - t2589*t1222 - t2590*t1173;
+  const double t2592 = t2586*t1099 - t2589*t1220 - t1147*t2590 - t2591*t1109;
+  const double t2593 = t2585*t1006 - t1214*t2589 - t2590*t1145 - t1007*t2591 - t2592*t1059;
+  const double t2594 = t2584*t765 - t2589*t1211 - t2590*t1126 - t766*t2591 - t1053*t2592 - t2593*t995;
+  const double t2595 = t2574*t1311 - t2589*t1243 - t407*t2590 - t2591*t627 - t1081*t2592 - t2593*t1027 - t938*t2594;
+  const double t2596 = t2548*t1313 - t2589*t1251 - t2590*t1182 - t956*t2591 - t1082*t2592 - t2593*t1024 - t2594*t954
+      - t509*t2595;
+  dqdd_dq[321] = t1315*t2591 - (k61*t2494 + t2589*t1319 + t1318*t2590) + t2592*t1317 - t2593*t1316 - t1320*t2594
+      + t2595*t511 - t2596*t507;  // (17, 15)
+  dqdd_dq[285] = t2595;  // (15, 15)
+  dqdd_dq[303] = t2596;  // (16, 15)
+  dqdd_dq[15] = t2589;  // (0, 15)
+  dqdd_dq[33] = t2590;  // (1, 15)
+  dqdd_dq[51] = t2591;  // (2, 15)
+  dqdd_dq[69] = t2592;  // (3, 15)
+  dqdd_dq[87] = t2593;  // (4, 15)
+  dqdd_dq[105] = t2594;  // (5, 15)
+  const double t2597 = k7*t417 - t419*k65;
+  const double t2598 = t424*t421 + t426*t427;
+  const double t2599 = k67*t2598;
+  const double t2600 = t489*t424 + t2598*k29;
+  const double t2601 = t2599*c_HR_KFE;
+  const double t2602 = s_HR_KFE*t2599;
+  const double t2603 = t426*k137;
+  const double t2604 = t2603*t424;
+  const double t2605 = t423*t2603;
+  const double t2606 = s_HR_KFE*t2604;
+  const double t2607 = t416*t2597 + t514 - t2606 + t2601;
+  const double t2608 = -t2601 + t2606;
+  const double t2609 = t2604*c_HR_KFE;
+  const double t2610 = t2597*t419 + t417*t513 + t2609 + t2602;
+  const double t2611 = c_HR_HFE*t2607 - s_HR_HFE*t2610 - t2500 - t2502;
+  const double t2612 = t2501 + (s_HR_HFE*t2607 + c_HR_HFE*t2610) + t2503;
+  const double t2613 = t419*k76;
+  const double t2614 = s_HR_KFE*(t2560 + (t2553 + (t2489*t417 - t437*t2613) - t2530*k76))
+      + (t417*t501 + (t416*t417 + t419*t419)*k79 - t2535*k76 + t2552)*c_HR_KFE;
+  const double t2615 = k40*(t2535*c_HR_KFE + (t2530*s_HR_KFE + qd[17]*t424)) + k67*t2614;
+  const double t2616 = t2615 + t2600;
+  const double t2617 = k40*t427;
+  const double t2618 = t426*t2617 + t424*t2564;
+  const double t2619 = k69*t417 + k19*t419;
+  const double t2620 = t417*k71;
+  const double t2621 = s_HR_KFE*t2535 + (qd[17]*t427 - t2530*c_HR_KFE);
+  const double t2622 = (t416*t2613 + t419*(t471 + k141*t417) + t2530*k79)*k67 - (t421*t2617 + t461*t427) + t2621*k25;
+  const double t2623 = k67*t2621;
+  const double t2624 = t437*t2620 - t416*t2619 + t478 - s_HR_KFE*t2618 + (t2602 + t2609)*k76 + t2530*k23 + t2535*k71
+      - t2622*c_HR_KFE + k79*(t2623 + t488);
+  const double t2625 = t2623 + (t437*(k65*t417 + t512) + t488 + t2530*k36 + t2535*k65);
+  const double t2626 = c_HR_HFE*t2624;
+  const double t2627 = t482 + k23*t417;
+  const double t2628 = t484*t417 - t416*t2627 + (t2620 - t480)*t419 + t2600 - k79*t2608 - t2530*k69 + k52*t2535
+      + k65*(t2560 + t2553) + k7*t2552 + t2615;
+  const double t2629 = t437*t2627 - t419*t2619 - t477*t417 + t2618*c_HR_KFE + t2608*k76 - t2530*k71 - s_HR_KFE*t2622;
+  const double t2630 = s_HR_HFE*(-t2624 + t2579) + k63*t2611 + c_HR_HFE*(-t2629 - t2576);
+  const double t2631 = s_HR_HFE*t2629;
+  const double t2632 = t2616*t507 - t2628;
+  const double t2633 = t2582 + (t2626 - t2631) + (t2612*k63 - t2616*t511) - t509*t2632;
+  const double t2634 = t2612*s_HR_HAA + t2625*c_HR_HAA;
+  const double t2635 = -t2612*c_HR_HAA + t2625*s_HR_HAA;
+  const double t2636 = t1320*t2616 - t954*t2632 - (t2628*s_HR_HAA - k77*t2611 + t2634*k78 - c_HR_HAA*t2630)
+      - t938*t2633;
+  const double t2637 = k78*t2635 + (t2616*t1316 - t2628*c_HR_HAA) - t1024*t2632 - t2630*s_HR_HAA - t2633*t1027
+      - t2636*t995;
+  const double t2638 = -(t2616*t1317 + t1082*t2632 + (t2581 + (t2631 - t2626) + (t2580 - t2612*k63) + k77*t2635)
+                         + t1081*t2633 + t1053*t2636 + t2637*t1059);
+  const double t2639 = -(t2637*t1007 + (t766*t2636 + (t2616*t1315 + t2635 + t956*t2632 + t2633*t627)) + t2638*t1109);
+  const double t2640 = t1318*t2616 - t2634 - t1182*t2632 - t407*t2633 - t1126*t2636 - t2637*t1145 - t1147*t2638
+      - t2639*t1173;
+  const double t2641 = (t2616*t1319 - t2611 - t1251*t2632 - t2633*t1243 - t2636*t1211 - t1214*t2637 - t2638*t1220
+                        - t1222*t2639 - t2640*t1239)*t1255;
+  const double t2642 = -t1239*t2641 + t2640*t1238;
+  const double t2643 = t2639*t1172 - t1222*t2641 - t1173*t2642;
+  const double t2644 = t2638*t1099 - t2641*t1220 - t1147*t2642 - t2643*t1109;
+  const double t2645 = t2637*t1006 - t1214*t2641 - t2642*t1145 - t2643*t1007 - t1059*t2644;
+  const double t2646 = t2636*t765 - t1211*t2641 - t1126*t2642 - t2643*t766 - t1053*t2644 - t2645*t995;
+  const double t2647 = t2633*t1311 - t1243*t2641 - t407*t2642 - t2643*t627 - t1081*t2644 - t2645*t1027 - t938*t2646;
+  const double t2648 = t1313*t2632 - t2641*t1251 - t1182*t2642 - t2643*t956 - t1082*t2644 - t2645*t1024 - t2646*t954
+      - t509*t2647;
+  dqdd_dq[322] = t2643*t1315 - (t1319*t2641 + k61*t2616 + t1318*t2642) + t1317*t2644 - t2645*t1316 - t2646*t1320
+      + t2647*t511 - t507*t2648;  // (17, 16)
+  dqdd_dq[286] = t2647;  // (15, 16)
+  dqdd_dq[304] = t2648;  // (16, 16)
+  dqdd_dq[16] = t2641;  // (0, 16)
+  dqdd_dq[34] = t2642;  // (1, 16)
+  dqdd_dq[52] = t2643;  // (2, 16)
+  dqdd_dq[70] = t2644;  // (3, 16)
+  dqdd_dq[88] = t2645;  // (4, 16)
+  dqdd_dq[106] = t2646;  // (5, 16)
+  const double t2649 = s_HR_KFE*t2605;
+  const double t2650 = t426*t426 + t423*t421;
+  const double t2651 = (t423*t489 + t2650*k29) + (qd[17]*t423 - t2531 + t2536)*k40;
+  const double t2652 = k67*t2650;
+  const double t2653 = t2495 + (t517 + c_HR_KFE*t2605 + s_HR_KFE*t2652);
+  const double t2654 = c_HR_KFE*t2652;
+  const double t2655 = t2654 - (t2649 + t441) - t2497;
+  const double t2656 = t2649 - t2654 + t441 + t2497;
+  const double t2657 = c_HR_HFE*t2655 - s_HR_HFE*t2653;
+  const double t2658 = c_HR_HFE*t2653 + s_HR_HFE*t2655;
+  const double t2659 = t2559 + t2651;
+  const double t2660 = t2651 - k79*t2656 + t2559;
+  const double t2661 = t507*t2659 - t2660;
+  const double t2662 = k40*t426;
+  const double t2663 = t2662*t426 + t423*t2564;
+  const double t2664 = t2534*k25 - (t463 + t2662*t421);
+  const double t2665 = c_HR_KFE*t2663 - s_HR_KFE*t2664 + t2656*k76 + t2575;
+  const double t2666 = k67*(t436*t426 + t2534);
+  const double t2667 = t2577 + k79*t2666 + (t2653*k76 - (t2578 + s_HR_KFE*t2663 + t2664*c_HR_KFE));
+  const double t2668 = t2665*s_HR_HFE;
+  const double t2669 = k63*t2657 - s_HR_HFE*t2667 - c_HR_HFE*t2665;
+  const double t2670 = c_HR_HFE*t2667;
+  const double t2671 = t2670 - t2668 + (k63*t2658 - t2659*t511) - t2661*t509;
+  const double t2672 = s_HR_HAA*t2658 + c_HR_HAA*t2666;
+  const double t2673 = t2666*s_HR_HAA - c_HR_HAA*t2658;
+  const double t2674 = t1320*t2659 - t2661*t954 - t938*t2671
+      - (s_HR_HAA*t2660 - t2657*k77 + t2672*k78 - t2669*c_HR_HAA);
+  const double t2675 = t2673*k78 - t2661*t1024 + (t2659*t1316 - c_HR_HAA*t2660) - t2669*s_HR_HAA - t2671*t1027
+      - t995*t2674;
+  const double t2676 = -(t2661*t1082 + t1317*t2659 + (t2673*k77 - t2670 + (t2668 - k63*t2658)) + t1081*t2671
+                         + t1053*t2674 + t1059*t2675);
+  const double t2677 = -(t1007*t2675 + (t2673 + t1315*t2659 + t2661*t956 + t2671*t627 + t766*t2674) + t2676*t1109);
+  const double t2678 = t1318*t2659 - t2672 - t2661*t1182 - t407*t2671 - t1126*t2674 - t2675*t1145 - t1147*t2676
+      - t2677*t1173;
+  const double t2679 = (t1319*t2659 - t2657 - t2661*t1251 - t2671*t1243 - t1211*t2674 - t1214*t2675 - t2676*t1220
+                        - t2677*t1222 - t1239*t2678)*t1255;
+  const double t2680 = t1238*t2678 - t2679*t1239;
+  const double t2681 = t2677*t1172 - t2679*t1222 - t2680*t1173;
+  const double t2682 = t1099*t2676 - t2679*t1220 - t1147*t2680 - t1109*t2681;
+  const double t2683 = t1006*t2675 - t1214*t2679 - t2680*t1145 - t1007*t2681 - t2682*t1059;
+  const double t2684 = t765*t2674 - t2679*t1211 - t2680*t1126 - t766*t2681 - t1053*t2682 - t995*t2683;
+  const double t2685 = t2671*t1311 - t2679*t1243 - t407*t2680 - t627*t2681 - t1081*t2682 - t1027*t2683 - t938*t2684;
+  const double t2686 = t2661*t1313 - t2679*t1251 - t2680*t1182 - t956*t2681 - t1082*t2682 - t1024*t2683 - t954*t2684
+      - t2685*t509;
+  dqdd_dq[323] = t2685*t511 + (t1315*t2681 - (t2679*t1319 + k61*t2659 + t1318*t2680) + t1317*t2682 - t2683*t1316
+                               - t1320*t2684) - t2686*t507;  // (17, 17)
+  dqdd_dq[287] = t2685;  // (15, 17)
+  dqdd_dq[305] = t2686;  // (16, 17)
+  dqdd_dq[17] = t2679;  // (0, 17)
+  dqdd_dq[35] = t2680;  // (1, 17)
+  dqdd_dq[53] = t2681;  // (2, 17)
+  dqdd_dq[71] = t2682;  // (3, 17)
+  dqdd_dq[89] = t2683;  // (4, 17)
+  dqdd_dq[107] = t2684;  // (5, 17)
+  const double t2687 = -(t953*t2080 + (t2079*t1025 + (t60*t2075 + t2076*t1174 + t2077*t1114 + t1076*t2078)));
+  dqdd_dq[117] = t2687;  // (6, 9)
+  const double t2688 = -(t1174*t2135 + t60*t2134 + t2136*t1114 + t1076*t2137 + t2138*t1025 + t2139*t953);
+  dqdd_dq[118] = t2688;  // (6, 10)
+  const double t2689 = -(t1174*t2177 + t60*t2176 + t2178*t1114 + t2179*t1076 + t1025*t2180 + t953*t2181);
+  dqdd_dq[119] = t2689;  // (6, 11)
+  const double t2690 = -(t1025*t2342 + (t1174*t2339 + t60*t2338 + t2340*t1114 + t1076*t2341) + t953*t2343);
+  dqdd_dq[120] = t2690;  // (6, 12)
+  const double t2691 = -(t2400*t1114 + (t1174*t2399 + t2398*t60) + t1076*t2401 + t2402*t1025 + t953*t2403);
+  dqdd_dq[121] = t2691;  // (6, 13)
+  const double t2692 = -(t60*t2444 + t1174*t2445 + t1114*t2446 + t1076*t2447 + t2448*t1025 + t953*t2449);
+  dqdd_dq[122] = t2692;  // (6, 14)
+  const double t2693 = -(t2589*t60 + t1174*t2590 + t2591*t1114 + t1076*t2592 + t2593*t1025 + t953*t2594);
+  dqdd_dq[123] = t2693;  // (6, 15)
+  const double t2694 = -(t2643*t1114 + (t1174*t2642 + t60*t2641) + t1076*t2644 + t2645*t1025 + t953*t2646);
+  dqdd_dq[124] = t2694;  // (6, 16)
+  const double t2695 = -(t953*t2684 + (t60*t2679 + t1174*t2680 + t1114*t2681 + t1076*t2682 + t1025*t2683));
+  dqdd_dq[125] = t2695;  // (6, 17)
+  const double t2696 = -(t1240*t2075 + t2076*t1180 + t2077*t527 + t2078*t1077 + t1023*t2079 + t768*t2080 + t2687*t188);
+  dqdd_dq[153] = t2075*t1249 - t2076*t1178 + t2077*t1110 + t2078*t1080 - t2079*t1020 - t939*t2080 + t2687*t252
+      - t174*t2696;  // (8, 9)
+  dqdd_dq[135] = t2696;  // (7, 9)
+  const double t2697 = -(t1023*t2138 + (t1180*t2135 + t1240*t2134 + t2136*t527 + t2137*t1077) + t2139*t768
+                         + t2688*t188);
+  dqdd_dq[154] = t1110*t2136 + (t2134*t1249 - t2135*t1178) + t2137*t1080 - t2138*t1020 - t2139*t939 + t2688*t252
+      - t2697*t174;  // (8, 10)
+  dqdd_dq[136] = t2697;  // (7, 10)
+  const double t2698 = -(t1180*t2177 + t1240*t2176 + t2178*t527 + t2179*t1077 + t1023*t2180 + t768*t2181 + t2689*t188);
+  dqdd_dq[155] = t2176*t1249 - t2177*t1178 + t2178*t1110 + t2179*t1080 - t1020*t2180 - t939*t2181 + t2689*t252
+      - t2698*t174;  // (8, 11)
+  dqdd_dq[137] = t2698;  // (7, 11)
+  const double t2699 = -(t2341*t1077 + (t1180*t2339 + t2338*t1240 + t2340*t527) + t1023*t2342 + t768*t2343
+                         + t2690*t188);
+  dqdd_dq[156] = t1110*t2340 + (t2338*t1249 - t2339*t1178) + t2341*t1080 - t2342*t1020 - t939*t2343 + t2690*t252
+      - t2699*t174;  // (8, 12)
+  dqdd_dq[138] = t2699;  // (7, 12)
+  const double t2700 = -(t768*t2403 + (t2398*t1240 + t1180*t2399 + t2400*t527 + t2401*t1077 + t1023*t2402)
+                         + t2691*t188);
+  dqdd_dq[157] = t1110*t2400 + (t2398*t1249 - t1178*t2399) + t2401*t1080 - t2402*t1020 - t2403*t939 + t2691*t252
+      - t2700*t174;  // (8, 13)
+  dqdd_dq[139] = t2700;  // (7, 13)
+  const double t2701 = -(t2447*t1077 + (t2446*t527 + (t1240*t2444 + t1180*t2445)) + t1023*t2448 + t768*t2449
+                         + t2692*t188);
+  dqdd_dq[158] = t2447*t1080 + (t1110*t2446 + (t1249*t2444 - t2445*t1178)) - t2448*t1020 - t2449*t939 + t2692*t252
+      - t2701*t174;  // (8, 14)
+  dqdd_dq[140] = t2701;  // (7, 14)
+  const double t2702 = -(t1023*t2593 + (t2592*t1077 + (t2591*t527 + (t2589*t1240 + t1180*t2590))) + t768*t2594
+                         + t188*t2693);
+  dqdd_dq[159] = t2592*t1080 + (t2589*t1249 - t2590*t1178 + t1110*t2591) - t2593*t1020 - t2594*t939 + t2693*t252
+      - t174*t2702;  // (8, 15)
+  dqdd_dq[141] = t2702;  // (7, 15)
+  const double t2703 = -(t2694*t188 + (t1180*t2642 + t1240*t2641 + t2643*t527 + t2644*t1077 + t1023*t2645
+                                       + t2646*t768));
+  dqdd_dq[160] = t1249*t2641 - t1178*t2642 + t2643*t1110 + t1080*t2644 - t2645*t1020 - t2646*t939 + t2694*t252
+      - t174*t2703;  // (8, 16)
+  dqdd_dq[142] = t2703;  // (7, 16)
+  const double t2704 = -(t1023*t2683 + (t2681*t527 + (t1180*t2680 + t1240*t2679) + t2682*t1077) + t768*t2684
+                         + t2695*t188);
+  dqdd_dq[161] = t2679*t1249 - t2680*t1178 + t1110*t2681 + t2682*t1080 - t2683*t1020 - t939*t2684 + t2695*t252
+      - t2704*t174;  // (8, 17)
+  dqdd_dq[143] = t2704;  // (7, 17)
+  const double t2705 = -(t1822*t1247 + t1823*t1177 + t662*t1824 + t1075*t1825 + t1826*t1022 + t1827*t952);
+  dqdd_dq[168] = t2705;  // (9, 6)
+  const double t2706 = -(t1247*t1880 + t1177*t1881 + t662*t1882 + t1075*t1883 + t1022*t1884 + t1885*t952);
+  dqdd_dq[169] = t2706;  // (9, 7)
+  const double t2707 = -(t1177*t1917 + t1247*t1916 + t662*t1918 + t1919*t1075 + t1022*t1920 + t1921*t952);
+  dqdd_dq[170] = t2707;  // (9, 8)
+  const double t2708 = -(t662*t2340 + (t2339*t1177 + t2338*t1247) + t1075*t2341 + t1022*t2342 + t952*t2343);
+  dqdd_dq[174] = t2708;  // (9, 12)
+  const double t2709 = -(t662*t2400 + (t1177*t2399 + t2398*t1247) + t1075*t2401 + t1022*t2402 + t2403*t952);
+  dqdd_dq[175] = t2709;  // (9, 13)
+  const double t2710 = -(t1075*t2447 + (t662*t2446 + (t2445*t1177 + t2444*t1247)) + t1022*t2448 + t2449*t952);
+  dqdd_dq[176] = t2710;  // (9, 14)
+  const double t2711 = -(t2594*t952 + (t662*t2591 + (t2590*t1177 + t2589*t1247) + t1075*t2592 + t1022*t2593));
+  dqdd_dq[177] = t2711;  // (9, 15)
+  const double t2712 = -(t1177*t2642 + t1247*t2641 + t662*t2643 + t1075*t2644 + t1022*t2645 + t2646*t952);
+  dqdd_dq[178] = t2712;  // (9, 16)
+  const double t2713 = -(t662*t2681 + (t2679*t1247 + t2680*t1177) + t1075*t2682 + t1022*t2683 + t952*t2684);
+  dqdd_dq[179] = t2713;  // (9, 17)
+  const double t2714 = -(t1826*t1026 + (t1242*t1822 + t1823*t265 + t1824*t621 + t1825*t1074) + t941*t1827 + t656*t2705);
+  dqdd_dq[204] = t1824*t1029 + (t1250*t1822 - t1823*t1179) - t1083*t1825 - t1826*t1019 - t1827*t940 - t2705*t628
+      - t2714*t344;  // (11, 6)
+  dqdd_dq[186] = t2714;  // (10, 6)
+  const double t2715 = -(t1026*t1884 + (t1882*t621 + (t1881*t265 + t1242*t1880) + t1074*t1883) + t1885*t941
+                         + t2706*t656);
+  dqdd_dq[205] = t1882*t1029 + (t1250*t1880 - t1881*t1179) - t1083*t1883 - t1019*t1884 - t1885*t940 - t2706*t628
+      - t2715*t344;  // (11, 7)
+  dqdd_dq[187] = t2715;  // (10, 7)
+  const double t2716 = -(t1242*t1916 + t1917*t265 + t1918*t621 + t1919*t1074 + t1026*t1920 + t1921*t941 + t2707*t656);
+  dqdd_dq[206] = t1918*t1029 + (t1250*t1916 - t1917*t1179) - t1919*t1083 - t1019*t1920 - t1921*t940 - t2707*t628
+      - t2716*t344;  // (11, 8)
+  dqdd_dq[188] = t2716;  // (10, 8)
+  const double t2717 = -(t2339*t265 + t1242*t2338 + t2340*t621 + t2341*t1074 + t1026*t2342 + t941*t2343 + t656*t2708);
+  dqdd_dq[210] = t2338*t1250 - t2339*t1179 + t2340*t1029 - t1083*t2341 - t1019*t2342 - t940*t2343 - t628*t2708
+      - t2717*t344;  // (11, 12)
+  dqdd_dq[192] = t2717;  // (10, 12)
+  const double t2718 = -(t2398*t1242 + t265*t2399 + t621*t2400 + t2401*t1074 + t1026*t2402 + t2403*t941 + t656*t2709);
+  dqdd_dq[211] = t1029*t2400 + (t2398*t1250 - t1179*t2399) - t1083*t2401 - t2402*t1019 - t2403*t940 - t628*t2709
+      - t2718*t344;  // (11, 13)
+  dqdd_dq[193] = t2718;  // (10, 13)
+  const double t2719 = -(t2449*t941 + (t1242*t2444 + t2445*t265 + t621*t2446 + t1074*t2447 + t1026*t2448) + t656*t2710);
+  dqdd_dq[212] = t1250*t2444 - t2445*t1179 + t1029*t2446 - t1083*t2447 - t1019*t2448 - t2449*t940 - t628*t2710
+      - t2719*t344;  // (11, 14)
+  dqdd_dq[194] = t2719;  // (10, 14)
+  const double t2720 = -(t656*t2711 + (t621*t2591 + (t2590*t265 + t2589*t1242) + t2592*t1074 + t1026*t2593
+                                       + t941*t2594));
+  dqdd_dq[213] = t1029*t2591 + (t2589*t1250 - t2590*t1179) - t1083*t2592 - t2593*t1019 - t2594*t940 - t628*t2711
+      - t2720*t344;  // (11, 15)
+  dqdd_dq[195] = t2720;  // (10, 15)
+  const double t2721 = -(t656*t2712 + (t1026*t2645 + (t1074*t2644 + (t1242*t2641 + t265*t2642 + t2643*t621))
+                                       + t2646*t941));
+  dqdd_dq[214] = t1250*t2641 - t1179*t2642 + t2643*t1029 - t1083*t2644 - t2645*t1019 - t2646*t940 - t628*t2712
+      - t2721*t344;  // (11, 16)
+  dqdd_dq[196] = t2721;  // (10, 16)
+  const double t2722 = -(t941*t2684 + (t621*t2681 + (t1242*t2679 + t2680*t265) + t2682*t1074 + t1026*t2683)
+                         + t656*t2713);
+  dqdd_dq[215] = t1029*t2681 + (t1250*t2679 - t2680*t1179) - t1083*t2682 - t1019*t2683 - t940*t2684 - t628*t2713
+      - t2722*t344;  // (11, 17)
+  dqdd_dq[197] = t2722;  // (10, 17)
+  const double t2723 = -(t1822*t1248 + t1823*t1176 + t1824*t1113 + t1825*t1084 + t1826*t1021 + t942*t1827);
+  dqdd_dq[222] = t2723;  // (12, 6)
+  const double t2724 = -(t1176*t1881 + t1248*t1880 + t1882*t1113 + t1084*t1883 + t1021*t1884 + t942*t1885);
+  dqdd_dq[223] = t2724;  // (12, 7)
+  const double t2725 = -(t1917*t1176 + t1248*t1916 + t1918*t1113 + t1919*t1084 + t1021*t1920 + t942*t1921);
+  dqdd_dq[224] = t2725;  // (12, 8)
+  const double t2726 = -(t2077*t1113 + (t2076*t1176 + t1248*t2075) + t1084*t2078 + t1021*t2079 + t942*t2080);
+  dqdd_dq[225] = t2726;  // (12, 9)
+  const double t2727 = -(t1021*t2138 + (t1084*t2137 + (t1248*t2134 + t1176*t2135 + t2136*t1113)) + t2139*t942);
+  dqdd_dq[226] = t2727;  // (12, 10)
+  const double t2728 = -(t2179*t1084 + (t1248*t2176 + t2177*t1176 + t2178*t1113) + t1021*t2180 + t942*t2181);
+  dqdd_dq[227] = t2728;  // (12, 11)
+  const double t2729 = -(t942*t2594 + (t2589*t1248 + t2590*t1176 + t2591*t1113 + t2592*t1084 + t1021*t2593));
+  dqdd_dq[231] = t2729;  // (12, 15)
+  const double t2730 = -(t1084*t2644 + (t1176*t2642 + t1248*t2641 + t2643*t1113) + t1021*t2645 + t942*t2646);
+  dqdd_dq[232] = t2730;  // (12, 16)
+  const double t2731 = -(t1021*t2683 + (t1113*t2681 + (t2679*t1248 + t2680*t1176) + t1084*t2682) + t942*t2684);
+  dqdd_dq[233] = t2731;  // (12, 17)
+  const double t2732 = -(t1826*t1018 + (t1078*t1825 + (t1824*t663 + (t1823*t1181 + t1822*t1241))) + t1827*t767
+                         + t2723*t948);
+  dqdd_dq[258] = t2723*t947 + (t1307*t1825 + (t1822*t1308 - t1823*t1303 + t1824*t1305) - t1826*t1306 - t1304*t1827)
+      - t673*t2732;  // (14, 6)
+  dqdd_dq[240] = t2732;  // (13, 6)
+  const double t2733 = -(t1181*t1881 + t1241*t1880 + t1882*t663 + t1078*t1883 + t1018*t1884 + t1885*t767 + t2724*t948);
+  dqdd_dq[259] = t1308*t1880 - t1303*t1881 + t1882*t1305 + t1307*t1883 - t1306*t1884 - t1304*t1885 + t2724*t947
+      - t673*t2733;  // (14, 7)
+  dqdd_dq[241] = t2733;  // (13, 7)
+  const double t2734 = -(t1919*t1078 + (t1181*t1917 + t1241*t1916 + t1918*t663) + t1018*t1920 + t1921*t767
+                         + t2725*t948);
+  dqdd_dq[260] = t1918*t1305 + (t1308*t1916 - t1917*t1303) + t1919*t1307 - t1306*t1920 - t1304*t1921 + t2725*t947
+      - t673*t2734;  // (14, 8)
+  dqdd_dq[242] = t2734;  // (13, 8)
+  const double t2735 = -(t2077*t663 + (t2075*t1241 + t2076*t1181) + t1078*t2078 + t2079*t1018 + t767*t2080
+                         + t2726*t948);
+  dqdd_dq[261] = t2077*t1305 + (t1308*t2075 - t2076*t1303) + t1307*t2078 - t2079*t1306 - t1304*t2080 + t947*t2726
+      - t673*t2735;  // (14, 9)
+  dqdd_dq[243] = t2735;  // (13, 9)
+  const double t2736 = -(t663*t2136 + (t1241*t2134 + t1181*t2135) + t1078*t2137 + t2138*t1018 + t2139*t767
+                         + t2727*t948);
+  dqdd_dq[262] = t1307*t2137 + (t1308*t2134 - t1303*t2135 + t2136*t1305) - t1306*t2138 - t1304*t2139 + t947*t2727
+      - t2736*t673;  // (14, 10)
+  dqdd_dq[244] = t2736;  // (13, 10)
+  const double t2737 = -(t2178*t663 + (t2176*t1241 + t2177*t1181) + t2179*t1078 + t1018*t2180 + t2181*t767
+                         + t2728*t948);
+  dqdd_dq[263] = t947*t2728 + (t2176*t1308 - t2177*t1303 + t2178*t1305 + t2179*t1307 - t1306*t2180 - t1304*t2181)
+      - t673*t2737;  // (14, 11)
+  dqdd_dq[245] = t2737;  // (13, 11)
+  const double t2738 = -(t2593*t1018 + (t2590*t1181 + t2589*t1241 + t663*t2591 + t1078*t2592) + t2594*t767
+                         + t2729*t948);
+  dqdd_dq[267] = t1307*t2592 + (t2589*t1308 - t2590*t1303 + t2591*t1305) - t1306*t2593 - t1304*t2594 + t947*t2729
+      - t673*t2738;  // (14, 15)
+  dqdd_dq[249] = t2738;  // (13, 15)
+  const double t2739 = -(t1241*t2641 + t1181*t2642 + t2643*t663 + t1078*t2644 + t2645*t1018 + t2646*t767 + t2730*t948);
+  dqdd_dq[268] = t2643*t1305 + (t1308*t2641 - t1303*t2642) + t1307*t2644 - t1306*t2645 - t1304*t2646 + t947*t2730
+      - t2739*t673;  // (14, 16)
+  dqdd_dq[250] = t2739;  // (13, 16)
+  const double t2740 = -(t767*t2684 + (t1078*t2682 + (t2679*t1241 + t2680*t1181 + t663*t2681) + t1018*t2683)
+                         + t2731*t948);
+  dqdd_dq[269] = t2679*t1308 - t2680*t1303 + t1305*t2681 + t1307*t2682 - t1306*t2683 - t1304*t2684 + t947*t2731
+      - t673*t2740;  // (14, 17)
+  dqdd_dq[251] = t2740;  // (13, 17)
+  const double t2741 = -(t1822*t1243 + t407*t1823 + t1824*t627 + t1081*t1825 + t1826*t1027 + t938*t1827);
+  dqdd_dq[276] = t2741;  // (15, 6)
+  const double t2742 = -(t1081*t1883 + (t1243*t1880 + t407*t1881 + t1882*t627) + t1027*t1884 + t938*t1885);
+  dqdd_dq[277] = t2742;  // (15, 7)
+  const double t2743 = -(t407*t1917 + t1243*t1916 + t1918*t627 + t1919*t1081 + t1027*t1920 + t938*t1921);
+  dqdd_dq[278] = t2743;  // (15, 8)
+  const double t2744 = -(t2076*t407 + t2075*t1243 + t2077*t627 + t1081*t2078 + t2079*t1027 + t938*t2080);
+  dqdd_dq[279] = t2744;  // (15, 9)
+  const double t2745 = -(t407*t2135 + t2134*t1243 + t2136*t627 + t1081*t2137 + t2138*t1027 + t2139*t938);
+  dqdd_dq[280] = t2745;  // (15, 10)
+  const double t2746 = -(t1027*t2180 + (t2176*t1243 + t407*t2177 + t2178*t627 + t2179*t1081) + t938*t2181);
+  dqdd_dq[281] = t2746;  // (15, 11)
+  const double t2747 = -(t2340*t627 + (t2338*t1243 + t407*t2339) + t1081*t2341 + t1027*t2342 + t938*t2343);
+  dqdd_dq[282] = t2747;  // (15, 12)
+  const double t2748 = -(t2398*t1243 + t407*t2399 + t2400*t627 + t1081*t2401 + t2402*t1027 + t938*t2403);
+  dqdd_dq[283] = t2748;  // (15, 13)
+  const double t2749 = -(t938*t2449 + (t407*t2445 + t1243*t2444 + t627*t2446 + t1081*t2447 + t1027*t2448));
+  dqdd_dq[284] = t2749;  // (15, 14)
+  const double t2750 = -(t1082*t1825 + (t1824*t956 + (t1822*t1251 + t1823*t1182)) + t1826*t1024 + t1827*t954
+                         + t509*t2741);
+  dqdd_dq[312] = t1824*t1315 - (t1823*t1318 + t1822*t1319) + t1825*t1317 - t1826*t1316 - t1320*t1827 + t2741*t511
+      - t2750*t507;  // (17, 6)
+  dqdd_dq[294] = t2750;  // (16, 6)
+  const double t2751 = -(t2742*t509 + (t1082*t1883 + (t1182*t1881 + t1880*t1251 + t1882*t956) + t1024*t1884
+                                       + t1885*t954));
+  dqdd_dq[313] = t2742*t511 + (t1317*t1883 + (t1882*t1315 - (t1318*t1881 + t1319*t1880)) - t1884*t1316 - t1320*t1885)
+      - t2751*t507;  // (17, 7)
+  dqdd_dq[295] = t2751;  // (16, 7)
+  const double t2752 = -(t1182*t1917 + t1916*t1251 + t1918*t956 + t1919*t1082 + t1024*t1920 + t1921*t954 + t2743*t509);
+  dqdd_dq[314] = t2743*t511 + (t1918*t1315 - (t1318*t1917 + t1319*t1916) + t1919*t1317 - t1316*t1920 - t1320*t1921)
+      - t2752*t507;  // (17, 8)
+  dqdd_dq[296] = t2752;  // (16, 8)
+  const double t2753 = -(t2744*t509 + (t2077*t956 + (t2075*t1251 + t2076*t1182) + t1082*t2078 + t2079*t1024
+                                       + t954*t2080));
+  dqdd_dq[315] = t2077*t1315 - (t2076*t1318 + t2075*t1319) + t1317*t2078 - t2079*t1316 - t1320*t2080 + t2744*t511
+      - t2753*t507;  // (17, 9)
+  dqdd_dq[297] = t2753;  // (16, 9)
+  const double t2754 = -(t2138*t1024 + (t1082*t2137 + (t2134*t1251 + t1182*t2135 + t956*t2136)) + t2139*t954
+                         + t2745*t509);
+  dqdd_dq[316] = t1315*t2136 - (t1319*t2134 + t1318*t2135) + t1317*t2137 - t2138*t1316 - t2139*t1320 + t2745*t511
+      - t2754*t507;  // (17, 10)
+  dqdd_dq[298] = t2754;  // (16, 10)
+  const double t2755 = -(t2179*t1082 + (t2177*t1182 + t2176*t1251 + t2178*t956) + t1024*t2180 + t954*t2181
+                         + t509*t2746);
+  dqdd_dq[317] = t2178*t1315 - (t2176*t1319 + t1318*t2177) + t2179*t1317 - t1316*t2180 - t1320*t2181 + t2746*t511
+      - t2755*t507;  // (17, 11)
+  dqdd_dq[299] = t2755;  // (16, 11)
+  const double t2756 = -(t2341*t1082 + (t2338*t1251 + t2339*t1182 + t956*t2340) + t1024*t2342 + t954*t2343
+                         + t509*t2747);
+  dqdd_dq[318] = t2340*t1315 - (t2338*t1319 + t2339*t1318) + t2341*t1317 - t2342*t1316 - t1320*t2343 + t2747*t511
+      - t2756*t507;  // (17, 12)
+  dqdd_dq[300] = t2756;  // (16, 12)
+  const double t2757 = -(t1182*t2399 + t2398*t1251 + t956*t2400 + t1082*t2401 + t2402*t1024 + t2403*t954 + t509*t2748);
+  dqdd_dq[319] = t1315*t2400 - (t2398*t1319 + t1318*t2399) + t2401*t1317 - t2402*t1316 - t1320*t2403 + t2748*t511
+      - t507*t2757;  // (17, 13)
+  dqdd_dq[301] = t2757;  // (16, 13)
+  const double t2758 = -(t956*t2446 + (t2444*t1251 + t1182*t2445) + t1082*t2447 + t2448*t1024 + t2449*t954
+                         + t2749*t509);
+  dqdd_dq[320] = t1315*t2446 - (t1318*t2445 + t1319*t2444) + t1317*t2447 - t2448*t1316 - t1320*t2449 + t2749*t511
+      - t2758*t507;  // (17, 14)
+  dqdd_dq[302] = t2758;  // (16, 14)
+  const Pair t2759 = t532*t358;
+  const Pair t2760 = k7*t2185 - t2759*t346;
+  const Pair t2761 = t851*t2185 + t2759*t539;
+  const Pair t2762 = t376*t2760 - t2761*t360;
+  const Pair t2763 = t2762*t398;
+  const Pair t2764 = t530*t2762;
+  const Pair t2765 = t3*(t42*t191*t5) + t4*(t115*t191);
+  const Pair t2766 = t2765*t6;
+  const Pair t2767 = t957*t2766;
+  const double t2768 = t2454*k67;
+  const double t2769 = t2512 + t2513 + t2768;
+  const double t2770 = -t2769 + t507*t2768;
+  const double t2771 = k80*(-t435 - t433) - s_HR_HFE*t2761[1] + c_HR_HFE*t2760[1] - t2768*t511 - t2770*t509;
+  const double t2772 = -t549[0] - t551[0];
+  const Pair t2773 = t402*(-t551 - t549);
+  const double t2774 = t2772*(s_HL_HFE*c_HL_KFE + s_HL_KFE*c_HL_HFE);
+  const double t2775 = t2774*k66;
+  const double t2776 = t2772*(c_HL_HFE*k64) + s_HL_HFE*k7*t2772;
+  const double t2777 = t2776 + t2775*t1376;
+  const double t2778 = t2775*t947 - (k74*t2772 - t2760[0]*c_HL_HFE - s_HL_HFE*t2761[0]) - t2777*t948;
+  const double t2779 = t2775 + t2776;
+  const Pair t2780 = t2761*t363;
+  const Pair t2781 = t2760*t360;
+  const double t2782 = t2766[1];
+  const double t2783 = -c_FR_HFE*k9 + s_FR_HFE*k36;
+  const double t2784 = t2782*t344 - (t2782 + t280*t2783);
+  const double t2785 = s_FR_HAA*t2783;
+  const Pair t2786 = t6*t92;
+  const Pair t2787 = t2786*t4 + t16*t92;
+  const Pair t2788 = -t2786*t3 + k36*t92;
+  const double t2789 = t2782*t628 - (t280*k75 - t2788[1]*c_FR_HFE - s_FR_HFE*t2787[1]) - t656*t2784;
+  const Pair t2790 = t2787*t2 - t5*t2788;
+  const Pair t2791 = t80*t2790;
+  const Pair t2792 = t76*t2790;
+  const Pair t2793 = t16*t2;
+  const Pair t2794 = t2793*t191;
+  const Pair t2795 = k7*t5;
+  const Pair t2796 = t2795*t191;
+  const Pair t2797 = t2794 + t2796 + t234*t2765;
+  const Pair t2798 = t402*t191;
+  const Pair t2799 = t2797*t76;
+  const Pair t2800 = t2797*t80;
+  const Pair t2801 = t691*t2766;
+  const double t2802 = t2766[0];
+  const double t2803 = t2802*t1343 + (t2796[0] + t2794[0]);
+  const double t2804 = t2788[0]*c_FL_HFE + t155*k35 + t2787[0]*s_FL_HFE + t2802*t252 - t2803*t188;
+  const double t2805 = t2801[1] - t1304*t2775 + (t1320*t2768 - t2801[0])
+      - (s_HR_HAA*t2769 - t2779*s_HL_HAA - t2800[0] - (t2764[1] + t2792[1]) + (t2764[0] - t2792[0] - t2800[1]))
+      - t2770*t954 - t768*t2803 - (t941*t2784 + t2777*t767) - t938*t2771 - t942*t2778 - (t953*t2804 + t2789*t952);
+  const double t2806 = t2763[0] - t2763[1] + (t2779*c_HL_HAA - c_HR_HAA*t2769) + t2799[0]
+      + (t2767[1] - (t2791[0] + t2791[1]) + t2768*t1316) + (t2799[1] - t2767[0] - t2775*t1306) - t2770*t1024
+      - (t1026*t2784 + t1023*t2803 + t2777*t1018) - t1021*t2778 - t2771*t1027 - (t1022*t2789 + t2804*t1025)
+      - t995*t2805;
+  const Pair t2807 = t2787*t5;
+  const Pair t2808 = t2*t2788;
+  const Pair t2809 = t2766*t1039;
+  const double t2810 = t2809[1] + t2809[0] - t2777*t1078 - t1074*t2784
+      + (t2775*t1307 - t1317*t2768 - (t2798[0] + t2773[0] + (t2773[1] + t2798[1]) - t2807[0] - t2808[1]
+                                      + (t2780[1] - t2781[1]) - (t2807[1] + t2780[0] + (t2808[0] + t2781[0])))
+         - t2770*t1082 - t2803*t1077) - t1084*t2778 - t1081*t2771 - (t2789*t1075 + t1076*t2804) - t1053*t2805
+      - t2806*t1059;
+  const Pair t2811 = t24*t2766;
+  const Pair t2812 = t263*t2766;
+  const Pair t2813 = t524*t2766;
+  const double t2814 = t2775*t1305 + qd[4]*k108 - t1315*t2768 - t2813[1] + t2813[0] - t621*t2784 - t956*t2770
+      - (t2803*t527 + t2777*t663) - t2778*t1113 - t2771*t627 - (t1114*t2804 + t662*t2789) - t766*t2805 - t2806*t1007
+      - t2810*t1109;
+  const double t2815 = t2812[1] - t2812[0] + (t1318*t2768 + (qd[5]*k109 - t2775*t1303)) - t1182*t2770 - t1180*t2803
+      - (t265*t2784 + t2777*t1181) - t407*t2771 - t2789*t1177 - (t1176*t2778 + t1174*t2804) - t1126*t2805 - t2806*t1145
+      - t1147*t2810 - t2814*t1173;
+  const double t2816 = t2775*t1308 + t1319*t2768 - t2811[1] + t2811[0] - t1240*t2803 - t2770*t1251
+      - (t1242*t2784 + t2777*t1241) - t2771*t1243 - t2789*t1247 - (t1248*t2778 + t60*t2804) - t1211*t2805 - t1214*t2806
+      - t2810*t1220 - t1222*t2814 - t2815*t1239;
+  const double t2817 = t2816*t1255;
+  const double t2818 = t2815*t1238 - t2817*t1239;
+  const double t2819 = t2814*t1172 - t2817*t1222 - t2818*t1173;
+  const double t2820 = t1099*t2810 - t2817*t1220 - t1147*t2818 - t2819*t1109;
+  const double t2821 = t2806*t1006 - t1214*t2817 - t2818*t1145 - t2819*t1007 - t2820*t1059;
+  const double t2822 = t765*t2805 - t2817*t1211 - t2818*t1126 - t766*t2819 - t2820*t1053 - t2821*t995;
+  const double t2823 = t1278*t2804 - t60*t2817 - t1174*t2818 - t2819*t1114 - t2820*t1076 - t2821*t1025 - t953*t2822;
+  const double t2824 = t1280*t2803 - t1240*t2817 - t1180*t2818 - t2819*t527 - t2820*t1077 - t1023*t2821 - t768*t2822
+      - t2823*t188;
+  dqdd_dqd[144] = t2823*t252 + (t1110*t2819 + (t1692*k142 + t2817*t1249 - t2818*t1178) + t2820*t1080 - t2821*t1020
+                                - t2822*t939) - t2824*t174;  // (8, 0)
+  dqdd_dqd[108] = t2823;  // (6, 0)
+  dqdd_dqd[126] = t2824;  // (7, 0)
+  const double t2825 = t2789*t1292 - t2817*t1247 - t2818*t1177 - t662*t2819 - t2820*t1075 - t2821*t1022 - t2822*t952;
+  const double t2826 = t1294*t2784 - t1242*t2817 - t2818*t265 - t2819*t621 - t2820*t1074 - t1026*t2821 - t2822*t941
+      - t656*t2825;
+  dqdd_dqd[198] = t1960*k143 + t1250*t2817 - t2818*t1179 + t2819*t1029 - t2820*t1083 - t2821*t1019 - t2822*t940
+      - t628*t2825 - t2826*t344;  // (11, 0)
+  dqdd_dqd[162] = t2825;  // (9, 0)
+  dqdd_dqd[180] = t2826;  // (10, 0)
+  const double t2827 = t1299*t2778 - t2817*t1248 - t2818*t1176 - t2819*t1113 - t2820*t1084 - t1021*t2821 - t942*t2822;
+  const double t2828 = t2777*t1301 - t2817*t1241 - t2818*t1181 - t663*t2819 - t2820*t1078 - t2821*t1018 - t2822*t767
+      - t2827*t948;
+  dqdd_dqd[252] = t2819*t1305 + (t2774*k142 + t2817*t1308 - t2818*t1303) + t2820*t1307 - t2821*t1306 - t1304*t2822
+      + t2827*t947 - t673*t2828;  // (14, 0)
+  dqdd_dqd[216] = t2827;  // (12, 0)
+  dqdd_dqd[234] = t2828;  // (13, 0)
+  const double t2829 = t2771*t1311 - t2817*t1243 - t407*t2818 - t2819*t627 - t2820*t1081 - t2821*t1027 - t938*t2822;
+  const double t2830 = t2770*t1313 - t2817*t1251 - t2818*t1182 - t956*t2819 - t2820*t1082 - t2821*t1024 - t2822*t954
+      - t509*t2829;
+  dqdd_dqd[306] = t2454*k143 - t2817*t1319 - t1318*t2818 + t2819*t1315 + t2820*t1317 - t2821*t1316 - t1320*t2822
+      + t2829*t511 - t507*t2830;  // (17, 0)
+  dqdd_dqd[0] = t2817;  // (0, 0)
+  dqdd_dqd[18] = t2818;  // (1, 0)
+  dqdd_dqd[36] = t2819;  // (2, 0)
+  dqdd_dqd[54] = t2820;  // (3, 0)
+  dqdd_dqd[72] = t2821;  // (4, 0)
+  dqdd_dqd[90] = t2822;  // (5, 0)
+  dqdd_dqd[270] = t2829;  // (15, 0)
+  dqdd_dqd[288] = t2830;  // (16, 0)
+  const Pair t2831 = qd[5]*t2;
+  const Pair t2832 = t76*qd[3];
+  const Pair t2833 = t5*t2832;
+  const Pair t2834 = t5*t216;
+  const Pair t2835 = t115*t2832;
+  const Pair t2836 = -t42*(-t2831 - t2833)*t3 + t4*(-t2834 + t2835);
+  const Pair t2837 = t2836*t6;
+  const double t2838 = t2837[1];
+  const double t2839 = -((t2831[1] + t2833[1])*k36 - k9*(-t2835[1] + t2834[1]) + t2838) + t2838*t344;
+  const Pair t2840 = t234*t2836 + (t16*(-qd[5]*t5 + t2*t2832) + (t2833 + t2831)*k7);
+  const Pair t2841 = qd[3]*t398;
+  const Pair t2842 = t2841*t358;
+  const Pair t2843 = t2841*t851 - t2842*t539;
+  const Pair t2844 = t2842*t346 + t2841*k7;
+  const Pair t2845 = t363*t2843;
+  const Pair t2846 = t80*qd[3];
+  const Pair t2847 = Pair{-k8, -k9};
+  const Pair t2848 = t2846*t6;
+  const Pair t2849 = t2846*t2847 - t2848*t4;
+  const Pair t2850 = t2848*t3 + k7*t2846;
+  const Pair t2851 = t5*t2849;
+  const Pair t2852 = t2844*t360;
+  const Pair t2853 = t402*t2832;
+  const Pair t2854 = qd[3]*t530;
+  const Pair t2855 = t402*t2854;
+  const Pair t2856 = t2*t2850;
+  const Pair t2857 = -t363*t216 + qd[3]*t404*t360;
+  const Pair t2858 = (-t42*(-t363*t2854 - qd[5]*t360)*t346 + t2857*t357)*t358;
+  const Pair t2859 = t356*t2857 + (t376*t2854 + t360*t216)*k7 + t2858;
+  const Pair t2860 = t2858*t1033;
+  const double t2861 = c_FL_HAA*qd[3];
+  const double t2862 = t2861*s_FL_HFE;
+  const double t2863 = -qd[5]*s_FL_HFE + c_FL_HFE*t2861;
+  const double t2864 = qd[5]*c_FL_HFE;
+  const double t2865 = s_FL_KFE*t2863 - (-t2864 - t2862)*c_FL_KFE;
+  const double t2866 = t2865*k2;
+  const double t2867 = k7*(t2862 + t2864) + t2863*k8 + t2866*t1343;
+  const Pair t2868 = t2859*t530;
+  const Pair t2869 = t2859*t398;
+  const Pair t2870 = qd[5]*t777 - t5*t2850 + t2*t2849;
+  const Pair t2871 = t80*t2870;
+  const Pair t2872 = t2870*t76;
+  const Pair t2873 = t2840*t76;
+  const Pair t2874 = t2840*t80;
+  const double t2875 = c_FR_HAA*qd[3];
+  const double t2876 = t628*t2838 - (t2875*k75 - t2849[1]*s_FR_HFE - t2850[1]*c_FR_HFE) - t656*t2839;
+  const Pair t2877 = t2837*t957;
+  const Pair t2878 = qd[5]*t817 - t360*t2843 + t376*t2844;
+  const Pair t2879 = t2878*t398;
+  const Pair t2880 = t2878*t530;
+  const double t2881 = c_HR_HAA*qd[3];
+  const double t2882 = -qd[5]*c_HR_HFE - s_HR_HFE*t2881;
+  const double t2883 = qd[5]*s_HR_HFE - c_HR_HFE*t2881;
+  const double t2884 = t2882*c_HR_KFE + s_HR_KFE*t2883;
+  const double t2885 = k67*t2884;
+  const double t2886 = t2885*t507 - (k7*t2882 + k65*t2883 + t2885);
+  const double t2887 = qd[3]*s_HR_HAA;
+  const double t2888 = t2887*k67;
+  const double t2889 = k80*t2881 - s_HR_HFE*(t2887*k65 + s_HR_KFE*t2888) + c_HR_HFE*(c_HR_KFE*t2888 + t2887*k7)
+      - t2885*t511 - t2886*t509;
+  const Pair t2890 = t964*t2858;
+  const double t2891 = c_HL_HAA*qd[3];
+  const double t2892 = -qd[5]*s_HL_HFE + t2891*c_HL_HFE;
+  const double t2893 = s_HL_HFE*t2891;
+  const double t2894 = qd[5]*c_HL_HFE;
+  const double t2895 = s_HL_KFE*t2892 - (-t2894 - t2893)*c_HL_KFE;
+  const double t2896 = t2895*k66;
+  const double t2897 = t2892*k64 + (t2893 + t2894)*k7 + t1376*t2896;
+  const double t2898 = t947*t2896 - (k74*t2891 - c_HL_HFE*t2844[0] - t2843[0]*s_HL_HFE) - t2897*t948;
+  const Pair t2899 = t2858*t708;
+  const Pair t2900 = t2837*t691;
+  const double t2901 = qd[3]*s_FL_HAA;
+  const double t2902 = t2901*k2;
+  const double t2903 = c_FL_HFE*(k7*t2901 + t2902*c_FL_KFE) + c_FL_HAA*(qd[3]*k35)
+      + (-t2902*s_FL_KFE - k8*t2901)*s_FL_HFE + t2866*t252 - t2867*t188;
+  const double t2904 = t2899[1] - t2899[0] + (t2900[1] - t2900[0])
+      - (t2869[1] - (t2880[1] + t2872[0]) + (t2880[0] - t2872[1] - t2874[0]) - (t2874[1] + t2869[0])) - t2839*t941
+      - t768*t2867 - (t2886*t954 + t2897*t767) - t2876*t952 - t953*t2903 - (t942*t2898 + t2889*t938);
+  const double t2905 = t2879[0] - t2871[0] - t2877[0] - t2890[0] - t1023*t2867
+      + (t2873[1] + t2873[0] - (t2868[1] + (t2871[1] + t2879[1])) + (t2877[1] + t2868[0] + t2890[1]) - t1026*t2839)
+      - (t2886*t1024 + t2897*t1018) - t1022*t2876 - t2903*t1025 - (t2889*t1027 + t2898*t1021) - t2904*t995;
+  const Pair t2906 = t2837*t1039;
+  const double t2907 = t2860[0] - t2860[1] - (t2853[1] + t2855[1] + (t2853[0] + t2855[0]) - t2845[0] - t2851[0]
+                                              - (t2856[1] + t2852[0]) + (t2845[1] - t2856[0] - (t2851[1] + t2852[1])))
+      + (t2906[0] + t2906[1]) - t1078*t2897 - t2886*t1082 - (t2867*t1077 + t2839*t1074) - t2889*t1081 - t2898*t1084
+      - (t1076*t2903 + t2876*t1075) - t1053*t2904 - t2905*t1059;
+  const Pair t2908 = t1194*t2858;
+  const Pair t2909 = t2837*t24;
+  const Pair t2910 = t2837*t524;
+  const Pair t2911 = t263*t2837;
+  const Pair t2912 = t2858*t619;
+  const double t2913 = k109*qd[3] - t2910[1] - t2912[1] + (t2912[0] + t2910[0]) - (t2886*t956 + t663*t2897)
+      - (t2839*t621 + t2867*t527) - t2889*t627 - t662*t2876 - (t2898*t1113 + t2903*t1114) - t766*t2904 - t1007*t2905
+      - t2907*t1109;
+  const Pair t2914 = t400*t2858;
+  const double t2915 = t2911[1] - t2911[0] + (t2914[1] - t2914[0]) - t2886*t1182 - t1181*t2897
+      - (t1180*t2867 + t2839*t265) - t2876*t1177 - t407*t2889 - (t2898*t1176 + t1174*t2903) - t1126*t2904 - t2905*t1145
+      - t1147*t2907 - t2913*t1173;
+  const double t2916 = qd[5]*k108 + t2908[0] + t2908[1] + (t2909[0] - t2909[1]) - (t2839*t1242 + t2897*t1241)
+      - (t1240*t2867 + t2886*t1251) - t2876*t1247 - t2898*t1248 - (t2889*t1243 + t60*t2903) - t2904*t1211 - t1214*t2905
+      - t2907*t1220 - t1222*t2913 - t2915*t1239;
+  const double t2917 = t2916*t1255;
+  const double t2918 = t2915*t1238 - t2917*t1239;
+  const double t2919 = t2913*t1172 - t2917*t1222 - t2918*t1173;
+  const double t2920 = t1099*t2907 - t2917*t1220 - t1147*t2918 - t2919*t1109;
+  const double t2921 = t2905*t1006 - t1214*t2917 - t2918*t1145 - t1007*t2919 - t2920*t1059;
+  const double t2922 = t2904*t765 - t2917*t1211 - t1126*t2918 - t766*t2919 - t1053*t2920 - t2921*t995;
+  const double t2923 = t2903*t1278 - t60*t2917 - t1174*t2918 - t2919*t1114 - t1076*t2920 - t2921*t1025 - t953*t2922;
+  const double t2924 = t1280*t2867 - t1240*t2917 - t1180*t2918 - t2919*t527 - t2920*t1077 - t2921*t1023 - t768*t2922
+      - t2923*t188;
+  dqdd_dqd[145] = t2917*t1249 + t2865*k142 - t2918*t1178 + t1110*t2919 + t2920*t1080 - t2921*t1020 - t939*t2922
+      + t2923*t252 - t2924*t174;  // (8, 1)
+  dqdd_dqd[109] = t2923;  // (6, 1)
+  dqdd_dqd[127] = t2924;  // (7, 1)
+  const double t2925 = t2876*t1292 - t2917*t1247 - t1177*t2918 - t662*t2919 - t1075*t2920 - t2921*t1022 - t952*t2922;
+  const double t2926 = t2839*t1294 - t1242*t2917 - t265*t2918 - t621*t2919 - t2920*t1074 - t1026*t2921 - t941*t2922
+      - t656*t2925;
+  dqdd_dqd[199] = t1029*t2919 + (t2836[1]*k143 + t1250*t2917 - t2918*t1179) - t1083*t2920 - t2921*t1019 - t940*t2922
+      - t628*t2925 - t2926*t344;  // (11, 1)
+  dqdd_dqd[163] = t2925;  // (9, 1)
+  dqdd_dqd[181] = t2926;  // (10, 1)
+  const double t2927 = t2898*t1299 - t2917*t1248 - t1176*t2918 - t2919*t1113 - t2920*t1084 - t2921*t1021 - t942*t2922;
+  const double t2928 = t1301*t2897 - t2917*t1241 - t1181*t2918 - t663*t2919 - t1078*t2920 - t2921*t1018 - t2922*t767
+      - t2927*t948;
+  dqdd_dqd[253] = t2917*t1308 + t2895*k142 - t1303*t2918 + t1305*t2919 + t1307*t2920 - t2921*t1306 - t1304*t2922
+      + t2927*t947 - t2928*t673;  // (14, 1)
+  dqdd_dqd[217] = t2927;  // (12, 1)
+  dqdd_dqd[235] = t2928;  // (13, 1)
+  const double t2929 = t2889*t1311 - t2917*t1243 - t407*t2918 - t2919*t627 - t1081*t2920 - t2921*t1027 - t938*t2922;
+  const double t2930 = t2886*t1313 - t2917*t1251 - t1182*t2918 - t956*t2919 - t1082*t2920 - t2921*t1024 - t954*t2922
+      - t509*t2929;
+  dqdd_dqd[307] = k143*t2884 - t2917*t1319 - t1318*t2918 + t1315*t2919 + t2920*t1317 - t2921*t1316 - t1320*t2922
+      + t2929*t511 - t2930*t507;  // (17, 1)
+  dqdd_dqd[1] = t2917;  // (0, 1)
+  dqdd_dqd[19] = t2918;  // (1, 1)
+  dqdd_dqd[37] = t2919;  // (2, 1)
+  dqdd_dqd[55] = t2920;  // (3, 1)
+  dqdd_dqd[73] = t2921;  // (4, 1)
+  dqdd_dqd[91] = t2922;  // (5, 1)
+  dqdd_dqd[271] = t2929;  // (15, 1)
+  dqdd_dqd[289] = t2930;  // (16, 1)
+  const double t2931 = qd[3]*s_HL_HAA;
+  const double t2932 = s_HL_HFE*qd[4] + t2931*c_HL_HFE;
+  const double t2933 = s_HL_HFE*t2931;
+  const double t2934 = qd[4]*c_HL_HFE;
+  const double t2935 = -(-t2933 + t2934)*c_HL_KFE + t2932*s_HL_KFE;
+  const double t2936 = t2935*k66;
+  const double t2937 = t2932*k64 + k7*(t2933 - t2934) + t1376*t2936;
+  const double t2938 = qd[3]*k36;
+  const Pair t2939 = t6*t2832;
+  const Pair t2940 = t16*t2832 + t2939*t4;
+  const Pair t2941 = t76*t2938 - t2939*t3;
+  const Pair t2942 = t402*qd[4] - t2941*t5 + t2*t2940;
+  const Pair t2943 = t80*t2942;
+  const Pair t2944 = t76*t2942;
+  const Pair t2945 = t376*qd[4] + t360*(Pair{qd[3], -qd[3]}*t398);
+  const Pair t2946 = -t2841*t363 + qd[4]*t360;
+  const Pair t2947 = t2945*t357 - t42*t2946*t346;
+  const Pair t2948 = t358*t2947;
+  const Pair t2949 = t964*t2948;
+  const double t2950 = t2948[1];
+  const double t2951 = -(k7*t2946[1] + t2945[1]*k65 + t2950) + t2950*t507;
+  const Pair t2952 = t356*t2945 + k7*(-t924*t360 + t2841*t376) + t2948;
+  const Pair t2953 = t924*t5;
+  const Pair t2954 = t2841*t402;
+  const double t2955 = k67*t2881;
+  const double t2956 = c_HR_HFE*(c_HR_HAA*t2938 - c_HR_KFE*t2955) + t2887*k80 - s_HR_HFE*(-s_HR_KFE*t2955 - k65*t2881)
+      - t2950*t511 - t509*t2951;
+  const double t2957 = t2891*k66;
+  const double t2958 = t947*t2936 - (k74*qd[3]*s_HL_HAA - c_HL_HFE*(c_HL_HAA*t2938 - t2957*c_HL_KFE)
+                                     - (s_HL_KFE*t2957 + t2891*k64)*s_HL_HFE) - t948*t2937;
+  const Pair t2959 = t2854*t358;
+  const Pair t2960 = t2959*t539 + t797*t2854;
+  const Pair t2961 = -t2959*t346 + t2938*t530;
+  const Pair t2962 = qd[4]*t902 - t2960*t360 + t376*t2961;
+  const Pair t2963 = t360*t2961;
+  const Pair t2964 = t2960*t363;
+  const Pair t2965 = t2962*t398;
+  const Pair t2966 = t2962*t530;
+  const Pair t2967 = t2*qd[4];
+  const Pair t2968 = t2846*t5;
+  const Pair t2969 = k7*(-t2967 + t2968);
+  const Pair t2970 = t2846*t115;
+  const Pair t2971 = -t118*(-t2968 + t2967) + (t2970 + t2953)*t4;
+  const Pair t2972 = t16*(t2*t2846 + qd[4]*t5);
+  const Pair t2973 = t402*t2846;
+  const Pair t2974 = t2969 + t2972 + t234*t2971;
+  const Pair t2975 = t76*t2974;
+  const Pair t2976 = t80*t2974;
+  const Pair t2977 = t2952*t530;
+  const Pair t2978 = t2952*t398;
+  const Pair t2979 = t2948*t708;
+  const Pair t2980 = t2971*t6;
+  const double t2981 = t2980[1];
+  const double t2982 = t2981*t344 - ((-t2967[1] + t2968[1])*k36 - k9*(-t2970[1] - t2953[1]) + t2981);
+  const double t2983 = t2875*k3;
+  const double t2984 = t2981*t628 - (s_FR_HAA*(qd[3]*k75) - (t2983*s_FR_KFE + t2875*k9)*s_FR_HFE
+                                     - (c_FR_HAA*t2938 - t2983*c_FR_KFE)*c_FR_HFE) - t656*t2982;
+  const double t2985 = t2980[0];
+  const double t2986 = t2972[0] + t2969[0] + t1343*t2985;
+  const double t2987 = t2985*t252 + (t2901*k35 + t2940[0]*s_FL_HFE + t2941[0]*c_FL_HFE) - t2986*t188;
+  const Pair t2988 = t5*t2940;
+  const Pair t2989 = t2*t2941;
+  const Pair t2990 = t2980*t691;
+  const double t2991 = t2979[1] - t2979[0] + (t2990[1] - t2990[0])
+      - (t2966[0] - t2976[0] - (t2944[1] + t2944[0]) - t2978[0] + (t2978[1] - (t2966[1] + t2976[1]))) - t2951*t954
+      - t767*t2937 - (t941*t2982 + t768*t2986) - t2984*t952 - t942*t2958 - (t938*t2956 + t953*t2987);
+  const Pair t2992 = t2980*t957;
+  const double t2993 = t2975[0] + t2965[0] - (t2943[0] + t2965[1]) - t2977[1] + (t2949[1] - t2949[0])
+      + (t2977[0] + (t2975[1] - t2943[1]) + (t2992[1] - t2992[0])) - t2951*t1024
+      - (t1018*t2937 + (t1023*t2986 + t1026*t2982)) - t2956*t1027 - t2987*t1025 - (t1021*t2958 + t2984*t1022)
+      - t2991*t995;
+  const Pair t2994 = t1194*t2948;
+  const Pair t2995 = t2980*t524;
+  const Pair t2996 = t2948*t619;
+  const Pair t2997 = t2980*t1039;
+  const Pair t2998 = t2948*t1033;
+  const double t2999 = t2997[1] - (t2973[0] + t2973[1] + (t2954[0] + t2954[1]) - t2988[0] - t2964[0]
+                                   + (t2964[1] - t2989[1]) - (t2963[1] + t2989[0] + (t2988[1] + t2963[0])))
+      + (t2997[0] + (t2998[0] - t2998[1])) - t1078*t2937 - t1082*t2951 - (t2986*t1077 + t2982*t1074) - t2958*t1084
+      - t2956*t1081 - (t2984*t1075 + t1076*t2987) - t2991*t1053 - t2993*t1059;
+  const double t3000 = t2995[0] - t2995[1] + t2996[0] - t2996[1] - t956*t2951 - t621*t2982 - (t663*t2937 + t2986*t527)
+      - t2987*t1114 - t2958*t1113 - (t662*t2984 + t2956*t627) - t2991*t766 - t2993*t1007 - t2999*t1109;
+  const Pair t3001 = t400*t2948;
+  const Pair t3002 = t263*t2980;
+  const double t3003 = t3002[1] - t3001[0] + (k108*qd[3] - t3002[0] + t3001[1]) - t1180*t2986 - t2982*t265
+      - (t1182*t2951 + t1181*t2937) - t2984*t1177 - t2958*t1176 - (t407*t2956 + t1174*t2987) - t2991*t1126 - t2993*t1145
+      - t1147*t2999 - t3000*t1173;
+  const Pair t3004 = t24*t2980;
+  const double t3005 = t2994[0] - t3004[1] + (t2994[1] + (t3004[0] + k109*qd[4])) - t1241*t2937 - t2951*t1251
+      - (t1242*t2982 + t1240*t2986) - t60*t2987 - t2984*t1247 - (t2956*t1243 + t2958*t1248) - t2991*t1211 - t1214*t2993
+      - t2999*t1220 - t3000*t1222 - t1239*t3003;
+  const double t3006 = t3005*t1255;
+  const double t3007 = t1238*t3003 - t3006*t1239;
+  const double t3008 = t3000*t1172 - t3006*t1222 - t1173*t3007;
+  const double t3009 = t2999*t1099 - t3006*t1220 - t1147*t3007 - t3008*t1109;
+  const double t3010 = t2993*t1006 - t1214*t3006 - t3007*t1145 - t3008*t1007 - t1059*t3009;
+  const double t3011 = t2991*t765 - t3006*t1211 - t1126*t3007 - t766*t3008 - t1053*t3009 - t3010*t995;
+  const double t3012 = t1278*t2987 - t60*t3006 - t1174*t3007 - t3008*t1114 - t1076*t3009 - t3010*t1025 - t953*t3011;
+  const double t3013 = t1280*t2986 - t1240*t3006 - t1180*t3007 - t3008*t527 - t3009*t1077 - t1023*t3010 - t768*t3011
+      - t188*t3012;
+  const double t3014 = t2984*t1292 - t3006*t1247 - t1177*t3007 - t662*t3008 - t1075*t3009 - t1022*t3010 - t952*t3011;
+  const double t3015 = t1294*t2982 - t1242*t3006 - t265*t3007 - t621*t3008 - t1074*t3009 - t1026*t3010 - t941*t3011
+      - t656*t3014;
+  const double t3016 = t2958*t1299 - t3006*t1248 - t1176*t3007 - t3008*t1113 - t1084*t3009 - t1021*t3010 - t942*t3011;
+  const double t3017 = t1301*t2937 - t3006*t1241 - t1181*t3007 - t663*t3008 - t1078*t3009 - t3010*t1018 - t3011*t767
+      - t3016*t948;
+  dqdd_dqd[254] = t1307*t3009 + (t3006*t1308 + t2935*k142 - t1303*t3007 + t3008*t1305) - t1306*t3010 - t1304*t3011
+      + t3016*t947 - t3017*t673;  // (14, 2)
+  dqdd_dqd[218] = t3016;  // (12, 2)
+  dqdd_dqd[236] = t3017;  // (13, 2)
+  const double t3018 = t2956*t1311 - t3006*t1243 - t407*t3007 - t3008*t627 - t1081*t3009 - t3010*t1027 - t938*t3011;
+  const double t3019 = t1313*t2951 - t3006*t1251 - t1182*t3007 - t956*t3008 - t1082*t3009 - t3010*t1024 - t954*t3011
+      - t509*t3018;
+  dqdd_dqd[308] = t3018*t511 + (t2947[1]*k143 - t3006*t1319 - t1318*t3007 + t1315*t3008 + t1317*t3009 - t3010*t1316
+                                - t1320*t3011) - t3019*t507;  // (17, 2)
+  dqdd_dqd[272] = t3018;  // (15, 2)
+  dqdd_dqd[290] = t3019;  // (16, 2)
+  dqdd_dqd[2] = t3006;  // (0, 2)
+  dqdd_dqd[20] = t3007;  // (1, 2)
+  dqdd_dqd[38] = t3008;  // (2, 2)
+  dqdd_dqd[56] = t3009;  // (3, 2)
+  dqdd_dqd[74] = t3010;  // (4, 2)
+  dqdd_dqd[92] = t3011;  // (5, 2)
+  dqdd_dqd[110] = t3012;  // (6, 2)
+  dqdd_dqd[146] = t2971[0]*k142 + t3006*t1249 - t1178*t3007 + t1110*t3008 + t1080*t3009 - t3010*t1020 - t939*t3011
+      + t252*t3012 - t174*t3013;  // (8, 2)
+  dqdd_dqd[200] = k143*t2971[1] + t1250*t3006 - t1179*t3007 + t3008*t1029 - t1083*t3009 - t3010*t1019 - t940*t3011
+      - t628*t3014 - t3015*t344;  // (11, 2)
+  dqdd_dqd[128] = t3013;  // (7, 2)
+  dqdd_dqd[164] = t3014;  // (9, 2)
+  dqdd_dqd[182] = t3015;  // (10, 2)
+  const Pair t3020 = t2*t96;
+  const Pair t3021 = Pair{-k116, k124}*t3020;
+  const Pair t3022 = Pair{k39, -k42}*t5;
+  const Pair t3023 = t3022*t82;
+  const Pair t3024 = t5*t78;
+  const Pair t3025 = t5*t523;
+  const Pair t3026 = qd[1] + qd[5]*t221;
+  const Pair t3027 = t906*t213 + t76*t3026;
+  const Pair t3028 = t42*t3027*t2;
+  const Pair t3029 = t3027*t5;
+  const Pair t3030 = t2*t237;
+  const Pair t3031 = t238*(t2*t95 + t5*t96);
+  const Pair t3032 = t115*t523;
+  const Pair t3033 = t2*t194;
+  const Pair t3034 = t82*t3033;
+  const Pair t3035 = (t3021 + t3025 + (t3023 + Pair{-k39, k42}*t3024 + t3028))*t4
+      - t3*(t42*(t3030*t78 - t3029 + t3034 + t3032 + t3031));
+  const Pair t3036 = t3030*t76 + t80*t238;
+  const Pair t3037 = t3035*t6;
+  const Pair t3038 = t5*t88 - t3*t115;
+  const Pair t3039 = t86*t3038;
+  const Pair t3040 = t3039*t872;
+  const Pair t3041 = t3038*Pair{qd[8], -qd[11]};
+  const Pair t3042 = t2*t78;
+  const Pair t3043 = t3*t3042 - t4*t3024 - t3041;
+  const Pair t3044 = k40*t3043;
+  const Pair t3045 = t3038*t108 + t11*t98;
+  const Pair t3046 = t876*t3045;
+  const Pair t3047 = t46*t3045;
+  const Pair t3048 = t3045*t110;
+  const Pair t3049 = t3037 + (t3040 + t3044 + t3047);
+  const Pair t3050 = t524*t3049;
+  const Pair t3051 = Pair{c_HL_HFE, -c_HR_HFE};
+  const Pair t3052 = t376*t357 - t3051*t346;
+  const Pair t3053 = t3052*t559 + t544*t371;
+  const Pair t3054 = t556*t3053;
+  const Pair t3055 = t552*(t3052*t42);
+  const Pair t3056 = t363*t548;
+  const double t3057 = -t3056[0] + t2196;
+  const double t3058 = -t3056[1] + t2453;
+  const Pair t3059 = t548*t360;
+  const double t3060 = -t2187 + t3059[0];
+  const double t3061 = t3059[1] - t2452;
+  const Pair t3062 = t3059*t346 - t3056*t357 - t3055;
+  const Pair t3063 = t3062*t570;
+  const Pair t3064 = t3052*t553;
+  const Pair t3065 = t555*t3064;
+  const Pair t3066 = qd[1] + qd[5]*t573;
+  const Pair t3067 = -t42*t582*t398 + t530*(t42*t3066);
+  const Pair t3068 = t376*t3067;
+  const Pair t3069 = t594*t360;
+  const Pair t3070 = t554*t3069;
+  const Pair t3071 = t592*t398 + t3069*t530;
+  const Pair t3072 = t577*qd[4] + t597*t563;
+  const Pair t3073 = t3072*t360;
+  const Pair t3074 = (t537*t360 + t541*t363)*t612;
+  const Pair t3075 = t3067*t360;
+  const Pair t3076 = k7*(t42*t3072*t360 + t3067*t363);
+  const Pair t3077 = t376*t3072;
+  const Pair t3078 = Pair{-k130, k136};
+  const Pair t3079 = t541*t360;
+  const Pair t3080 = t3078*t3079;
+  const Pair t3081 = -t3077;
+  const Pair t3082 = Pair{k88, -k76}*t363*t554;
+  const Pair t3083 = -t42*(t3059*t615 - t3068 + t3070 - t3073 + t3074)*t346
+      + (t3056*t843 + t3075 + t3082 + t3081 + t3080)*t357;
+  const Pair t3084 = t356*(t3075 + t3081);
+  const Pair t3085 = t3083*t617;
+  const Pair t3086 = t3054 + (t3063 + t3065) + t3085;
+  const Pair t3087 = t3086*t619;
+  const Pair t3088 = -t582*t398 + t3066*t530;
+  const Pair t3089 = t3066*t398;
+  const Pair t3090 = t582*t530;
+  const double t3091 = t3086[1];
+  const Pair t3092 = t3053*t358;
+  const double t3093 = t2759[0] + t3092[0];
+  const Pair t3094 = t363*t790 + k7*t360;
+  const Pair t3095 = t541*t3094 + t791*t360;
+  const Pair t3096 = -t42*t3094*t537 - t376*t791;
+  const Pair t3097 = t3052*t544;
+  const Pair t3098 = Pair{k132, k137};
+  const Pair t3099 = t3097*t3098;
+  const Pair t3100 = t3099*t346;
+  const Pair t3101 = t3095 + t3100 - t3092*t539;
+  const Pair t3102 = t3099*t539;
+  const Pair t3103 = t42*t3092*t346 + t3099*t357;
+  const Pair t3104 = t3092*t346 + (t3096 + t3102);
+  const Pair t3105 = t3101*t360 - t376*t3104;
+  const Pair t3106 = t363*t33 + t368*t360;
+  const Pair t3107 = t541*(t42*t3106) + t852*t360;
+  const Pair t3108 = -t3106*t537 - t363*t821;
+  const Pair t3109 = t363*t385 + k23*t360;
+  const Pair t3110 = t42*t3109;
+  const Pair t3111 = t554*t3110;
+  const Pair t3112 = t537*t3110 + t376*t855;
+  const Pair t3113 = t552*t371;
+  const Pair t3114 = t3059*t357 + t3056*t346 + t3113;
+  const Pair t3115 = t894*t3059;
+  const Pair t3116 = Pair{k133, k141};
+  const Pair t3117 = t3079*t3116;
+  const Pair t3118 = Pair{k134, k140};
+  const Pair t3119 = t534*t3118;
+  const Pair t3120 = t594*t363*t537 + t363*t595;
+  const Pair t3121 = t570*t371;
+  const Pair t3122 = -t3121*t559 - t833*t371;
+  const Pair t3123 = t3121*t544 + t833*t3052;
+  const double t3124 = t3052[0];
+  const Pair t3125 = t3114*k25 + (t3117 + (t3119 - t3089 - t3090 + t3056*t592) + t3120)*t358 + t3122;
+  const Pair t3126 = t3114*t358;
+  const Pair t3127 = Pair{-k134, -k140};
+  const Pair t3128 = t3089 + t534*t3127 + t3090;
+  const Pair t3129 = t3064*k25;
+  const Pair t3130 = t3129 + t3123;
+  const Pair t3131 = t3103*t843 + (t3107 + (Pair{-k70, k71}*t3056 - t3111 + t851*t3128) + t3130*t346 + t3125*t539);
+  const Pair t3132 = t3056*Pair{-k68, k69};
+  const Pair t3133 = t3131*t363;
+  const double t3134 = t3133[1];
+  const double t3135 = t3054[1] + t3065[1];
+  const Pair t3136 = t360*t385;
+  const double t3137 = (t681*t3109[0] + s_HL_HFE*t682) + (((-t679*c_HL_HFE - t3136[0]*t677) + t680*t3124)
+                                                          + k29*(t664*t3124 + t665*t371[0]));
+  const Pair t3138 = t553*(t358*t371);
+  const Pair t3139 = -t888*t360 - t3136*t542;
+  const double t3140 = t3112[1] + (t3135 + t3139[1]);
+  const Pair t3141 = t897*t3103;
+  const Pair t3142 = t3064*t895 + (t3115 + t3132 + Pair{k148, k149}*t532) + t3062*t892 + t3084 + t3076 + t3112 + t3139
+      + k29*t3053 + t3083*t358 + t3141;
+  const double t3143 = -(t3085[1] + (t3063[1] + (t3132[1] + t3115[1]) + t3084[1] + t3076[1]) + t3140 + t3141[1])
+      + t507*t3091;
+  const Pair t3144 = t3136*t554;
+  const Pair t3145 = t3136 + k117*t363;
+  const Pair t3146 = t3144 + t3145*t548 + k7*t3128 + (t3126 + t3138)*t612 + t3108 + t3130*t539 - t3125*t346
+      + (t357*t3092 - Pair{k132, -k137}*t3097*t346)*t843;
+  const Pair t3147 = t42*(t368*t398 + t3145*t530);
+  const double t3148 = -t410*k67 + t3092[1];
+  const Pair t3149 = t3146*t360;
+  const double t3150 = t3149[1];
+  const double t3151 = k80*t3088[1] + t410*k82 - t3091*t511 + k63*t3105[1] - t3134 + t3150 - t509*t3143;
+  const Pair t3152 = t3088*t402;
+  const Pair t3153 = t2*t45;
+  const Pair t3154 = t3153 + t5*Pair{k117, k24};
+  const Pair t3155 = t11*t85;
+  const Pair t3156 = t3*t3024 + t4*t3042 + t3155;
+  const Pair t3157 = t3156*t6;
+  const Pair t3158 = t3048*t4;
+  const Pair t3159 = Pair{k115, k125};
+  const Pair t3160 = t3038*t98;
+  const Pair t3161 = t3159*t3160;
+  const Pair t3162 = t3161*t3;
+  const Pair t3163 = t3048*t3 - t3161*t4;
+  const Pair t3164 = t2*t35 + t5*t33;
+  const Pair t3165 = -t5*t195 - t3164*t95;
+  const Pair t3166 = t2*t195 + t96*t3164;
+  const Pair t3167 = t11*k40;
+  const Pair t3168 = t3167*t108 + t11*t198;
+  const Pair t3169 = t1008*t213;
+  const double t3170 = t213[0]*c_FL_HAA - t3026[0]*s_FL_HAA;
+  const Pair t3171 = Pair{k120, k126};
+  const Pair t3172 = t94*t3171;
+  const Pair t3173 = t3172 - t80*t3026;
+  const Pair t3174 = Pair{k121, k127};
+  const Pair t3175 = t3174*t3020;
+  const Pair t3176 = t5*t194*t95 - t5*t239;
+  const Pair t3177 = t3168 + t3156*t43 + t234*(t3169 + t3173 + t862*t3024 + t3175 + t3176);
+  const Pair t3178 = t3169 + t3173;
+  const Pair t3179 = t42*t198;
+  const Pair t3180 = -t3167*t199 - t3038*t3179;
+  const Pair t3181 = -t3179 + t86*t201;
+  const Pair t3182 = t3039*t201;
+  const Pair t3183 = t3039*k40;
+  const double t3184 = t3180[1] + (t2058 + t3182[1]);
+  const Pair t3185 = t3180 + t3182;
+  const Pair t3186 = t3153*t82;
+  const Pair t3187 = -t3153*t96 - t205*t2;
+  const Pair t3188 = t3154*t78 + t3186 + t3178*k36 + (t251 + t3157)*t238 + t3165 + (t3158 + t3162)*t194
+      + (t3185*t88 - t118*t3177);
+  const Pair t3189 = t76*t3154 + t80*t35;
+  const Pair t3190 = t2*t3188;
+  const Pair t3191 = t3027*t402;
+  const Pair t3192 = t104*t2 + t5*t102;
+  const Pair t3193 = t3192*t95 + t105*t5;
+  const Pair t3194 = t118*t3048 + (t3193 - t4*(t3160*Pair{k115, -k125}));
+  const Pair t3195 = t3192*t97 + t105*t115;
+  const Pair t3196 = t3158 + (t3162 + t3195);
+  const double t3197 = t3162[1];
+  const Pair t3198 = t5*t3194 + t3196*t115;
+  const Pair t3199 = t2*t3194;
+  const Pair t3200 = t3198*t1060;
+  const Pair t3201 = Pair{-k27, -k28};
+  const Pair t3202 = t2*t189 + t5*t45;
+  const Pair t3203 = t82*t3202;
+  const Pair t3204 = t3185*t118 + (t3024*t3201 + t3178*t16 - t3203 + t3166) + (t3177*t88 + t3163*t194);
+  const Pair t3205 = t5*t253 + t3202*t95;
+  const Pair t3206 = t3204*t5;
+  const double t3207 = -t3190[1] + (t3191[1] + (t3200[1] - t3206[1]));
+  const double t3208 = t3049[1];
+  const double t3209 = t3038[1];
+  const double t3210 = t2098*t3209*s_FR_KFE;
+  const double t3211 = (t11[1]*t308 + t303*t3209)*k3;
+  const double t3212 = t3038[0];
+  const double t3213 = t11[0];
+  const double t3214 = t3212*t1834;
+  const double t3215 = t3212*t1754;
+  const double t3216 = t3213*t1850;
+  const double t3217 = -t3210;
+  const double t3218 = t3040[1] + t3047[1];
+  const double t3219 = t3047[0] + t3040[0];
+  const double t3220 = ((c_FR_HFE*t329 + t1977*t292) + t3218) + (-(c_FR_HFE*k41 + k28*s_FR_HFE)*t300 - s_FR_HFE*t323);
+  const double t3221 = s_FR_HFE*k21 + k52*c_FR_HFE;
+  const double t3222 = t344*t3208 - (k48*(t3217 + t3211*c_FR_KFE)
+                                     + (t3044[1] + t3221*qd[10] - (-t3025[1] - t3028[1])*k9 + (t3029[1] - t3032[1])*k36)
+                                     + t3037[1] + t3220);
+  const double t3223 = t628*t3208 - t656*t3222 - (t2036 + t3207);
+  const double t3224 = c_FR_HAA*k43 + t3221*s_FR_HAA;
+  const double t3225 = t3211 + t281*k3;
+  const double t3226 = k27*s_FL_HFE + c_FL_HFE*k23;
+  const double t3227 = ((t148*s_FL_HFE + t3226*t130) + t3219) + (-t126*t1728 - t151*c_FL_HFE);
+  const double t3228 = t3049[0];
+  const double t3229 = -(t137*t3212 + t3213*t133)*k2;
+  const double t3230 = t3229*c_FL_KFE;
+  const double t3231 = -s_FL_KFE*t3214;
+  const double t3232 = c_FL_KFE*t3214;
+  const double t3233 = t3230 + t3231;
+  const double t3234 = k7*(-t3032[0] + t3029[0]) + (qd[7]*t1750 + t3044[0]) + (t3028[0] + t3025[0])*k8 - k37*t3233
+      + t3037[0] + t3227 - t3228*t174;
+  const double t3235 = t3086[0];
+  const double t3236 = k91*t3062[0] + (-s_HL_HFE*k68 + k18*c_HL_HFE)*qd[13] + k7*(t3073[0] + t3068[0])
+      + (t3075[0] - t3077[0])*k64 + t3137 + k66*t3083[0] + t3235*t673 + k87*t3103[0];
+  const Pair t3237 = t3101*t42;
+  const Pair t3238 = t3101*t363;
+  const Pair t3239 = t1062*(t3104*t363 - t3237*t360);
+  const double t3240 = t3239[0];
+  const Pair t3241 = t532*t847;
+  const double t3242 = (-t3149[0] - t3133[0]) + (t3152[0] + t3241[0]);
+  const double t3243 = -((t3240 + t3242) + (t3235*t947 + t3236*t948));
+  const Pair t3244 = k144*t534;
+  const Pair t3245 = t3104*t360;
+  const Pair t3246 = t3244 + qd[4]*Pair{k145, k146} + t882*t563 - t3131*t360 + (t3245 + t3237*t363)*t355
+      + t363*(t42*t3146);
+  const Pair t3247 = t530*t3246;
+  const Pair t3248 = t3246*t398;
+  const Pair t3249 = t402*t563;
+  const Pair t3250 = t577*(t3249 - t3238 - t42*t3104*t360);
+  const Pair t3251 = t3142*t398;
+  const Pair t3252 = t3142*t530;
+  const Pair t3253 = Pair{-k20, -k21};
+  const Pair t3254 = t2*t33 + t5*t3253;
+  const Pair t3255 = t91*k149 + t3254*t78 + t872*t3043 + t3183 + k7*(t3029 - t3032) + t3187
+      + t16*(t42*t523*t5 + t3027*t2) + t3205 + t3046 + t234*t3035 + t862*t3163;
+  const Pair t3256 = k43*t80 + t3254*t76;
+  const Pair t3257 = t80*t3255;
+  const Pair t3258 = t3255*t76;
+  const Pair t3259 = Pair{k123, k129};
+  const Pair t3260 = t94*t3259;
+  const Pair t3261 = t2793*t82;
+  const Pair t3262 = t2795*t82;
+  const Pair t3263 = t251 + t3262 + ((t2793 + t2795)*t78 + t3260 + t3261 + t3157);
+  const double t3264 = t251[1];
+  const Pair t3265 = t3263*t76;
+  const Pair t3266 = t3263*t80;
+  const Pair t3267 = (t42*t3198*t80 + t3265)*t221;
+  const Pair t3268 = t3105*t398;
+  const Pair t3269 = k7*t363 + t356*t360;
+  const Pair t3270 = k7*t363*t554;
+  const Pair t3271 = t534*t3259;
+  const Pair t3272 = t3126 + t3270 + (t775 + (t3138 + (t3269*t548 + t3271)));
+  const Pair t3273 = t3269*t398;
+  const Pair t3274 = t3272*t530;
+  const Pair t3275 = t573*(t3268 + t3274);
+  const Pair t3276 = -t918*t3196;
+  const Pair t3277 = t5*t3196;
+  const Pair t3278 = t80*t918;
+  const Pair t3279 = t917*(t817*t190 + t3276 + t3199);
+  const Pair t3280 = t94*Pair{k150, k151};
+  const Pair t3281 = t3280 + qd[4]*Pair{k152, k146} + t190*k30 + t10*(t3276 + t3199) - t3188*t5 + t2*t3204;
+  const Pair t3282 = t94*t1069*t80;
+  const Pair t3283 = t76*t3281;
+  const double t3284 = t3247[0] - (t3247[1] + t3283[1]) + (k147*qd[4] - t3257[0] - t3257[1] + (t3250[0] - t3251[0])
+                                                           + (t3250[1] + t3279[1] + t3275[1]) + t3267[0]
+                                                           + (t3267[1] + (t3275[0] + (t3279[0] + t3251[1]))
+      - t3283[0]));
+  const Pair t3285 = t80*t3281;
+  const double t3286 = k7*c_FL_HFE - k8*s_FL_HFE;
+  const double t3287 = (t1737*s_FL_HFE + t3286*t130) + t3231;
+  const double t3288 = (t126*t3286 + c_FL_HFE*t1737) + t3232;
+  const double t3289 = t3229*s_FL_KFE;
+  const double t3290 = t3229 + k2*t125;
+  const double t3291 = k120*t123;
+  const double t3292 = t3291 + t3170;
+  const double t3293 = c_FL_HFE*k20 + s_FL_HFE*k18;
+  const double t3294 = (t126*t3293 + c_FL_HFE*t1749) - t3226*t146;
+  const double t3295 = (-t130*t3293 - s_FL_HFE*t1749) + t146*t1728;
+  const double t3296 = t3213*k40;
+  const double t3297 = -t133*t3296 - t3212*t1755;
+  const double t3298 = t137*t3296 + t3213*t1755;
+  const double t3299 = t3213*qd[8];
+  const double t3300 = t3297 + t3215;
+  const double t3301 = t3297 + (k40*t125 + t3215);
+  const double t3302 = t3042[0];
+  const double t3303 = t3042[1] - c_FR_HFE*t279;
+  const double t3304 = t3024[0];
+  const double t3305 = t279*s_FR_HFE - t3024[1];
+  const double t3306 = t3303*s_FR_KFE + t3155[1] - t3305*c_FR_KFE;
+  const double t3307 = k26*t3306 - (t3175[1] + (t3172[1] + k48*t3305) + t3176[1])*k3 + t3168[1];
+  const double t3308 = t3306*k3;
+  const double t3309 = t3299 + (t3302*s_FL_KFE + t3304*c_FL_KFE);
+  const double t3310 = -c_FL_HFE*t154 + t3302;
+  const double t3311 = s_FL_HFE*t154 - t3304;
+  const double t3312 = t3299 - c_FL_KFE*t3311 + t3310*s_FL_KFE;
+  const double t3313 = t126*k121;
+  const double t3314 = (t3022[0]*t130 - s_FL_HFE*t179) + (t3291 + c_FL_HFE*t3313);
+  const double t3315 = t3309*k25 + t3298 + (t3170 - k37*qd[7]*s_FL_HFE + t3314)*k2;
+  const double t3316 = t3228*t252 + (((t3230 + t3287)*s_FL_HFE + c_FL_HFE*(t3289 + t3288))*k5
+                                     + (k35*t3027[0] + k51*t125)) + s_FL_HFE*(t3292*k8 + t1732*qd[7] + t3294 + k39*t3233
+      + t3300*c_FL_KFE + s_FL_KFE*t3315) + c_FL_HFE*(k39*(t3289 + t3232)
+                                                     + ((t3216 + t3309*k2)*k37 + (t3292*k36 + qd[7]*t1729) + t3295)
+                                                     + s_FL_KFE*t3300 - c_FL_KFE*t3315) - t188*t3234;
+  const double t3317 = t3298 + k25*t3312 + (k37*t3311 + t3314)*k2;
+  const double t3318 = k2*t3312;
+  const Pair t3319 = t3086*t708;
+  const Pair t3320 = t691*t3049;
+  const double t3321 = t3319[0] - t3320[0] + (t3319[1] + t3320[1]) - t768*t3234 - t954*t3143 - (t3236*t767 + t941*t3222)
+      - t953*t3316 - t938*t3151 - t942*t3243 - t952*t3223 - t3284;
+  const Pair t3322 = -t3198*t1008 + t3266;
+  const Pair t3323 = t3322*t221;
+  const Pair t3324 = t3322*t220;
+  const Pair t3325 = t957*t3049;
+  const Pair t3326 = t964*t3086;
+  const Pair t3327 = -t42*t3272*t398 + t3105*t404;
+  const Pair t3328 = t3105*t530;
+  const Pair t3329 = t3272*t398;
+  const Pair t3330 = t1013*t3327;
+  const double t3331 = t3323[0] + (t3258[1] - t3325[0] + (t3326[0] + t3326[1])) - (t3236*t1018 + t1023*t3234)
+      + (t3330[1] - (t1026*t3222 + t3252[1])) - t3248[1] - t1021*t3243 - t1022*t3223
+      + (t3258[0] + (t3325[1] + qd[5]*k153) + t3252[0] - t3143*t1024 + (t3323[1] + t3330[0]) - t3285[0] + t3248[0]
+         - (t3316*t1025 + t3285[1] + t3151*t1027)) - t3321*t995;
+  const Pair t3332 = t1071*t3327;
+  const Pair t3333 = t3049*t1039;
+  const Pair t3334 = t1033*t3086;
+  const Pair t3335 = t91*t730;
+  const double t3336 = t3332[0] - t3206[0] + (t3152[1] + t3335[0] + t3241[1] + (t3191[0] + t3335[1]) + t3200[0]
+                                              + t3239[1] + t3324[1]) + t3242 + (t3240 - t3190[0] + t3332[1]
+      + (t3324[0] + (t3134 - t3150)) + t3207);
+  const double t3337 = t3333[0] + t3333[1] - (t3334[0] + t3334[1]) - t3234*t1077 - t1078*t3236
+      - (t1082*t3143 + t3222*t1074) - t1076*t3316 - t1081*t3151 - t1075*t3223 - (t3336 + t3243*t1084) - t1053*t3321
+      - t3331*t1059;
+  const Pair t3338 = t76*t3198;
+  const double t3339 = t3050[0] - t3087[1] - (t3050[1] + t3087[0]) - t621*t3222 - t956*t3143
+      - (t527*t3234 + t663*t3236 + (t3266[0] + qd[1]*k108 + t3266[1] + (t3329[1] + t3329[0]) - t3328[0] - t3338[0]
+                                    + (t3338[1] - t3328[1]))) - t3316*t1114 - t3151*t627 - t3243*t1113 - t662*t3223
+      - t766*t3321 - t1007*t3331 - t3337*t1109;
+  const Pair t3340 = t80*t3198;
+  const Pair t3341 = t1194*t3086;
+  const Pair t3342 = t400*t3086;
+  const Pair t3343 = t402*t190;
+  const Pair t3344 = t24*t3049;
+  const Pair t3345 = t263*t3049;
+  const double t3346 = t3342[1] + t3342[0] + (t3345[1] - t3345[0]) - t265*t3222 - t1181*t3236
+      - (t1182*t3143 + t1180*t3234 + (t3274[0] + k109*qd[2] + t3265[0] + (t3274[1] + t3265[1]) + t3268[1] + t3340[0]
+                                      + (t3268[0] - t3340[1]))) - t1174*t3316 - t407*t3151 - t3243*t1176 - t1177*t3223
+      - t3321*t1126 - t3331*t1145 - t1147*t3337 - t3339*t1173;
+  const double t3347 = t3341[1] - t3341[0] + (t3344[0] - t3344[1]) - t1242*t3222 - (t3236*t1241 + t1240*t3234)
+      - ((t3343[1] + t3249[0] + (t3343[0] + t3249[1]) - t3238[0] - t3238[1] + (t3199[0] - t3199[1])
+          + (t3245[1] - t3245[0] - (t3277[0] + t3277[1]))) + t3143*t1251) - (t3151*t1243 + t60*t3316)
+      - (t1247*t3223 + t3243*t1248) - t3321*t1211 - t1214*t3331 - t3337*t1220 - t3339*t1222 - t3346*t1239;
+  const double t3348 = t3347*t1255;
+  const double t3349 = -t3348*t1239 + t1238*t3346;
+  const double t3350 = t3339*t1172 - t3348*t1222 - t3349*t1173;
+  const double t3351 = t1099*t3337 - t3348*t1220 - t1147*t3349 - t3350*t1109;
+  const double t3352 = t3331*t1006 - t1214*t3348 - t3349*t1145 - t1007*t3350 - t3351*t1059;
+  const double t3353 = t3321*t765 - t3348*t1211 - t3349*t1126 - t766*t3350 - t3351*t1053 - t3352*t995;
+  const double t3354 = t1278*t3316 - t60*t3348 - t1174*t3349 - t3350*t1114 - t3351*t1076 - t3352*t1025 - t953*t3353;
+  const double t3355 = t1280*t3234 - t1240*t3348 - t1180*t3349 - t3350*t527 - t3351*t1077 - t1023*t3352 - t3353*t768
+      - t3354*t188;
+  dqdd_dqd[147] = t1110*t3350 + (t3348*t1249 + t3228*k0 - t3349*t1178) + t3351*t1080 - t3352*t1020 - t3353*t939
+      + t3354*t252 - t3355*t174;  // (8, 3)
+  dqdd_dqd[111] = t3354;  // (6, 3)
+  dqdd_dqd[129] = t3355;  // (7, 3)
+  const double t3356 = t3223*t1292 - t3348*t1247 - t3349*t1177 - t662*t3350 - t3351*t1075 - t1022*t3352 - t3353*t952;
+  const double t3357 = t1294*t3222 - t1242*t3348 - t3349*t265 - t621*t3350 - t3351*t1074 - t1026*t3352 - t3353*t941
+      - t656*t3356;
+  dqdd_dqd[201] = t1029*t3350 + (t1250*t3348 - k1*t3208 - t3349*t1179) - t3351*t1083 - t3352*t1019 - t3353*t940
+      - t3356*t628 - t3357*t344;  // (11, 3)
+  dqdd_dqd[165] = t3356;  // (9, 3)
+  dqdd_dqd[183] = t3357;  // (10, 3)
+  const double t3358 = t3243*t1299 - t3348*t1248 - t3349*t1176 - t3350*t1113 - t3351*t1084 - t1021*t3352 - t942*t3353;
+  const double t3359 = t1301*t3236 - t3348*t1241 - t3349*t1181 - t663*t3350 - t3351*t1078 - t3352*t1018 - t3353*t767
+      - t3358*t948;
+  dqdd_dqd[255] = t3351*t1307 + (t3350*t1305 + (t3348*t1308 - t3235*k60 - t3349*t1303)) - t3352*t1306 - t1304*t3353
+      + t3358*t947 - t3359*t673;  // (14, 3)
+  dqdd_dqd[219] = t3358;  // (12, 3)
+  dqdd_dqd[237] = t3359;  // (13, 3)
+  const double t3360 = t1311*t3151 - t3348*t1243 - t407*t3349 - t3350*t627 - t3351*t1081 - t3352*t1027 - t3353*t938;
+  const double t3361 = t1313*t3143 - t3348*t1251 - t1182*t3349 - t956*t3350 - t3351*t1082 - t3352*t1024 - t3353*t954
+      - t3360*t509;
+  dqdd_dqd[309] = t1315*t3350 - (k61*t3091 + t3348*t1319 + t1318*t3349) + t3351*t1317 - t3352*t1316 - t3353*t1320
+      + t3360*t511 - t3361*t507;  // (17, 3)
+  dqdd_dqd[3] = t3348;  // (0, 3)
+  dqdd_dqd[21] = t3349;  // (1, 3)
+  dqdd_dqd[39] = t3350;  // (2, 3)
+  dqdd_dqd[57] = t3351;  // (3, 3)
+  dqdd_dqd[75] = t3352;  // (4, 3)
+  dqdd_dqd[93] = t3353;  // (5, 3)
+  dqdd_dqd[273] = t3360;  // (15, 3)
+  dqdd_dqd[291] = t3361;  // (16, 3)
+  const double t3362 = s_HL_HAA*t944 + c_HL_HAA*t669;
+  const double t3363 = qd[3]*k86;
+  const double t3364 = -t3363*s_HL_HAA;
+  const double t3365 = c_HL_HAA*(t3363 + qd[4]*k85);
+  const double t3366 = -qd[0];
+  const double t3367 = c_HL_HAA*(qd[5]*k85 + t3366);
+  const double t3368 = t3364 + t3367 - t3362*k62;
+  const double t3369 = t3362*k50;
+  const double t3370 = s_HL_HFE*t3368;
+  const double t3371 = t3368*c_HL_HFE;
+  const double t3372 = -(qd[12] + t945)*k62;
+  const double t3373 = t208 + (t581[0] + t579[0]) + c_HL_HAA*t3372;
+  const Pair t3374 = t579 + t581;
+  const double t3375 = qd[5]*k98 + qd[1] + s_HL_HAA*t3372;
+  const double t3376 = t3373*c_HL_HFE;
+  const double t3377 = -s_HL_HFE*t3373;
+  const double t3378 = c_HL_HAA*t665;
+  const double t3379 = s_HL_HAA*c_HL_HFE;
+  const double t3380 = s_HL_HFE*s_HL_HAA;
+  const double t3381 = -t3379*s_HL_KFE - t3380*c_HL_KFE;
+  const double t3382 = t3381*t671;
+  const double t3383 = c_HL_HAA*qd[12];
+  const double t3384 = s_HL_HFE*t3383 + t3379*qd[13];
+  const double t3385 = -c_HL_HFE*t3383 + t3380*qd[13];
+  const double t3386 = t3384*s_HL_KFE - t3381*qd[14] + t3385*c_HL_KFE;
+  const double t3387 = s_HL_HAA*qd[12];
+  const double t3388 = t3381*t664;
+  const double t3389 = (s_HL_KFE*t3380 - t3379*c_HL_KFE)*t665;
+  const double t3390 = t3388 + t3389;
+  const double t3391 = c_HL_HAA*k88;
+  const double t3392 = (t2219*t3380 + (t3384*k88 + t3377 + t675*(-c_HL_HAA*k87 + t2203*s_HL_HAA)) + c_HL_HAA*t2201
+                        + t3371)*s_HL_KFE - (t3391*t677 - (t3376 + k88*t3385) - t3370
+                                             + (t3380*(t2220 + k87*t681) - k87*(t3387 + t3379*t677)))*c_HL_KFE;
+  const double t3393 = t3390*k25 - t3387*k56 + k84*(t3378 + (t3386 + t3382)) - t3392*k66;
+  const double t3394 = k7*(t3370 + t3376) + (t3377 + t3371)*k64
+      + (t681*(k68*c_HL_HAA + t2268*s_HL_HAA) - t3379*t682 + (k18*t3385 + t3387*k14 + t3384*k68
+      + (-t679*t3380 - t677*(t2262*s_HL_HAA + c_HL_HAA*k18)))) + t3390*k29 + k91*((t3378 + t3382) + t3386) + t3392*k66
+      + k87*(c_HL_KFE*((t3388 + t3387 + t3389)*k66) + s_HL_KFE*(k132*(c_HL_HAA*t671 + t3381*t665))) + t3393*t673;
+  const double t3395 = qd[6]*s_FL_HAA;
+  const Pair t3396 = -t4*(t80*t115) - t3278*t3;
+  const double t3397 = t3396[0];
+  const Pair t3398 = t80*t5;
+  const Pair t3399 = t2*t80;
+  const Pair t3400 = t4*t3398 - t3399*t3;
+  const double t3401 = t3400[0];
+  const Pair t3402 = t76*t93;
+  const Pair t3403 = t80*t93;
+  const Pair t3404 = (t3400*t98 + t108*t3396)*t110 + t1*t3403;
+  const Pair t3405 = t1069*t3402;
+  const Pair t3406 = t3399*t78 + t5*t3402;
+  const double t3407 = t3406[0];
+  const Pair t3408 = t3398*t78 - t2*t3402;
+  const double t3409 = t3408[0];
+  const double t3410 = t3398[0];
+  const double t3411 = c_FL_HFE*t124;
+  const double t3412 = t124*s_FL_HFE;
+  const double t3413 = -qd[3]*k32;
+  const double t3414 = t3413*s_FL_HAA;
+  const double t3415 = c_FL_HAA*t3413;
+  const double t3416 = qd[5]*k31 + t3366;
+  const double t3417 = t3416*c_FL_HAA;
+  const double t3418 = c_FL_HAA*t125;
+  const double t3419 = t3414 + t3417 - k5*s_FL_HAA*t154 + t3418*k5;
+  const double t3420 = t3419*s_FL_HFE;
+  const double t3421 = t3419*c_FL_HFE;
+  const double t3422 = t3399[0];
+  const double t3423 = k39*c_FL_HFE*s_FL_HAA + k37*c_FL_HAA;
+  const double t3424 = -(t3411 - t3409*k39 + t176*t3410 - t3420
+                         + (k39*(t126*c_FL_HAA + t146*t3410) - (t3422*t126 + t3395)*k37))*c_FL_KFE
+      + s_FL_KFE*(t3407*k39 + (t3412 - t146*t3423) + t3421 + t1868*t3410 - c_FL_HAA*t179);
+  const double t3425 = (k40*(t145*t3397 + t133*c_FL_HAA) + (t137*t3397 + t133*t3401)*k29)
+      + (k40*(t3407*s_FL_KFE + t3409*c_FL_KFE - t3397*qd[8]) + t3424*k2);
+  const double t3426 = t145*k115;
+  const double t3427 = k10*t3395 + t3425;
+  const double t3428 = s_FR_HAA*s_FR_HFE;
+  const double t3429 = c_FR_HFE*s_FR_HAA;
+  const double t3430 = t3428*c_FR_KFE + t3429*s_FR_KFE;
+  const double t3431 = k125*(c_FR_HAA*t315 + t3430*t308);
+  const double t3432 = t3431*s_FR_KFE;
+  const double t3433 = t3431*c_FR_KFE;
+  const double t3434 = s_FR_HAA*qd[9];
+  const double t3435 = -t3429*c_FR_KFE + t3428*s_FR_KFE;
+  const double t3436 = t3435*t308 + t303*t3430;
+  const double t3437 = -t3434*k3 + t3436*k3;
+  const double t3438 = t3437*c_FR_KFE;
+  const double t3439 = t3437*s_FR_KFE;
+  const double t3440 = c_FR_HAA*t1998 + k7*t3434 + t300*t2785 - t3429*t629 + t3432 - t3438;
+  const double t3441 = c_FR_HAA*t1993 - (t2785*t292 + t3434*k9) - t3428*t629 + t3433 + t3439;
+  const double t3442 = -t3432 + t3438;
+  const double t3443 = c_FR_HAA*qd[9];
+  const double t3444 = s_FR_HFE*t3443 + t3429*qd[10];
+  const double t3445 = -c_FR_HFE*t3443 + t3428*qd[10];
+  const double t3446 = t3435*qd[11] - t3444*c_FR_KFE + t3445*s_FR_KFE;
+  const double t3447 = k46*qd[3];
+  const double t3448 = -c_FR_HAA*t3447;
+  const double t3449 = -s_FR_HAA*t3447;
+  const double t3450 = qd[5]*k45 + t3366;
+  const double t3451 = -k126*s_FR_HAA*t281 - s_FR_HAA*t3450;
+  const double t3452 = c_FR_HAA*t3450;
+  const double t3453 = t3448 + t3451;
+  const double t3454 = c_FR_HAA*k19 + k28*s_FR_HAA*s_FR_HFE;
+  const double t3455 = c_FR_HFE*k42*s_FR_HAA + c_FR_HAA*k48;
+  const double t3456 = t3435*k40 + c_FR_HAA*k11;
+  const double t3457 = t3446*k26 + c_FR_HAA*t1984 + t3456*t303
+      - k3*(t3448 + k48*t3444 + t3451 + (k127*t3428*t292 - t3455*t300) + t3429*t331) + t3435*t639;
+  const double t3458 = t3434*k47 + (c_FR_HAA*k44 + t3456)*t308 + t1989*t3430;
+  const double t3459 = t322*t3454 - t3434*k21 - t300*t3224 + (t3444*k41 + k28*t3445) + t3453*k36 + c_FR_HAA*t329
+      + t3429*t637 + (t3446 + (c_FR_HAA*t303 + t3435*t315))*k3*k48 + c_FR_KFE*t3457 - t3458*s_FR_KFE
+      + k42*(t3433 + t3439);
+  const double t3460 = t3454*t292;
+  const double t3461 = c_FR_HAA*t281;
+  const double t3462 = t3452 + t3449 + s_FR_HAA*t286 + k6*t3461;
+  const double t3463 = s_FR_HAA*k50*t279 + k83*t3461;
+  const double t3464 = s_FR_HAA*(-c_FR_HFE*k28 + s_FR_HFE*k41) + c_FR_HAA*k21;
+  const double t3465 = t637*t3428 - c_FR_HAA*t323 + (k52*t3434 + k28*t3444 + t3224*t292 - t322*t3464 + t3453*k9)
+      - t3457*s_FR_KFE - t3458*c_FR_KFE + k42*t3442;
+  const double t3466 = -(k6*(s_FR_HFE*t3440 - c_FR_HFE*t3441)
+                         + (t3463 + ((k89*qd[9] + k90*t287)*s_FR_HAA + (t3452 + t3449)*k75)) - c_FR_HFE*t3459
+                         - s_FR_HFE*t3465);
+  const double t3467 = t300*t3464;
+  const double t3468 = t208 + t271 - c_FR_HAA*(k6*(t287 + qd[9]));
+  const double t3469 = s_FR_HFE*t3468;
+  const double t3470 = c_FR_HFE*t3468;
+  const double t3471 = c_FR_HFE*t3462;
+  const double t3472 = s_FR_HFE*t3462;
+  const double t3473 = (t2085*t3428 + (t3469 + t322*t3455 - t3444*k42) - t3471 + c_FR_HAA*t331)*s_FR_KFE
+      + (t3428*t336 - (t3470 + k42*t3445) + (c_FR_HAA*t292 + t322*t3428)*k42 - (k48*(t3429*t292 + t3434) + t3472))*
       c_FR_KFE;
-  const double t3372 = c_FR_KFE*t3343 + t3327*qd[11] + t3342*s_FR_KFE;
-  const double t3373 = t283*t3327 + c_FR_HAA*t278;
-  const double t3374 = (t3371*k3 + (k40*t3372 + t3332*k26)) + t3373*k47;
-  const double t3375 = t3374 - t3330*k11;
-  const double t3376 = t3369 + t3370;
-  const double t3377 = t3350*t266;
-  const double t3378 = t274*t3358;
-  const double t3379 = t3325*t296;
-  const double t3380 = -t3366 + t3368;
-  const double t3381 = t3326*t290;
-  const double t3382 = t3375*t309 - (t3374 + (t3376*k36 + (t3377 + k52*t3343 + (t3330*k38 - t3342*k21 - t3378) + t3379
-                                                           + t3381) - k9*t3380 + k48*t3359));
-  const double t3383 = t3363 + t568*t3375 - t599*t3382;
-  const Pair t3384 = -t773*t363;
-  const Pair t3385 = t325*t357;
-  const Pair t3386 = t328*t357;
-  const Pair t3387 = -t3385*t311 + t3386*t322;
-  const Pair t3388 = t563*t325;
-  const Pair t3389 = -t339*t357*t311 - t322*t3388;
-  const Pair t3390 = t492*t3387 + t3389*t502;
-  const Pair t3391 = t477*t357;
-  const Pair t3392 = t3390*t323 + t3391*t640;
-  const Pair t3393 = t41*t3392;
-  const Pair t3394 = (t492*t3389 + t498*t479)*t3031;
-  const Pair t3395 = t3393*t311 + t322*t3394;
-  const Pair t3396 = qd[5]*t512 + t3269;
-  const Pair t3397 = t357*t3396;
-  const Pair t3398 = t514*qd[3];
-  const Pair t3399 = t3398*t479;
-  const Pair t3400 = t481*t357;
-  const Pair t3401 = t3397 + t3399 + t3057*t3400;
-  const Pair t3402 = t313*t479 + t511*t3387;
-  const Pair t3403 = t477*t479;
-  const Pair t3404 = t3386*t493 - t3403*t325;
-  const Pair t3405 = t493*t3385 + t3403*t328;
-  const Pair t3406 = t322*t3404 + t497*t3387 - t3405*t311;
-  const Pair t3407 = t489*t3386;
-  const Pair t3408 = t555*t325*t357 + t479*t533;
-  const Pair t3409 = t498*Pair{k135, -k122};
-  const Pair t3410 = t479*t3409 - t502*t3402 + t3406*k25 - t758*t3387
-      + (t3407*t3047 + (t3405*t552 - (t3399 + t3397)) + (t3408*t486 + t3400*t3049) - t536*t3385)*t323;
-  const Pair t3411 = Pair{-k70, -k71};
-  const Pair t3412 = (t332*t479 + (t3411*t325 + k23*t328)*t357)*t41;
-  const Pair t3413 = Pair{k104, k52};
-  const Pair t3414 = (t328*t332 + t325*t3413)*t357 + k43*t479;
-  const Pair t3415 = t758 + t498*k25;
-  const Pair t3416 = t3415*t3389 + (t492*(k25*t479 + t3402) + t499*t3391);
-  const Pair t3417 = t769*t3395 + (t777*t3401 + (t3405*t780 + t776*t3391) + (t490*t3414 - t531*t3412) - t781*t363
-                                   + t3386*t778 + t3416*t311 + t41*t3410*t322);
-  const Pair t3418 = t531*Pair{k131, -k138};
-  const Pair t3419 = t3192*t357;
-  const Pair t3420 = t3394*t487 + (t3388*t723 + (t97*t3391 + t3418*t479 - t486*(t41*t3419))) + t3392*t311;
-  const Pair t3421 = t3420*t325;
-  const Pair t3422 = t531*k119;
-  const Pair t3423 = t3391*t722 + t3422*t479 + t489*t3419 + t3386*t723 + t3394*t311 - t3393*t322;
-  const Pair t3424 = t479*k82;
-  const Pair t3425 = t520 + t522;
-  const Pair t3426 = (t502*t479 + t498*t3387)*t323;
-  const Pair t3427 = t3406*t323;
-  const Pair t3428 = t328*t346*t357 + t479*t33;
-  const Pair t3429 = k7*t3401 + (t3405*k23 + t3428*t531) + (t3404*t346 + t757*t3391 - t486*t3414) + t755*t479
-      + t748*t3385 + (t3426 + t3427)*t552 + t3416*t487 - t3410*t311
-      + t769*(-Pair{c_HL_KFE, -c_HR_KFE}*t3394 + t3392*t322);
-  const Pair t3430 = t3384 + (t3403*t744 + t745*(t190 + t3425) - t505*t3424) + t3429*t339 - t3417*t325
-      + t320*(t3421 + t339*t3423);
-  const Pair t3431 = t3430*t357;
-  const double t3432 = t3404[1];
-  const double t3433 = t3405[1];
-  const double t3434 = t3389[1];
-  const double t3435 = t370*c_HR_HAA;
-  const double t3436 = t405*s_HR_HAA;
-  const double t3437 = t3396[1]*c_HR_HAA;
-  const double t3438 = t3398[1]*s_HR_HAA;
-  const double t3439 = k63*(t3435 + t3436) + (t3438 - t3437);
-  const double t3440 = t190 + t3425[1] - k63*((t372 + qd[15])*c_HR_HAA);
-  const double t3441 = t3386[1];
-  const double t3442 = (c_HR_HAA*k76*t377 - (t3432*k76 + c_HR_HFE*t3440) + t3441*(t375*k79 + t451)
-                        + (s_HR_HFE*t3439 - k79*(s_HR_HAA*qd[15] + t3385[1]*t377)))*c_HR_KFE;
-  const double t3443 = k67*(s_HR_KFE*(c_HR_HFE*t3439 - t420*c_HR_HAA
-                                      + (s_HR_HFE*t3440 - t3433*k76 - t418*t3408[1] + t2345*t3441)) + t3442)
-      + ((t389*t3434 + c_HR_HAA*t381)*k47 + k29*(t3387[1]*t381 + t379*t3434));
-  const double t3444 = (t3432*c_HR_KFE + s_HR_KFE*t3433 + qd[17]*t3434)*k40 + t3443;
-  const double t3445 = -s_HR_HAA*(k57*qd[15]) + t3444;
-  const Pair t3446 = t486*t3412 - t781*t3388;
-  const Pair t3447 = t816*t3404;
-  const Pair t3448 = t815*t3405;
-  const Pair t3449 = -t3428*t490 - t3386*t811;
-  const Pair t3450 = t819*t3395;
-  const Pair t3451 = t483 + t477;
-  const Pair t3452 = t190 + t3425 + t538*(t3451*t479);
-  const Pair t3453 = t481*t479;
-  const Pair t3454 = t3453 + t505*t357;
-  const Pair t3455 = t363*t3396 - Pair{k86, -k78}*qd[3]*t357 + t3454*t527;
-  const Pair t3456 = k7*(t41*t3452*t325 + t3455*t328);
-  const Pair t3457 = t820*t3391;
-  const Pair t3458 = t3455*t325;
-  const Pair t3459 = -t339*t3452;
-  const Pair t3460 = t321*(t3458 + t3459);
-  const double t3461 = t3445*t458 - (t3446[1] + (t3447[1] + t3457[1] + t3448[1]) + t3460[1] + (t3449[1] + t3456[1])
-                                     + t3444 + t3450[1]);
-  const Pair t3462 = t531*t3386;
-  const Pair t3463 = t489*t479;
-  const Pair t3464 = t3400*t3183 + t714*t479 + k36*(t3405 + t531*t3385) + (t321*(t3462 + t3404 + t3463) + t3427)
-      + t3426;
-  const Pair t3465 = t339*t3420;
-  const Pair t3466 = t3423*t325;
-  const Pair t3467 = t361*t3454 - t3465 + t3466;
-  const Pair t3468 = -t41*t3464*t357 + t3467*t363;
-  const Pair t3469 = t935*t3468;
-  const double t3470 = t3266*k50;
-  const double t3471 = -((k62*(-t3466[0] + t3465[0]) + ((t857 + t860)*s_HL_HAA + k74*(t3268 + t3270) + t3470
-                                                        - t3429[0]*c_HL_HFE) - s_HL_HFE*t3417[0])
-                         + (t3293*t861 + t3294*t862));
-  const Pair t3472 = -t41*(t3386*t553 + (t555*t3404 - t3452*t325) + (t3391 + t489*t3385)*t533
-                           + (t535*(t3462 + t3463) - t339*t3455))*t311 + t322*
-      (t3458 + (t531*(t3408*t41) + (t3459 + t548*t3405) + t3015*t3407) + t536*t363);
-  const Pair t3473 = t773*t563;
-  const Pair t3474 = t483*t357;
-  const Pair t3475 = (t492*t479 + t498*t3389)*t817 + t3446 + (t3456 + t3460)
-      + (t3390*k29 + (t3473 + t3447 + (t3448 + (t3474*t744 + t3457 + t481*t3424))
-                      + (t3405*t322 + t3404*t311 - t41*t3389*t497)*t814 + t3449)) + t3472*t323 + t3450;
-  const Pair t3476 = t3475*t479;
-  const double t3477 = k83*t370;
-  const double t3478 = t3477*c_HR_HAA + (-t3438 + t3437)*k80 + t462*s_HR_HAA - t3445*t463 + c_HR_HFE*t3429[1]
-      + (k63*(t3466[1] - t3465[1]) - s_HR_HFE*t3417[1]) - t461*t3461;
-  const double t3479 = k49*c_FL_HAA;
-  const double t3480 = (c_FL_HFE*k104 + s_FL_HFE*k20)*s_FL_HAA + k43*c_FL_HAA;
-  const double t3481 = c_FL_HAA*k20 + s_FL_HAA*(k23*s_FL_HFE - k27*c_FL_HFE);
-  const double t3482 = k40*t3302 - k10*c_FL_HAA;
-  const double t3483 = t3298*t1628 + (k47*t3295 + t122*(c_FL_HAA*k25 - t3482));
-  const double t3484 = c_FL_HAA*t3311;
-  const double t3485 = t115*s_FL_HAA;
-  const double t3486 = -t3313*s_FL_HAA - t3485*k120;
-  const Pair t3487 = t3301*t81 + t4*t3306 - t3*t3304;
-  const double t3488 = (t3224*t3308 + (t3305*k37 + t3484) + (t3486 - t120*t3321) + t3318*t163)*k2
-      + (t3487[0]*k25 + (t3482*t124 + t1635*c_FL_HAA) + t1627*t3302);
-  const double t3489 = t3484 + t3486;
-  const Pair t3490 = t76*t88;
-  const Pair t3491 = (t3301*t93 + t101*t3297)*t103 + t1*t3490;
-  const Pair t3492 = t3*(t3491*t41);
-  const Pair t3493 = (t82*t72 + t3297*t93)*t3093;
-  const Pair t3494 = t3493*t84;
-  const double t3495 = t3492[0] - t3494[0];
-  const double t3496 = k104*t3295 + k27*t3305 + (t116*t3480 - t3481*t133) + t3489*k8 - t134*c_FL_HAA + t1621*t3308
-      + t3483*c_FL_KFE + t3488*s_FL_KFE + k39*t3495;
-  const Pair t3497 = t72*t78;
-  const Pair t3498 = Pair{-k118, k128};
-  const Pair t3499 = Pair{k36, k7};
-  const Pair t3500 = t76*(t97*t5 + t2*Pair{k8, -k9});
-  const Pair t3501 = t3497*t3498 + t3490*t3499 + t3500*t90 - t3300*t98 - t3494 + t3492;
-  const Pair t3502 = t3491*t4;
-  const Pair t3503 = t3493*t3;
-  const Pair t3504 = t98*t3296 + (t3490*t2815 + t3497*k119 + t3500*t92) + t3503 + t3502;
-  const Pair t3505 = t6*(t82*t3301 + t72*t101);
-  const Pair t3506 = t3487*t6;
-  const double t3507 = c_FL_HAA*k18 + k27*s_FL_HFE*s_FL_HAA;
-  const double t3508 = t133*t3507 - k20*t3295 - t120*t3480 + (t3305*k23 + t3307*k27) + t137*c_FL_HAA + t3489*k36
-      + t3318*t1621 + k37*(t3505[0] + t3506[0]) - t3488*c_FL_KFE + s_FL_KFE*t3483 + k39*(t3503[0] + t3502[0]);
-  const double t3509 = t1674*c_FL_HAA;
-  const double t3510 = k83*c_FL_HAA;
-  const double t3511 = (t190 + k32*qd[4] - t60)*k35 + qd[6]*t3510 - t3479*t140 - t3509 - t3508*s_FL_HFE + c_FL_HFE*t3496
-      + (c_FL_HFE*t3501[0] - t3504[0]*s_FL_HFE)*k5;
-  const Pair t3512 = t87*t76;
-  const Pair t3513 = Pair{-k123, -k129};
-  const Pair t3514 = t72*t828 + t3512*t3513 + (t3300*t78 + t3304)*k36 + (t16*(t78*t3299 + t3306 + t91*t72) + t3506)
-      + t3505;
-  const Pair t3515 = t76*t3514;
-  const Pair t3516 = t3504*t107;
-  const Pair t3517 = t5*t3501;
-  const Pair t3518 = t87*t72;
-  const Pair t3519 = t3516 + (t745*t76*t173 + t823*t3518) + t3517;
-  const Pair t3520 = t3515 - t929*t3519;
-  const Pair t3521 = t3520*t201;
-  const double t3522 = (((t3319 + t3320)*k8 + k7*(t3317 - t3310))
-                        + (((-t137*t3308 - t116*t3507) + t3305*k20) + t3307*k18))
-      + (t3323 + ((k154*t3295 - t3495*k37) + (-t3318*t134 + t3481*t120)));
-  const double t3523 = t3522 - t3324*t158;
-  const double t3524 = c_FR_HAA*t1934;
-  const double t3525 = c_FR_HAA*k89;
-  const double t3526 = t3524 + (k83*t3341 + k80*(t190 + t3364) - t252*t3525) - k6*(s_FR_HFE*t3339 + c_FR_HFE*t3336)
-      - s_FR_HFE*t3355 + c_FR_HFE*t3360;
-  const double t3527 = (k50*t114 - t1674)*s_FL_HAA + t3479*t115 + t3522;
-  const double t3528 = t3525*t253 + k19*t3343 + t3342*k21 + (t3378 - t3377) + (t259*k50 + qd[9]*k53 + t1934)*s_FR_HAA
-      + (k47*t3372 - t3379) - t3381 + (k9*t3380 + t3376*k7) + (t3332*k44 + k40*t3373) - t3371*k3 - k48*t3359;
-  const double t3529 = s_FL_HAA*(k51*qd[6] + k49*t114 + k83*t140) + ((t3312 + t3314)*k35 + t3315*k50) + t3324*t227
-      + t3508*c_FL_HFE + (s_FL_HFE*t3496 + k5*(t3517[0] + t3516[0])) - t3523*t171;
-  const Pair t3530 = t3475*t357;
-  const Pair t3531 = t3430*t479;
-  const Pair t3532 = t479*t847;
-  const Pair t3533 = t361*t3403;
-  const Pair t3534 = t3423*t328;
-  const Pair t3535 = t518*(t3532 + t3533 - t3534 - t325*(t41*t3420));
-  const Pair t3536 = t72*t3514;
-  const Pair t3537 = (t3536 + t41*t3519*t76)*t201;
-  const Pair t3538 = t2*t3501;
-  const Pair t3539 = t835*(t745*(t72*t791) + t3538 - t41*t3504*t5);
-  const Pair t3540 = t3464*t479;
-  const Pair t3541 = t3467*t357;
-  const Pair t3542 = t514*(t3540 + t3541);
-  const double t3543 = k147*qd[3] - s_FR_HAA*t3528 - t3530[0] + t3530[1] - c_FR_HAA*t3526 - t3531[1]
-      + (t3535[0] + t3539[0] + (t3535[1] + t3539[1]) - c_FL_HAA*t3511) + (t3537[0] + (t3542[0] + t3542[1]))
-      + (t3537[1] + t3531[0] - t3527*s_FL_HAA);
-  const double t3544 = t3375*t854 + t1222*t3293 + (t1237*t3445 - t3324*t853) - t866*t3461 - (t3294*t702 + t3382*t855)
-      - t864*t3383 - t856*t3471 - (t3523*t703 + t852*t3478) - t865*t3529 - t3543;
-  const double t3545 = t3431[0] + (t3445*t1233 - t3324*t941 + (t3375*t939 + (c_FR_HAA*t3528 + t3293*t1224)) + t3476[0]
-                                   - (t3294*t938 + t3476[1])) + (t3469[0] + t3469[1]
-      - (t947*t3461 + t949*t3382 + s_FR_HAA*t3526)) - (t944*t3471 + t3478*t950) - t3529*t948
-      + (t3521[0] + t3521[1] - t945*t3383 + t3527*c_FL_HAA - (t3431[1] + s_FL_HAA*t3511 + t946*t3523)) - t3544*t912;
-  const Pair t3546 = t72*t3519;
-  const Pair t3547 = t3464*t357;
-  const Pair t3548 = t3467*t479;
-  const Pair t3549 = t1008*t3468;
-  const Pair t3550 = t3429*t325;
-  const Pair t3551 = t3474*t772;
-  const Pair t3552 = t3391*t999;
-  const Pair t3553 = t3512*Pair{-k120, -k126};
-  const Pair t3554 = qd[5]*t200 + t3269;
-  const Pair t3555 = -t76*t3554 + qd[3]*t192*t929;
-  const Pair t3556 = t3553 + t3555;
-  const Pair t3557 = t72*t179 + k40*t3301;
-  const Pair t3558 = t82*k122;
-  const Pair t3559 = t3557*t101 + t72*t3558 + t3487*t42 + t213*
-      (t3553 + t3555 + t217*t3304 + (t91*(t3105*t3299) - (t72*t217 + t76*t2979)*t90) + t3300*t218) + t180*t3301;
-  const Pair t3560 = k43*t72 + (t5*t35 + t2*t3413)*t76;
-  const Pair t3561 = -t3109 + t82*t183;
-  const Pair t3562 = t3490*k47 - t3557*t181 + t184*t72 + t3561*t3297;
-  const Pair t3563 = t44*t3304 + t3490*t3413 - t78*(t76*(t5*t172 + t2*t3125) + t72*t35) + t91*t3560 + t16*t3556
-      + t177*t3299 - t72*t228 + t3559*t84 + t3562*t110 + (-t3493*t4 + t3491*t3)*t176;
-  const Pair t3564 = t5*t3563;
-  const Pair t3565 = t361*(-t3398*t357 + t479*t3396);
-  const Pair t3566 = t44*t3306 + t3490*t3179 - t3560*t90 + (t78*(t72*t33 + t76*t44*t5) + t172*t3304) + t3556*k36
-      + t187*t72 + t3300*t177 + t217*(t3505 + t3506) - t110*t3559 + t3562*t84 + (t3502 + t3503)*t176;
-  const Pair t3567 = t2*t3566;
-  const Pair t3568 = t200*t3520;
-  const Pair t3569 = t3417*t328;
-  const Pair t3570 = t992*(t328*t3420 - t41*t3423*t325);
-  const Pair t3571 = (t3516 + t3517)*t988;
-  const Pair t3572 = t361*(t76*(Pair{-k32, -k46}*qd[3]) + t72*t3554);
-  const Pair t3573 = t3490*t662;
-  const Pair t3574 = t89*t1005*t76;
-  const double t3575 = t3549[1] + (qd[5]*k155 + t3574[1] + t3574[0] + (t3551[1] + t3552[0]) + t3315*k83
-                                   + (t3565[0] + t3572[0] + (t3551[0] + t3573[1] + t3572[1]))
-                                   + (t3357 + (t3573[0] + t3552[1] + t3565[1]))
-                                   + (k50*(t3435 + t3436 + s_FL_HAA*t140) + t3470) - t3550[1] - t3550[0]
-                                   + (t3569[1] - (t3564[1] + t3567[0]))) + t3568[0]
-      + (t3549[0] + t3568[1] + (t3570[0] + (t3571[0] - (t3567[1] + t3564[0])) + (t3570[1] + (t3571[1] - t3569[0]))));
-  const double t3576 = t3324*t1017 - t3293*t1225 + (t1020*t3375 - t3445*t1234) - t3294*t1015
-      - (t1019*t3461 + t3382*t1011) - t1012*t3383 - t1018*t3478 - t1013*t3529 - (t3471*t1021 + t3523*t1014 + t3575)
-      - t3544*t976 - t987*t3545;
-  const double t3577 = t3324*t1048 - t3293*t1223 - (t3375*t952 + t3445*t1232) - t3294*t606 - (t3382*t561 + t868*t3461)
-      - (t3546[1] + (t3547[0] + k109*qd[0] + t3515[0] + (t3515[1] + t3547[1])) - t3548[1] - (t3546[0] + t3548[0]))
-      - t605*t3383 - t3471*t1052 - (t3523*t476 + t3478*t567) - t3529*t1053 - t3544*t701 - t928*t3545 - t3576*t1047;
-  const Pair t3578 = t361*t3303;
-  const Pair t3579 = t72*t1181;
-  const Pair t3580 = t5*t3504;
-  const double t3581 = qd[2]*k108 + t3532[1] + t3579[1] + t3533[0]
-      + (t3578[0] + (t3532[0] + t3579[0]) + (t3533[1] + t3578[1])) - t3421[0] + t3421[1] + t3538[0]
-      - (t3534[1] + t3538[1] + (t3580[1] + t3580[0] + t3534[0]));
-  const Pair t3582 = t76*t3519;
-  const double t3583 = t3293*t1221 - t3324*t1111 + (t1235*t3445 + t3375*t1112) - t3294*t1114
-      - (t1115*t3461 + t3382*t240) - (t3541[0] + (t3536[1] + t3540[1] + (t3536[0] + t3540[0])) - t3582[1]
-                                      + (t3582[0] + t3541[1])) - t1110*t3383 - t3471*t1109 - (t367*t3478 + t1113*t3523)
-      - t1107*t3529 - t3544*t1064 - t1079*t3545 - t3576*t1081 - t3577*t1105;
-  const double t3584 = t3445*t1236 - t3293*t1226 + (t3324*t1189 - t1190*t3375) - t3294*t1178 - t3461*t1191
-      - (t3581 + t1179*t3382) - t1186*t3383 - t3523*t1177 - (t3478*t1180 + t1187*t3471) - t57*t3529 - t3544*t1135
-      - t1140*t3545 - t3576*t1151 - t1166*t3577 - t3583*t1176;
-  const double t3585 = t3584*t1200;
-  const double t3586 = qd[5]*k98 + qd[1] + s_HL_HAA*t3273;
-  const double t3587 = -s_HL_HFE*t3586;
-  const double t3588 = c_HL_HAA*t858;
-  const double t3589 = t611*s_HL_HAA;
-  const double t3590 = c_HL_HAA*(t3267 + qd[4]*k85);
-  const double t3591 = -(-qd[5]*k93 + qd[0])*s_HL_HAA;
-  const double t3592 = k62*t3588 + (t3590 + t3591) - t3589*k62;
-  const double t3593 = t3592*c_HL_HFE;
-  const double t3594 = c_HL_HAA*c_HL_HFE;
-  const double t3595 = s_HL_HFE*t3287 - t3594*qd[13];
-  const double t3596 = s_HL_HFE*c_HL_HAA;
-  const double t3597 = t3596*c_HL_KFE + t3594*s_HL_KFE;
-  const double t3598 = t607*t3597 + (-s_HL_KFE*t3596 + t3594*c_HL_KFE)*t608;
-  const double t3599 = -t3287*c_HL_HFE - qd[13]*t3596;
-  const double t3600 = s_HL_KFE*t3595 + t3599*c_HL_KFE - t3597*qd[14];
-  const double t3601 = t3597*t613;
-  const double t3602 = t608*s_HL_HAA;
-  const double t3603 = t3586*c_HL_HFE;
-  const double t3604 = s_HL_HFE*t3592;
-  const double t3605 = -c_HL_KFE*(t619*(k88*s_HL_HAA) - (t3603 + t3599*k88) + (-k87*t623 - t617*k88)*t3596
-                                  + (k87*(t3594*t619 + t3283) - t3604)) + s_HL_KFE*
-      (k88*t3595 + t3587 + t617*(-k87*s_HL_HAA + t3291*c_HL_HFE) + t619*(k130*t3596) + t2069*s_HL_HAA + t3593);
-  const double t3606 = k56*t3283 + t3598*k25 + (t3600 + t3601 + t3602)*k84 - t3605*k66;
-  const double t3607 = (t3587 + t3593)*k64 + (k68*t3595 + k38*t3283 + t3599*k18
-                                              + (-t619*(k18*s_HL_HAA - s_HL_HFE*k70*c_HL_HAA) + t621*t3596)) + k29*t3598
-      + (t623*(k68*s_HL_HAA + c_HL_HAA*(k117*s_HL_HFE + k70*c_HL_HFE)) + t3594*t624 + k7*(t3604 + t3603))
-      + k91*(t3600 + (t3601 + t3602)) + t3605*k66 + t615*t3606 + k87*
-      (s_HL_KFE*(k132*(s_HL_HAA*t613 + t3597*t608)) + (t3598*k66 - t3283*k66)*c_HL_KFE);
-  const Pair t3608 = t2*t72;
-  const Pair t3609 = t84*t3608 + t3*(t5*t929);
-  const Pair t3610 = t5*t72;
-  const Pair t3611 = -t2*t3490 - t3610*t74;
-  const Pair t3612 = t3490*t5 - t3608*t74;
-  const Pair t3613 = t3*t3611 + t3612*t4 - t81*(t41*t3609);
-  const Pair t3614 = k40*t3613;
-  const Pair t3615 = t76*t791;
-  const Pair t3616 = qd[5]*Pair{-k100, k101} - Pair{qd[1], -qd[1]} + t10*t3615;
-  const Pair t3617 = t3616*t5;
-  const Pair t3618 = t91*t3610;
-  const Pair t3619 = t202*t72;
-  const Pair t3620 = -Pair{qd[0], t3269} + qd[5]*Pair{k95, -k96};
-  const Pair t3621 = t826*t3620;
-  const Pair t3622 = t3512 + t173*t72;
-  const Pair t3623 = t3619 + t3621 + t28*t3622;
-  const Pair t3624 = t107*t3623;
-  const Pair t3625 = t2976*t72 + t76*t217;
-  const Pair t3626 = t3616*t107;
-  const Pair t3627 = t5*t3623;
-  const Pair t3628 = (t3617 + t3612*t802 - t78*(t41*t3625) + Pair{k116, -k124}*t3618 + t3624 - t76*t803)*t4
-      - ((t76*t176 + t217*t3608)*t91 + (t3626 + t217*t3303) + t786*t3610*t90 + t216*(t78*t3610 + t3611) - t3627)*t110;
-  const Pair t3629 = t6*t3628;
-  const Pair t3630 = -t4*t3610 + t3*t3608;
-  const Pair t3631 = t3609*t101 + t3630*t93;
-  const Pair t3632 = t45*t3631;
-  const Pair t3633 = t796*(t82*t3609 + t76*t93);
-  const Pair t3634 = t3614 + t3303*t179 + t3632 + t3633 + t3629;
-  const Pair t3635 = t22*t3634;
-  const double t3636 = t3634[1];
-  const double t3637 = -t3624[1] - t3617[1];
-  const double t3638 = t3610[1]*t296;
-  const Pair t3639 = t5*t3125*t72 + t76*t33;
-  const double t3640 = t266*t3639[1];
-  const double t3641 = t3612[1];
-  const Pair t3642 = t3303*t6 + t3631*t103;
-  const Pair t3643 = t3093*(t3609*t93 + t82*t76);
-  const Pair t3644 = t3642*t3 - t4*t3643;
-  const double t3645 = t3644[1];
-  const double t3646 = t3611[1];
-  const double t3647 = -t3626[1] + t3627[1];
-  const Pair t3648 = t72*t3086 + t76*t35;
-  const double t3649 = t274*t3648[1];
-  const double t3650 = t3608[1]*t290;
-  const double t3651 = t3647*k36 - t3637*k9 + (t3640 + k52*t3646 + (k53*t3341 - t3641*k21 - t3649) - t3638
-                                               + (t3614[1] - t3650)) + (t3632[1] + t3633[1]) + t3629[1] + k48*t3645;
-  const double t3652 = t3636*t309 - t3651;
-  const Pair t3653 = t76*t662;
-  const double t3654 = t3609[1];
-  const double t3655 = t3653[1]*t253 + c_FR_HAA*(t1933 + qd[9]*k38) + t3641*k21 + t3649 + (t3646*k19 - t3640 - t3524)
-      + t3650 + (t3638 + t3613[1]*k47) + ((t276*t3654 + t278*t3630[1])*k44 + k40*(s_FR_HAA*t278 + t283*t3654))
-      + (t3647*k7 + t3637*k9) - t3628[1]*k3 - k48*t3645;
-  const Pair t3656 = qd[5]*t694;
-  const Pair t3657 = t325*t363;
-  const Pair t3658 = t322*t3657 + t339*t479*t311;
-  const Pair t3659 = (t492*t3658 + t498*t357)*t3031;
-  const Pair t3660 = t328*t479;
-  const Pair t3661 = t479*t325;
-  const Pair t3662 = -t3660*t322 + t311*t3661;
-  const Pair t3663 = t3662*t492 + t502*t3658;
-  const Pair t3664 = t3403*t557 + t3663*t323;
-  const Pair t3665 = (t328*k36 + t325*t722)*t479;
-  const Pair t3666 = t3659*t487 + (t3403*t3499 - t486*(t41*t3665) + t3418*t357 - t3657*t723) + t3664*t311;
-  const Pair t3667 = t3666*t325;
-  const Pair t3668 = t489*t3665 + t321*t3403 + t3422*t357 - t3660*t723 + t3659*t311 - t3664*t487;
-  const Pair t3669 = t41*t3668;
-  const Pair t3670 = -t3660*t493 - t3391*t325;
-  const Pair t3671 = -t493*t3661 + t3391*t328;
-  const Pair t3672 = t3670*t322 - t3671*t311 + t3662*t497;
-  const Pair t3673 = t3662*t511 + t313*t357;
-  const Pair t3674 = qd[5]*Pair{-k93, -k94} + qd[0];
-  const Pair t3675 = t3674*t479;
-  const Pair t3676 = t533*t357 + t3009*t479;
-  const Pair t3677 = t3660*t489;
-  const Pair t3678 = t3398 + qd[4]*t512;
-  const Pair t3679 = t3678*t357;
-  const Pair t3680 = t3672*k25 + t3409*t357 - t3673*t502 - t758*t3662
-      + (t3057*t3453 - (t3675 + t3679) + t3671*t552 + t3676*t486 + Pair{-k133, -k141}*t3677 + t536*t3661)*t323;
-  const Pair t3681 = (t757*t328 + t325*t33)*t479 + k43*t357;
-  const Pair t3682 = (t502*t357 + t3662*t498)*t323;
-  const Pair t3683 = t3672*t323;
-  const Pair t3684 = t3403*t814 + t492*(k25*t357 + t3673) + t3415*t3658;
-  const Pair t3685 = t3411*t328*t479 + t357*t33;
-  const Pair t3686 = t3453*t3049 + (t3675 + t3679);
-  const Pair t3687 = t755*t357 + t3686*k7 + (t3670*t346 + t3403*t332 - t486*t3681 + (t3671*k23 + t531*t3685))
-      - t748*t3661 + (t3682 + t3683)*t552 - t3680*t311 + t3684*t487 + t769*(t3664*t322 - t41*t3659*t311);
-  const Pair t3688 = k82*t357;
-  const Pair t3689 = t3664*t41*t311 + t322*t3659;
-  const Pair t3690 = t41*(t332*t357 + t3080*t479);
-  const Pair t3691 = t3689*t769 + (t3686*t777 + (t816*t3403 + t3671*t780) + (t41*t3681*t489 - t3690*t531) - t563*t781
-                                   - t3660*t778 + t3680*t487 + t3684*t311);
-  const Pair t3692 = t745*(qd[1] + t3656) + t3391*t744 - t505*t3688 - t3473 + t339*t3687 + t320*(t3667 + t328*t3669)
-      - t3691*t325;
-  const Pair t3693 = t3692*t357;
-  const Pair t3694 = t3102*t3518 + t929*t3620;
-  const Pair t3695 = -t202*t76;
-  const Pair t3696 = t3694 + t3695;
-  const Pair t3697 = t81*t3630 - t3612*t3 + t4*t3611;
-  const Pair t3698 = k40*t3630 + t76*t179;
-  const Pair t3699 = t41*(t3697*t42 + t76*t3558 + t101*t3698 + t180*t3630
-                          + t213*(t3618*Pair{-k121, -k127} - t3625*t90 + (t3694 + (t3695 + t3612*t217)) - t3608*t218));
-  const Pair t3700 = k43*t76 + t3180*t72;
-  const Pair t3701 = t76*t184 + k40*t3303 - t181*t3698 + t3561*t3609;
-  const Pair t3702 = t3612*t44 + t3303*t33 - t3648*t78 + t91*t3700 + t16*t3696 - t177*t3610 - t76*t228 + t3699*t4
-      + t110*t3701 + t176*t3644;
-  const Pair t3703 = t72*(t5*t3499 + t2*t96);
-  const Pair t3704 = t76*t78;
-  const Pair t3705 = t98*t3608 + (t97*t3303 + t3703*t90 + t3704*t3498) + t110*t3642 - t4*(t41*t3643);
-  const Pair t3706 = t5*t3705;
-  const Pair t3707 = t3*t3643;
-  const Pair t3708 = t3642*t4;
-  const Pair t3709 = t3707 + (t3704*k119 + t16*t3303 + t3703*t92 - t41*t98*t3610) + t3708;
-  const Pair t3710 = t41*t3709;
-  const Pair t3711 = t2*t3710;
-  const double t3712 = k83*(c_FR_HAA*t252 + s_FR_HAA*t253);
-  const Pair t3713 = (t82*t3630 + t76*t101)*t6;
-  const Pair t3714 = t3697*t6;
-  const Pair t3715 = (t3713 + t3714)*t217 + (t187*t76 - t177*t3608
-                                             + (t3612*t172 + t3303*t35 - t3700*t90 + (t3639*t78 + t44*t3611)
-                                                + t3696*k36)) - t3699*t3 + t84*t3701 + t176*(t3707 + t3708);
-  const double t3716 = t3636*t568 - t3652*t599 - (t3712 + ((t3619[1] + t3621[1])*k75 + (t594 + t595)*c_FR_HAA)
-                                                  - t3702[1]*s_FR_HFE + (k6*(t3706[1] + t3711[1]) - c_FR_HFE*t3715[1]));
-  const Pair t3717 = t3663*k29;
-  const Pair t3718 = t817*(t498*t3658 + t492*t357);
-  const Pair t3719 = qd[1] + t3656 + t538*(t3451*t357);
-  const Pair t3720 = -t3719*t339;
-  const Pair t3721 = t3678*t363;
-  const Pair t3722 = t41*t3674*t357;
-  const Pair t3723 = t505*t479;
-  const Pair t3724 = t3400*t527 + (t3721 - t3722) + t992*t3723;
-  const Pair t3725 = t3724*t325;
-  const Pair t3726 = t322*(t41*t3676*t531 + (t548*t3671 + t3720) + Pair{k130, -k136}*t3677 + t563*t536 + t3725)
-      - t41*(t3670*t555 + t3403*t552 - t3719*t325 + (t535*t357 + t552*t3661)*t489 + t3660*(t531*t555 + t486*t533)
-             - t339*t3724)*t311;
-  const Pair t3727 = t3726*t323;
-  const Pair t3728 = (t3671*t322 + t3670*t311 - t497*(t41*t3658))*t814;
-  const double t3729 = (t3717[1] + t3718[1]) + (t3727[1] + t3728[1]);
-  const double t3730 = c_HR_HAA*(qd[15]*k57) + t3729;
-  const Pair t3731 = t3682 + (t3660*t722*t531 + t3671*k36 + t3453*t3513 + t321*(t489*t357 + t3670)
-                              + (t3683 + (t486*t357 + t531*t3661)*k7));
-  const Pair t3732 = t339*t3666;
-  const Pair t3733 = t325*t3668;
-  const Pair t3734 = t361*t3400 + t3723*t710 - t3732 + t3733;
-  const Pair t3735 = -t41*t3731*t357 + t479*(t41*t3734);
-  const Pair t3736 = t935*t3735;
-  const Pair t3737 = -t5*t3710;
-  const Pair t3738 = t2*t3705;
-  const Pair t3739 = (qd[1] + qd[5]*t696)*t710 + t3490*k83 - t173*t3653 - t807*t826 - t5*t3715
-      + (t2*t3702 + t10*(t3737 + t3738));
-  const Pair t3740 = t76*t3739;
-  const Pair t3741 = t871*t3634;
-  const double t3742 = (((t3612[0]*k20 + (((t3617[0] + t3624[0])*k8 + t3632[0]) + k38*qd[6]*c_FL_HAA)) + t3629[0])
-                        + (t3633[0] + k7*(t3627[0] - t3626[0]))) + (t3648[0]*t120 + t134*t3608[0]);
-  const double t3743 = (t3742 + (t137*t3610[0] - t116*t3639[0])) + (t3614[0] + (-k37*t3644[0] + t3611[0]*k18));
-  const double t3744 = t3634[0];
-  const double t3745 = t3743 - t3744*t158;
-  const double t3746 = s_FL_HFE*t3702[0] + (t3485*k50 + (t3619[0] + t3621[0])*k35 + c_FL_HAA*t235 + t3744*t227)
-      + ((t3711[0] + t3706[0])*k5 + c_FL_HFE*t3715[0]) - t3745*t171;
-  const double t3747 = k50*t3589 + k83*t3588;
-  const double t3748 = -(t3607*t862 + t861*t3606 + (t3747 + (c_HL_HAA*(k81*t859 + qd[12]*k82) + k74*(t3590 + t3591))
-                                                    - t3687[0]*c_HL_HFE + k62*(-t3733[0] + t3732[0])
-                                                    - s_HL_HFE*t3691[0]));
-  const double t3749 = t3510*t114 + t115*t3653[0] + t3509 + t3743;
-  const Pair t3750 = t816*t3670;
-  const Pair t3751 = t3690*t486 + t781*t3657;
-  const Pair t3752 = t3689*t819;
-  const Pair t3753 = k7*(t328*t3724 + t3719*t41*t325);
-  const Pair t3754 = Pair{k38, k139}*t3403;
-  const Pair t3755 = t321*(t3720 + t3725);
-  const Pair t3756 = t3660*t811 - t490*t3685;
-  const Pair t3757 = t815*t3671;
-  const Pair t3758 = t483*t479;
-  const Pair t3759 = t3750 + (t3754 + t3758*Pair{k83, k50} + t481*t3688) + t3757 + t3384 + t3728 + t3751 + t3756 + t3718
-      + (t3753 + t3755 + t3717) + t3727 + t3752;
-  const Pair t3760 = t3759*t479;
-  const double t3761 = -(t3756[1] + (t3754[1] + t3750[1] + t3757[1]) + t3753[1] + (t3755[1] + t3751[1]) + t3729
-                         + t3752[1]) + t3730*t458;
-  const Pair t3762 = t3622*t823 + t3706 + t3711;
-  const Pair t3763 = t41*t3762;
-  const Pair t3764 = t3713 + (t3714 + (t78*(t3610*t2815) + t3183*t3518 + t3612*k36)
-                              + (k7*(t76*t90 + t78*t3608) + t16*(t76*t91 + t3611)));
-  const Pair t3765 = t3764*t72;
-  const Pair t3766 = (t3763*t76 + t3765)*t201;
-  const Pair t3767 = t3759*t357;
-  const Pair t3768 = (t3737 + t745*t3615 + t3738)*t835;
-  const Pair t3769 = t847*t357;
-  const Pair t3770 = t328*t3668;
-  const Pair t3771 = t361*t3391;
-  const Pair t3772 = t518*(t3769 + t3771 - t3666*t2994 - t3770);
-  const Pair t3773 = t3692*t479;
-  const Pair t3774 = t72*t3739;
-  const Pair t3775 = t3734*t357;
-  const Pair t3776 = t479*t3731;
-  const Pair t3777 = (t3775 + t3776)*t514;
-  const double t3778 = t3766[1] + (t3767[1] - s_FR_HAA*t3655 - t3767[0] + (t3772[0] + t3772[1]) + t3777[0])
-      + (t3768[1] + t3768[0] + t3777[1] - t3773[1] + t3766[0]) + (t3773[0] - t3774[0] - (t3749*s_FL_HAA + t3774[1]));
-  const double t3779 = k63*(-t3732[1] + t3733[1]) - t3730*t463
-      + ((k50*t405 + (qd[15]*k82 + k81*t372))*c_HR_HAA + (k80*(t3722[1] - t3721[1]) + t3477*s_HR_HAA)
-         + c_HR_HFE*t3687[1] - s_HR_HFE*t3691[1]) - t3761*t461;
-  const Pair t3780 = t632*t3634;
-  const double t3781 = t3780[1] - t3780[0] + t1222*t3606 - t3607*t702 + (t3730*t1237 - t3652*t855) - t3761*t866
-      - t703*t3745 - t856*t3748 - t865*t3746 - (t852*t3779 + t3716*t864) - t3778;
-  const Pair t3782 = t3764*t76;
-  const Pair t3783 = -t3763*t72 + t3782;
-  const Pair t3784 = t3783*t201;
-  const double t3785 = c_FR_HAA*t3655 + (k153*qd[3] - t3741[0] + (t1224*t3606 + t3741[1])) + t3730*t1233
-      + (t3760[0] - t3760[1]) - (t3607*t938 + t3652*t949) - t3761*t947 + (t3693[0] + t3736[1])
-      + (t3736[0] - t3740[0] - t3716*t945) + (c_FL_HAA*t3749 - t946*t3745 - t944*t3748 - t3746*t948)
-      + (t3784[0] + t3784[1] - (t3740[1] + t3693[1] + t950*t3779)) - t912*t3781;
-  const Pair t3786 = t3634*t961;
-  const Pair t3787 = t72*t1001;
-  const Pair t3788 = t2*t3715;
-  const Pair t3789 = t3691*t328;
-  const Pair t3790 = (t3619 + t3621)*t361;
-  const Pair t3791 = t1005*t3303;
-  const Pair t3792 = (t328*t3666 - t325*t3669)*t992;
-  const Pair t3793 = t3403*t772;
-  const Pair t3794 = t3783*t200;
-  const Pair t3795 = t361*(-t3674*t357 + t3678*t479);
-  const Pair t3796 = (t3706 + t3711)*t988;
-  const Pair t3797 = t3687*t325;
-  const Pair t3798 = t1008*t3735;
-  const Pair t3799 = t3758*t999;
-  const Pair t3800 = t5*t3702;
-  const double t3801 = t3787[0] + qd[4]*k155 + t3787[1] + t370*(k50*s_HR_HAA) + t3790[1]
-      + (t3790[0] + (t3791[1] + t3793[0]) + (t3795[0] + (t3799[1] + t3799[0])))
-      + k83*(c_FL_HAA*t140 + c_HR_HAA*t405 + t3485) + (t3712 + (t3795[1] + (t3791[0] + t3793[1])) + t3747) - t3797[1]
-      - t3797[0] + (t3789[1] - t3788[0]) + (t3792[0] + t3796[0] + (t3792[1] - t3800[1]))
-      + (t3796[1] - t3788[1] - (t3789[0] + t3800[0])) + t3794[0] + (t3794[1] + (t3798[1] + t3798[0]));
-  const double t3802 = t3786[0] - t1225*t3606 + t3786[1] - t3730*t1234 - (t1015*t3607 + t3652*t1011) - t1019*t3761
-      - t3745*t1014 - t3716*t1012 - (t1018*t3779 + t3748*t1021) - t1013*t3746 - t3801 - t976*t3781 - t3785*t987;
-  const Pair t3803 = t76*t1181;
-  const Pair t3804 = t5*t3709;
-  const Pair t3805 = t361*t3490;
-  const double t3806 = t3803[1] + qd[1]*k109 + t3769[0] + t3805[1]
-      + (t3803[0] + t3769[1] + t3771[1] + (t3771[0] + t3805[0])) - t3770[0] + t3667[1]
-      - (t3804[0] + t3804[1] + t3738[1]) + (t3738[0] - (t3667[0] + t3770[1]));
-  const Pair t3807 = t479*t3734;
-  const Pair t3808 = t72*t3762;
-  const Pair t3809 = t3731*t357;
-  const Pair t3810 = t473*t3634;
-  const double t3811 = t3810[0] - t1223*t3606 - t3810[1] - t3652*t561 - (t3607*t606 + t3730*t1232) - t868*t3761
-      - (t3782[1] + t3782[0] + (t3809[1] + t3809[0]) - t3807[1] - t3807[0] + (t3808[1] - t3808[0])) - t3748*t1052
-      - (t3716*t605 + t3745*t476) - (t3746*t1053 + t3779*t567) - t701*t3781 - t3785*t928 - t3802*t1047;
-  const Pair t3812 = t76*t3762;
-  const Pair t3813 = t238*t3634;
-  const double t3814 = t3813[1] + t1221*t3606 - t3813[0] - t3652*t240 + (t3730*t1235 - t3607*t1114) - t1115*t3761
-      - (t3812[0] + t3775[0] + (t3775[1] + (t3765[1] + k108*qd[0] + t3776[0] + (t3776[1] + t3765[0])) - t3812[1]))
-      - t3716*t1110 - t1107*t3746 - (t3748*t1109 + t1113*t3745 + t367*t3779) - t1064*t3781 - t3785*t1079 - t1081*t3802
-      - t3811*t1105;
-  const double t3815 = t3635[0] - t3635[1] - t1226*t3606 - t3607*t1178 + (t3730*t1236 - t3652*t1179) - t3806
-      - t3761*t1191 - t1177*t3745 - t3779*t1180 - (t57*t3746 + (t3716*t1186 + t3748*t1187)) - t1135*t3781 - t1140*t3785
-      - t3802*t1151 - t1166*t3811 - t3814*t1176;
-  const double t3816 = t3815*t1200;
-  const double t3817 = k156*t140;
-  const double t3818 = -c_FL_HFE*t140 + t3220;
-  const double t3819 = t3149 + k2*t115;
-  const double t3820 = c_FL_KFE*t3819;
-  const double t3821 = t3820 + t3152;
-  const double t3822 = s_FL_HFE*t140 - t3221;
-  const double t3823 = (s_FL_KFE*(t3817*s_FL_HFE + t2967[0] + k39*t3822 + t2965[0])
-                        - c_FL_KFE*(c_FL_HFE*t3817 + t1587 + t2980[0] - t3818*k39 + t2977[0]))*k2
-      + k40*(s_FL_KFE*t3822 - t2986[0] + t3818*c_FL_KFE);
-  const double t3824 = (((c_FL_HFE*k36*t3817 + t3818*k18) + t3817*(s_FL_HFE*k8)) + t3145)
-      + (-k37*t3821 + (t3822*k20 + t3823));
-  const double t3825 = t1624 + t3144 + t3823;
-  const double t3826 = t3824 + (k38*t115 - t3825*t158);
-  const double t3827 = t3219 - c_FL_KFE*t3822 + t3818*s_FL_KFE;
-  const double t3828 = t3223 + k25*t3827 + (k37*t3822 + t3225)*k2;
-  const double t3829 = k2*t3827;
-  const double t3830 = t3216 + (k40*t115 + t3217);
-  const double t3831 = s_FL_KFE*t3819;
-  const double t3832 = k23*t3822 + (t1601 + k157*t114) + k27*t3818 + k37*(t3227 + t3829) + t3228 + s_FL_KFE*t3830
-      + (t3831 + t3208)*k39 - t3828*c_FL_KFE;
-  const double t3833 = c_FL_HFE*t3832;
-  const double t3834 = t3214 + (k27*t3822 + (t114*k158 + t1605)) + c_FL_KFE*t3830 + k39*t3821 + t3828*s_FL_KFE;
-  const double t3835 = s_FL_HFE*t3834;
-  const double t3836 = t115*k8 + t3209 + t3831;
-  const double t3837 = t3820 + (k7*t115 + t3206);
-  const double t3838 = c_FL_HFE*t3836 + t3837*s_FL_HFE;
-  const double t3839 = t3835 - t3826*t171 + (t3833 + (t3838*k5 + t3825*t227));
-  const double t3840 = t3818*k8 + t3186[0] + (t3185[0] + t3184[0]) + (t3822*k36 + t3227) + t3829;
-  const double t3841 = c_FL_HAA*t3840 + t3838*s_FL_HAA;
-  const double t3842 = -t3836*s_FL_HFE;
-  const double t3843 = t3837*c_FL_HFE;
-  const double t3844 = t3842 - k123*t140 + t3843;
-  const double t3845 = t3824 + k159*t115;
-  const double t3846 = k160*t140 + t3201[0] + (t3842 + t3843)*k5 + c_FL_HFE*t3834 - s_FL_HFE*t3832;
-  const double t3847 = -(t865*t3839 + (t3825*t853 + t703*t3826)
-                         + (k32*t3841 - k31*t3844 - t3845*s_FL_HAA - c_FL_HAA*t3846));
-  const double t3848 = t3840*s_FL_HAA - t3838*c_FL_HAA;
-  const double t3849 = k32*t3848 - t3825*t941 + (c_FL_HAA*t3845 - t946*t3826) - t3846*s_FL_HAA - t3839*t948
-      - t912*t3847;
-  const double t3850 = t3825*t1017 - t3826*t1014 - (k31*t3848 - t3833 - (t3835 + k5*t3838)) - t1013*t3839 - t976*t3847
-      - t987*t3849;
-  const double t3851 = t3825*t1048 - t3848 - t3826*t476 - t3839*t1053 - t701*t3847 - t928*t3849 - t1047*t3850;
-  const double t3852 = -(t3851*t1105 + (t3825*t1111 + t3841 + t1113*t3826 + t1107*t3839 + t1064*t3847 + t3849*t1079
-                                        + t1081*t3850));
-  const double t3853 = (t3825*t1189 - t3844 - t1177*t3826 - t57*t3839 - t1135*t3847 - t1140*t3849 - t3850*t1151
-                        - t1166*t3851 - t1176*t3852)*t1200;
-  const double t3854 = t131*k115;
-  const double t3855 = s_FL_KFE*t3854;
-  const double t3856 = k37*t3855;
-  const double t3857 = t3856 + t1789;
-  const double t3858 = s_FL_KFE*k2*(t162 - k37*t133 + t1733) + t122*k40;
-  const double t3859 = t1789 + t3858;
-  const double t3860 = t3857 + t3858 - t3859*t158;
-  const double t3861 = c_FL_KFE*t3854;
-  const double t3862 = t3861 + t133*k119;
-  const double t3863 = -t3855 - k118*t133;
-  const double t3864 = c_FL_HFE*t3862 + t3863*s_FL_HFE;
-  const double t3865 = t124*k163;
-  const double t3866 = t120*k162 + t1635 + t3865;
-  const double t3867 = t122*k165;
-  const double t3868 = (t124*k164 + t3867*s_FL_KFE) + k39*c_FL_KFE*t3854;
-  const double t3869 = k161*t120 + t135 + t136 + t137 - c_FL_KFE*t3866 + t3868;
-  const double t3870 = t3869*c_FL_HFE;
-  const double t3871 = -k39*t3855 + t3867*c_FL_KFE;
-  const double t3872 = t3871 + (t116*k43 - t133*k20 - k27*t120 - t134) + s_FL_KFE*t3866;
-  const double t3873 = s_FL_HFE*t3872;
-  const double t3874 = t3873 - t3860*t171 + (t3864*k5 + t3859*t227 + t3870);
-  const double t3875 = -s_FL_HFE*t3862 + t3863*c_FL_HFE;
-  const double t3876 = t3875*k5 - t3869*s_FL_HFE + c_FL_HFE*t3872;
-  const double t3877 = t124*k166;
-  const double t3878 = k119*t120 + t116*k167 + t3877;
-  const double t3879 = c_FL_HAA*t3878 + t3864*s_FL_HAA;
-  const double t3880 = t3857 + t3858;
-  const double t3881 = -(t865*t3874 + (t3860*t703 + t3859*t853
-                                       + (k32*t3879 - k31*t3875 - t3880*s_FL_HAA - c_FL_HAA*t3876)));
-  const double t3882 = s_FL_HAA*t3878 - c_FL_HAA*t3864;
-  const double t3883 = c_FL_HAA*t3880 - t3859*t941 + k32*t3882 - t946*t3860 - t3876*s_FL_HAA - t3874*t948 - t3881*t912;
-  const double t3884 = t3859*t1017 - t3860*t1014 - (t3882*k31 - k5*t3864 - t3873 - t3870) - t1013*t3874 - t976*t3881
-      - t3883*t987;
-  const double t3885 = t3859*t1048 - t3882 - t3860*t476 - t3874*t1053 - t701*t3881 - t3883*t928 - t3884*t1047;
-  const double t3886 = -(t1081*t3884 + (t3883*t1079 + (t1064*t3881
-                                                       + (t1113*t3860 + (t3859*t1111 + t3879) + t1107*t3874)))
-                         + t3885*t1105);
-  const double t3887 = (t3859*t1189 - t3875 - t3860*t1177 - t57*t3874 - t3881*t1135 - t1140*t3883 - t3884*t1151
-                        - t1166*t3885 - t1176*t3886)*t1200;
-  const double t3888 = -c_FL_HFE*t3855 - t3861*s_FL_HFE;
-  const double t3889 = t1635 + t3865;
-  const double t3890 = t3868 - t3889*c_FL_KFE;
-  const double t3891 = c_FL_HFE*t3890;
-  const double t3892 = t3871 + s_FL_KFE*t3889;
-  const double t3893 = t3892*s_FL_HFE;
-  const double t3894 = c_FL_HFE*t3861 - s_FL_HFE*t3855;
-  const double t3895 = t3891 - t3856*t171 + (t3893 + k5*t3894);
-  const double t3896 = -c_FL_HAA*t3894 + s_FL_HAA*t3877;
-  const double t3897 = s_FL_HAA*t3894 + c_FL_HAA*t3877;
-  const double t3898 = t3888*k5 + t3892*c_FL_HFE - s_FL_HFE*t3890;
-  const double t3899 = -(t3856*t703 + (k32*t3897 - (t3856*s_FL_HAA + t3888*k31) - t3898*c_FL_HAA) + t865*t3895);
-  const double t3900 = k32*t3896 + t3856*(c_FL_HAA - t946) - t3898*s_FL_HAA - t3895*t948 - t3899*t912;
-  const double t3901 = -(t3900*t987 + ((k31*t3896 - k5*t3894 - t3893 - t3891) + t3856*t1014 + t1013*t3895
-                                       + t3899*t976));
-  const double t3902 = -(t3895*t1053 + (t3896 + t3856*t476) + t3899*t701 + t3900*t928 + t3901*t1047);
-  const double t3903 = -(t3902*t1105 + (t3900*t1079 + (t1107*t3895 + (t3897 + t1113*t3856) + t3899*t1064)
-                                        + t1081*t3901));
-  const double t3904 = -(t3856*t1177 + t3888 + t57*t3895 + t3899*t1135 + t1140*t3900 + t3901*t1151 + t1166*t3902
-                         + t3903*t1176)*t1200;
-  const double t3905 = t2987[1] - c_FR_HFE*t252;
-  const double t3906 = t3137 + t253*k3;
-  const double t3907 = t3906*c_FR_KFE;
-  const double t3908 = t3136 + t3907;
-  const double t3909 = t252*k168;
-  const double t3910 = t252*s_FR_HFE - t2968[1];
-  const double t3911 = (t2977[1] + (t2980[1] - k42*t3905 + (t1828 - t3909*c_FR_HFE)))*c_FR_KFE
-      + (t2965[1] + (t2967[1] + t3909*s_FR_HFE - k42*t3910))*s_FR_KFE;
-  const double t3912 = t3905*c_FR_KFE - t2986[1] + t3910*s_FR_KFE;
-  const double t3913 = t3905*k19 + (k159*t253 + t3909*(k7*c_FR_HFE - s_FR_HFE*k9)) + (t3176[1] + t3910*k21) + k47*t3912
-      + t3178[1] + t3175[1] + t3177[1] - t3911*k3 - k48*t3908;
-  const double t3914 = t3096[1];
-  const double t3915 = t3906*s_FR_KFE;
-  const double t3916 = t3914 + (t3121[1] + t253*k9) + t3915;
-  const double t3917 = s_FR_HFE*t3916;
-  const double t3918 = t3119[1] + t253*k36 + t3135 - t3907;
-  const double t3919 = c_FR_HFE*t3918;
-  const double t3920 = t3905*s_FR_KFE + t3088[1] - t3910*c_FR_KFE;
-  const double t3921 = t3920*k3;
-  const double t3922 = t3087[1];
-  const double t3923 = t3110[1] + (t1935 + t3111[1]);
-  const double t3924 = k26*t3920 - (t3106[1] + (t3103[1] + k48*t3910) + t3107[1])*k3 + t3100[1];
-  const double t3925 = k48*(t3921 + t3922) + (t1852 - t259*k157 + t3113[1] + (t3910*k41 + k28*t3905) + t3098[1])
-      + k42*(t3914 + t3915) + (t3924*c_FR_KFE - t3923*s_FR_KFE);
-  const double t3926 = k169*t259 + t1840 - t3128[1] + k28*t3910 + t3126[1] + k42*t3908
-      - (t3924*s_FR_KFE + c_FR_KFE*t3923);
-  const double t3927 = t3201[1] + t252*k160 - (t3917 + t3919)*k6 - t3925*s_FR_HFE + c_FR_HFE*t3926;
-  const double t3928 = -c_FR_HFE*t3916 + s_FR_HFE*t3918;
-  const double t3929 = t3921 + (t3905*k9 + t3185[1] + (t3184[1] + t3186[1]) + (t3922 + t3910*k36));
-  const double t3930 = c_FR_HAA*t3928 + t3929*s_FR_HAA;
-  const double t3931 = k40*t3912 + t3911*k3;
-  const double t3932 = t3931 + (t3138 + t1856);
-  const double t3933 = t3932*t309 - (t3139 + k48*t3908 + (k53*t253 + t3909*(s_FR_HFE*k9 + c_FR_HFE*k36) - k21*t3910
-                                                          + k52*t3905 + t3931));
-  const double t3934 = -t3925*c_FR_HFE;
-  const double t3935 = k6*t3928 - s_FR_HFE*t3926;
-  const double t3936 = t568*t3932 - t3933*t599 - (t3934 + t3935);
-  const double t3937 = -s_FR_HAA*t3928 + t3929*c_FR_HAA;
-  const double t3938 = t854*t3932 - t3933*t855 - t864*t3936 - ((t252*k129 + t3919 + t3917)*k45 - s_FR_HAA*t3913
-      + k46*t3937 - c_FR_HAA*t3927);
-  const double t3939 = c_FR_HAA*t3913 + t939*t3932 + k46*t3930 - t3933*t949 - t3927*s_FR_HAA - t945*t3936 - t3938*t912;
-  const double t3940 = t1020*t3932 - t3933*t1011 - (t3934 + t3930*k45 + t3935) - t1012*t3936 - t3938*t976 - t3939*t987;
-  const double t3941 = -(t3940*t1047 + (t3933*t561 + (t3930 + t952*t3932) + t605*t3936 + t701*t3938 + t928*t3939));
-  const double t3942 = t3932*t1112 - t3937 - t3933*t240 - t1110*t3936 - t3938*t1064 - t3939*t1079 - t1081*t3940
-      - t3941*t1105;
-  const double t3943 = ((k129*t252 + t3919 + t3917) - t1190*t3932 - t3933*t1179 - t1186*t3936 - t3938*t1135
-                        - t1140*t3939 - t3940*t1151 - t1166*t3941 - t3942*t1176)*t1200;
-  const double t3944 = t283*k125;
-  const double t3945 = t278*k172;
-  const double t3946 = t276*k171 + (k42*c_FR_KFE*t3944 - t3945*s_FR_KFE);
-  const double t3947 = k173*t276;
-  const double t3948 = t1858 - t274*k162 + t3947;
-  const double t3949 = t274*k170 + t294 + t295 + t296 + t3948*c_FR_KFE + t3946;
-  const double t3950 = t3944*s_FR_KFE;
-  const double t3951 = t3950 + t1876;
-  const double t3952 = t3944*c_FR_KFE;
-  const double t3953 = t1871 + t3952;
-  const double t3954 = t3951*s_FR_HFE - c_FR_HFE*t3953;
-  const double t3955 = -c_FR_HFE*t3949 + k6*t3954;
-  const double t3956 = -t3945*c_FR_KFE - t3950*k42;
-  const double t3957 = k43*t266 - t289*k21 - t274*k28 - t290 + t3956 - t3948*s_FR_KFE;
-  const double t3958 = -s_FR_HFE*t3957;
-  const double t3959 = (k42*t274 + t297 + t298)*s_FR_KFE;
-  const double t3960 = t3959*k3;
-  const double t3961 = -(-k48*t3950 + t3960) + t3960*t309;
-  const double t3962 = t568*t3960 - t599*t3961 - (t3955 + t3958);
-  const double t3963 = k48*t3950;
-  const double t3964 = -t3959*k3 + t3963;
-  const double t3965 = c_FR_HFE*t3951;
-  const double t3966 = s_FR_HFE*t3953;
-  const double t3967 = t3965 + t3966;
-  const double t3968 = c_FR_HFE*t3957 - t3967*k6 - s_FR_HFE*t3949;
-  const double t3969 = t276*k166;
-  const double t3970 = t3969 + (t274*k119 + k174*t266);
-  const double t3971 = c_FR_HAA*t3970 - s_FR_HAA*t3954;
-  const double t3972 = t854*t3960 - t855*t3961 - (t3967*k45 - s_FR_HAA*t3964 + k46*t3971 - c_FR_HAA*t3968) - t3962*t864;
-  const double t3973 = t3970*s_FR_HAA + c_FR_HAA*t3954;
-  const double t3974 = t939*t3960 + c_FR_HAA*t3964 + k46*t3973 - t949*t3961 - s_FR_HAA*t3968 - t945*t3962 - t3972*t912;
-  const double t3975 = t1020*t3960 - t3961*t1011 - (t3955 + (t3973*k45 + t3958)) - t1012*t3962 - t3972*t976
-      - t3974*t987;
-  const double t3976 = -(t3974*t928 + (t605*t3962 + (t561*t3961 + (t952*t3960 + t3973)) + t3972*t701) + t3975*t1047);
-  const double t3977 = t3960*t1112 - t3971 - t3961*t240 - t1110*t3962 - t3972*t1064 - t3974*t1079 - t1081*t3975
-      - t3976*t1105;
-  const double t3978 = -(t3962*t1186 + (t1179*t3961 + (t1190*t3960 + (-t3966 - t3965))) + t3972*t1135 + t1140*t3974
-                         + t3975*t1151 + t1166*t3976 + t3977*t1176)*t1200;
-  const double t3979 = s_FR_HFE*t3952;
-  const double t3980 = c_FR_HFE*t3950;
-  const double t3981 = t3979 + t3980;
-  const double t3982 = t1858 + t3947;
-  const double t3983 = t3982*c_FR_KFE + t3946;
-  const double t3984 = t3956 - t3982*s_FR_KFE;
-  const double t3985 = c_FR_HFE*t3984 - k6*t3981 - s_FR_HFE*t3983;
-  const double t3986 = -c_FR_HFE*t3952 + s_FR_HFE*t3950;
-  const double t3987 = t3969*c_FR_HAA - s_FR_HAA*t3986;
-  const double t3988 = k6*t3986;
-  const double t3989 = -s_FR_HFE*t3984 - c_FR_HFE*t3983;
-  const double t3990 = -t599*t3963 - (t3988 + t3989);
-  const double t3991 = -(t855*t3963 + (t3981*k45 - s_FR_HAA*t3963 + k46*t3987 - c_FR_HAA*t3985) + t3990*t864);
-  const double t3992 = c_FR_HAA*t3986 + t3969*s_FR_HAA;
-  const double t3993 = k46*t3992 + t3963*(c_FR_HAA - t949) - s_FR_HAA*t3985 - t945*t3990 - t3991*t912;
-  const double t3994 = -(t3963*t1011 + (t3988 + t3992*k45 + t3989) + t3990*t1012 + t3991*t976 + t3993*t987);
-  const double t3995 = -(t701*t3991 + (t605*t3990 + (t3992 + t561*t3963)) + t928*t3993 + t3994*t1047);
-  const double t3996 = -(t3990*t1110 + (t3987 + t3963*t240) + t3991*t1064 + t3993*t1079 + t1081*t3994 + t3995*t1105);
-  const double t3997 = -(t1166*t3995 + (t3994*t1151 + (t1179*t3963 + (-t3979 - t3980) + t3990*t1186 + t3991*t1135
-                                                       + t1140*t3993)) + t1176*t3996)*t1200;
-  const double t3998 = t3059[0] + k84*t611 + t3060[0];
-  const double t3999 = t2741[0] + t3027[0];
-  const double t4000 = c_HL_KFE*t3999;
-  const double t4001 = t3036[0];
-  const double t4002 = t4000 + t4001;
-  const double t4003 = -t2999[0] + t2064;
-  const double t4004 = -t2060 + t3000[0];
-  const double t4005 = t3045[0] - t4003*c_HL_KFE + s_HL_KFE*t4004;
-  const double t4006 = t3055[0] + k25*t4005 + (k87*t4003 + t3050[0] + t3048[0] + t3052[0])*k66;
-  const double t4007 = k175*t859 + t611*k104 - t3044[0] + k70*t4003 + t3041[0] + t3998*c_HL_KFE + s_HL_KFE*t4006
-      - t4002*k88;
-  const double t4008 = t3079[0];
-  const double t4009 = t4005*k66;
-  const double t4010 = s_HL_KFE*t3999;
-  const double t4011 = t3033[0];
-  const double t4012 = t3998*s_HL_KFE + (t3077[0] + (k157*t859 - t611*k68 + t3076[0] + k23*t4003 + t4004*k70)
-                                         + k87*(t4008 + t4009)) - t4006*c_HL_KFE - (t4010 - t4011)*k88;
-  const double t4013 = t4011 + (t3029[0] - k64*t611) - t4010;
-  const double t4014 = s_HL_HFE*t4013;
-  const double t4015 = t4000 + (k7*t611 + t3035[0] + t4001);
-  const double t4016 = t4015*c_HL_HFE;
-  const double t4017 = k176*t858 + t3166[0] - t4007*c_HL_HFE + (s_HL_HFE*t4012 + k62*(t4014 + t4016));
-  const double t4018 = k177*t858;
-  const double t4019 = -(t3013[0] + (t3010[0] - t4004*k88 - (c_HL_HFE*t4018 + k87*t611)))*c_HL_KFE
-      + s_HL_KFE*(t3020[0] - s_HL_HFE*t4018 + k88*t4003 + t3017[0]);
-  const double t4020 = t4004*c_HL_KFE - t2998[0] + s_HL_KFE*t4003;
-  const double t4021 = t2997[0] + (t4020*k84 + (t3004[0] - t611*k56)) - k66*t4019;
-  const double t4022 = k66*t4019 + ((k68*t4003 + (t3156 + k87*t4002))
-                                    + (((t4004*k18 + k91*t4020) - s_HL_HFE*k64*t4018) + k7*c_HL_HFE*t4018));
-  const double t4023 = t611*k14 + t615*t4021 + t4022;
-  const double t4024 = c_HL_HFE*t4013;
-  const double t4025 = s_HL_HFE*t4015;
-  const double t4026 = k62*(-t4024 + t4025) - t4012*c_HL_HFE;
-  const double t4027 = -s_HL_HFE*t4007;
-  const double t4028 = -(t4023*t862 + (t861*t4021 + (t4026 + t4027)));
-  const double t4029 = k178*t611 + t4022;
-  const double t4030 = -(k123*t858 + t4014 + t4016);
-  const double t4031 = -t4025 + t4024;
-  const double t4032 = t3194[0] + t3193[0] + t4008 + t3191[0] + (t4003*k36 + t4004*k64) + t4009;
-  const double t4033 = t4031*s_HL_HAA + c_HL_HAA*t4032;
-  const double t4034 = t1222*t4021 - t4023*t702 - (t4017*c_HL_HAA + (t4033*k86 - k85*t4030) - t4029*s_HL_HAA)
-      - t856*t4028;
-  const double t4035 = t4031*c_HL_HAA;
-  const double t4036 = s_HL_HAA*t4032;
-  const double t4037 = t4035 - t4036;
-  const double t4038 = t4017*s_HL_HAA + (t1224*t4021 - k86*t4037) - t4023*t938 + t4029*c_HL_HAA - t944*t4028
-      - t912*t4034;
-  const double t4039 = -((t4026 + t4027 - t4037*k85) + t1225*t4021 + t1015*t4023 + t1021*t4028 + t976*t4034
-                         + t4038*t987);
-  const double t4040 = -((-t4035 + t4036) + t4021*t1223 + t606*t4023 + t4028*t1052 + t701*t4034 + t4038*t928
-                         + t4039*t1047);
-  const double t4041 = t4021*t1221 - t4033 - t4023*t1114 - t1109*t4028 - t1064*t4034 - t4038*t1079 - t1081*t4039
-      - t4040*t1105;
-  const double t4042 = -(t1140*t4038 + (t1226*t4021 + t4030 + t4023*t1178 + t1187*t4028 + t1135*t4034) + t4039*t1151
-                         + t4040*t1166 + t4041*t1176)*t1200;
-  const double t4043 = s_HL_KFE*(t534[0] - t623*k88 + t2069);
-  const double t4044 = k84*t608 + t2289 - t4043*k66;
-  const double t4045 = t607*k166;
-  const double t4046 = t4045 + (t619*k167 + t623*k119);
-  const double t4047 = k132*t613;
-  const double t4048 = s_HL_KFE*t4047;
-  const double t4049 = k131*t617 + t4048;
-  const double t4050 = s_HL_HFE*t4049;
-  const double t4051 = t4047*c_HL_KFE;
-  const double t4052 = t617*k119 + t4051;
-  const double t4053 = t4052*c_HL_HFE;
-  const double t4054 = -t4050 + t4053;
-  const double t4055 = c_HL_HAA*t4046 + t4054*s_HL_HAA;
-  const double t4056 = k179*t607;
-  const double t4057 = k135*t613;
-  const double t4058 = t4056 + (t623*k162 + t4057);
-  const double t4059 = t608*k165;
-  const double t4060 = t607*k180 + (t4059*s_HL_KFE + k88*c_HL_KFE*t4047);
-  const double t4061 = t621 + t623*k161 + (t618 + t620) - c_HL_KFE*t4058 + t4060;
-  const double t4062 = -t4048*k88 + t4059*c_HL_KFE;
-  const double t4063 = s_HL_KFE*t4058 + (k43*t619 - (k70*t623 + t617*k68) - t624) + t4062;
-  const double t4064 = t4049*c_HL_HFE;
-  const double t4065 = t4052*s_HL_HFE;
-  const double t4066 = s_HL_HFE*t4061 + (k62*(t4064 + t4065) - t4063*c_HL_HFE);
-  const double t4067 = -t4065 - t4064;
-  const double t4068 = t2279*k91;
-  const double t4069 = k87*t4048;
-  const double t4070 = (k91*t608 + t4069) + t4043*k66;
-  const double t4071 = t4068 + t4070;
-  const double t4072 = t4068 + t4070 + t4044*t615;
-  const double t4073 = -s_HL_HFE*t4063;
-  const double t4074 = -c_HL_HFE*t4061 + k62*(t4050 - t4053);
-  const double t4075 = -(t861*t4044 + t4072*t862 + (t4073 + t4074));
-  const double t4076 = t1222*t4044 - t4072*t702 - (t4055*k86 - k85*t4067 - t4071*s_HL_HAA + c_HL_HAA*t4066)
-      - t856*t4075;
-  const double t4077 = s_HL_HAA*t4046;
-  const double t4078 = t4054*c_HL_HAA;
-  const double t4079 = -t4077 + t4078;
-  const double t4080 = t1224*t4044 - k86*t4079 + t4071*c_HL_HAA - t4072*t938 + t4066*s_HL_HAA - t944*t4075 - t4076*t912;
-  const double t4081 = -(t4076*t976 + (t1015*t4072 + t1225*t4044 + (t4073 - t4079*k85 + t4074) + t1021*t4075)
-                         + t4080*t987);
-  const double t4082 = -(t4044*t1223 + (t4077 - t4078) + t606*t4072 + t1052*t4075 + t701*t4076 + t4080*t928
-                         + t1047*t4081);
-  const double t4083 = t4044*t1221 - t4055 - t1114*t4072 - t1109*t4075 - t4076*t1064 - t4080*t1079 - t1081*t4081
-      - t4082*t1105;
-  const double t4084 = -(t4083*t1176 + (t4072*t1178 + (t4044*t1226 + t4067) + t1187*t4075 + t4076*t1135 + t1140*t4080
-                                        + t4081*t1151 + t4082*t1166))*t1200;
-  const double t4085 = s_HL_HFE*t4048;
-  const double t4086 = c_HL_HFE*t4051;
-  const double t4087 = -t4085 + t4086;
-  const double t4088 = t4087*c_HL_HAA;
-  const double t4089 = t4045*s_HL_HAA;
-  const double t4090 = t4088 - t4089;
-  const double t4091 = t4056 + t4057;
-  const double t4092 = s_HL_KFE*t4091 + t4062;
-  const double t4093 = s_HL_HFE*t4051;
-  const double t4094 = t4048*c_HL_HFE;
-  const double t4095 = -t4091*c_HL_KFE + t4060;
-  const double t4096 = (t4093 + t4094)*k62 - t4092*c_HL_HFE + s_HL_HFE*t4095;
-  const double t4097 = c_HL_HAA*t4045 + t4087*s_HL_HAA;
-  const double t4098 = -t4094 - t4093;
-  const double t4099 = k62*(t4085 - t4086) - t4095*c_HL_HFE;
-  const double t4100 = -s_HL_HFE*t4092;
-  const double t4101 = -t4069*t862 - (t4099 + t4100);
-  const double t4102 = -(t4069*t702 + (c_HL_HAA*t4096 + (t4097*k86 - (t4069*s_HL_HAA + t4098*k85))) + t856*t4101);
-  const double t4103 = t4069*(c_HL_HAA - t938) - k86*t4090 + t4096*s_HL_HAA - t4101*t944 - t912*t4102;
-  const double t4104 = -((t4099 + (t4100 - k85*t4090)) + t4069*t1015 + t4101*t1021 + t976*t4102 + t4103*t987);
-  const double t4105 = -(t4103*t928 + (t4069*t606 + (t4089 - t4088) + t4101*t1052 + t701*t4102) + t4104*t1047);
-  const double t4106 = -(t4103*t1079 + (t1064*t4102 + (t4101*t1109 + (t4069*t1114 + t4097))) + t1081*t4104
-                         + t4105*t1105);
-  const double t4107 = -(t4069*t1178 + t4098 + t4101*t1187 + t1135*t4102 + t1140*t4103 + t4104*t1151 + t1166*t4105
-                         + t4106*t1176)*t1200;
-  const double t4108 = -t370*k67 + t3027[1];
-  const double t4109 = t4108*c_HR_KFE;
-  const double t4110 = t3036[1];
-  const double t4111 = -t4109 - t4110;
-  const double t4112 = -t2999[1] + t2321;
-  const double t4113 = t3000[1] - t2320;
-  const double t4114 = k181*t405;
-  const double t4115 = ((t3010[1] - (k79*t370 + c_HR_HFE*t4114) - t4113*k76 + t3013[1])*c_HR_KFE
-                        + s_HR_KFE*(t3017[1] + (s_HR_HFE*t4114 + t3020[1] - k76*t4112)))*k67;
-  const double t4116 = k40*(s_HR_KFE*t4112 - t2998[1] + t4113*c_HR_KFE) + t4115;
-  const double t4117 = ((-k79*t4111 + t4116) + ((k52*t4113 + t3073) + c_HR_HFE*k36*t4114))
-      + (-k69*t4112 + s_HR_HFE*k65*t4114);
-  const double t4118 = t370*k159 + t4117;
-  const double t4119 = t4110 + (t3035[1] + t370*k36) + t4109;
-  const double t4120 = c_HR_HFE*t4119;
-  const double t4121 = t4108*s_HR_KFE;
-  const double t4122 = t3033[1];
-  const double t4123 = t4121 + (t3029[1] - t370*k65 + t4122);
-  const double t4124 = -t4123*s_HR_HFE;
-  const double t4125 = t4120 - k129*t405 + t4124;
-  const double t4126 = t3059[1] + t370*k47 + t3060[1];
-  const double t4127 = t3045[1] - c_HR_KFE*t4112 + s_HR_KFE*t4113;
-  const double t4128 = t3055[1] + t4127*k25 + k67*(t3050[1] + k79*t4112 + t3048[1] + t3052[1]);
-  const double t4129 = t4126*c_HR_KFE + (t370*k19 - k182*t372 - t3044[1] - k71*t4112 + t3041[1]) - s_HR_KFE*t4128
-      + t4111*k76;
-  const double t4130 = t3079[1];
-  const double t4131 = k67*t4127;
-  const double t4132 = (t4121 + t4122)*k76 + (t4113*k71 + k23*t4112 + (t3076[1] - (k157*t372 + k69*t370)) + t3077[1]
-                                              + k79*(t4130 + t4131) - s_HR_KFE*t4126 - t4128*c_HR_KFE);
-  const double t4133 = k160*t405 + t3166[1] - c_HR_HFE*t4129 + ((t4120 + t4124)*k63 - s_HR_HFE*t4132);
-  const double t4134 = c_HR_HFE*t4123 + s_HR_HFE*t4119;
-  const double t4135 = t4130 + t3194[1] + t4113*k65 + (k36*t4112 + t3193[1] + t3191[1]) + t4131;
-  const double t4136 = t4134*s_HR_HAA + t4135*c_HR_HAA;
-  const double t4137 = t3070 - t370*k57 + t4116;
-  const double t4138 = -(k38*t370 + t4117) + t4137*t458;
-  const double t4139 = s_HR_HFE*t4129;
-  const double t4140 = c_HR_HFE*t4132;
-  const double t4141 = t4140 + k63*t4134 - (t4137*t463 + t4139) - t461*t4138;
-  const double t4142 = t1237*t4137 - t866*t4138 - (s_HR_HAA*t4118 + (t4136*k78 - k77*t4125) - t4133*c_HR_HAA)
-      - t852*t4141;
-  const double t4143 = t4135*s_HR_HAA - t4134*c_HR_HAA;
-  const double t4144 = t4137*t1233 + k78*t4143 - t4133*s_HR_HAA - (t947*t4138 + c_HR_HAA*t4118) - t4141*t950
-      - t912*t4142;
-  const double t4145 = -(t976*t4142 + (t1019*t4138 + ((t4139 - (t4140 + k63*t4134) + t4143*k77) + t4137*t1234)
-                                       + t4141*t1018) + t4144*t987);
-  const double t4146 = -(t701*t4142 + (t4143 + t1232*t4137 + t868*t4138 + t4141*t567) + t4144*t928 + t1047*t4145);
-  const double t4147 = t1235*t4137 - t4136 - t1115*t4138 - t367*t4141 - t1064*t4142 - t4144*t1079 - t1081*t4145
-      - t4146*t1105;
-  const double t4148 = (t4137*t1236 - t4125 - t4138*t1191 - t4141*t1180 - t1135*t4142 - t1140*t4144 - t4145*t1151
-                        - t1166*t4146 - t4147*t1176)*t1200;
-  const double t4149 = s_HR_KFE*(t419 + t418*k79 - t420);
-  const double t4150 = k67*t4149;
-  const double t4151 = t389*k137;
-  const double t4152 = s_HR_KFE*t4151;
-  const double t4153 = -k79*t4152;
-  const double t4154 = t4150 + t4153;
-  const double t4155 = t458*t4150 - t4154;
-  const double t4156 = t4151*c_HR_KFE;
-  const double t4157 = t418*k119 + t4156;
-  const double t4158 = -t418*k138 - t4152;
-  const double t4159 = t4157*c_HR_HFE + s_HR_HFE*t4158;
-  const double t4160 = k183*t379;
-  const double t4161 = -k122*t389;
-  const double t4162 = t4160 + (t375*k162 + t4161);
-  const double t4163 = k165*t381;
-  const double t4164 = (k184*t379 - s_HR_KFE*t4163) + t4151*(c_HR_KFE*k76);
-  const double t4165 = t433 + t375*k161 + (t431 + t432) - c_HR_KFE*t4162 + t4164;
-  const double t4166 = c_HR_HFE*t4165;
-  const double t4167 = k76*t4152 + t4163*c_HR_KFE;
-  const double t4168 = t426 - t377*k43 + t427 + t4167 - s_HR_KFE*t4162;
-  const double t4169 = s_HR_HFE*t4168;
-  const double t4170 = k63*t4159 - t4150*t463 + t4166 - (t461*t4155 + t4169);
-  const double t4171 = k166*t379;
-  const double t4172 = t375*k119 + k174*t377 + t4171;
-  const double t4173 = t4159*s_HR_HAA + t4172*c_HR_HAA;
-  const double t4174 = -t4157*s_HR_HFE + c_HR_HFE*t4158;
-  const double t4175 = k63*t4174 - t4165*s_HR_HFE - c_HR_HFE*t4168;
-  const double t4176 = t1237*t4150 - t866*t4155 - (t4173*k78 - t4174*k77 + t4154*s_HR_HAA - t4175*c_HR_HAA)
-      - t852*t4170;
-  const double t4177 = t4172*s_HR_HAA - t4159*c_HR_HAA;
-  const double t4178 = t4150*t1233 - c_HR_HAA*t4154 + t4177*k78 - t947*t4155 - t4175*s_HR_HAA - t4170*t950 - t912*t4176;
-  const double t4179 = -(t1019*t4155 + t1234*t4150 + (t4177*k77 - k63*t4159 + t4169 - t4166) + t1018*t4170 + t976*t4176
-                         + t4178*t987);
-  const double t4180 = -(t4177 + t1232*t4150 + t868*t4155 + t4170*t567 + t701*t4176 + t928*t4178 + t4179*t1047);
-  const double t4181 = t1235*t4150 - t4173 - t1115*t4155 - t367*t4170 - t1064*t4176 - t4178*t1079 - t1081*t4179
-      - t4180*t1105;
-  const double t4182 = (t1236*t4150 - t4174 - t4155*t1191 - t4170*t1180 - t1135*t4176 - t1140*t4178 - t4179*t1151
-                        - t1166*t4180 - t1176*t4181)*t1200;
-  const double t4183 = -s_HR_HFE*t4152 + c_HR_HFE*t4156;
-  const double t4184 = t4160 + t4161;
-  const double t4185 = -t4184*c_HR_KFE + t4164;
-  const double t4186 = c_HR_HFE*t4185;
-  const double t4187 = t4167 - s_HR_KFE*t4184;
-  const double t4188 = s_HR_HFE*t4187;
-  const double t4189 = k79*t4152;
-  const double t4190 = k63*t4183 - t4188 - t4189*t461 + t4186;
-  const double t4191 = -s_HR_HFE*t4156 - c_HR_HFE*t4152;
-  const double t4192 = c_HR_HAA*t4171 + t4183*s_HR_HAA;
-  const double t4193 = k63*t4191 - c_HR_HFE*t4187 - s_HR_HFE*t4185;
-  const double t4194 = -((s_HR_HAA*t4153 - t4191*k77 + t4192*k78 - c_HR_HAA*t4193) + t4189*t866 + t852*t4190);
-  const double t4195 = s_HR_HAA*t4171 - c_HR_HAA*t4183;
-  const double t4196 = t4195*k78 - c_HR_HAA*t4153 - t4189*t947 - t4193*s_HR_HAA - t4190*t950 - t4194*t912;
-  const double t4197 = -((t4195*k77 - k63*t4183 + t4188 - t4186) + t4189*t1019 + t4190*t1018 + t976*t4194 + t4196*t987);
-  const double t4198 = -(t4197*t1047 + (t4196*t928 + (t701*t4194 + (t868*t4189 + t4195 + t4190*t567))));
-  const double t4199 = -(t4192 + t4189*t1115 + t367*t4190 + t1064*t4194 + t4196*t1079 + t1081*t4197 + t4198*t1105);
-  const double t4200 = -(t4190*t1180 + (t4189*t1191 + t4191) + t4194*t1135 + t1140*t4196 + t4197*t1151 + t4198*t1166
-                         + t4199*t1176)*t1200;
-  const double t4201 = t2798*t1175 - t2800*t1176;
-  const double t4202 = t2885*t1175 - t2887*t1176;
-  const double t4203 = t1175*t2960 - t2963*t1176;
-  const double t4204 = -t3265*t1176 + t1175*t3263;
-  const double t4205 = -t3585*t1176 + t3583*t1175;
-  const double t4206 = -t3816*t1176 + t3814*t1175;
-  const double t4207 = t1175*t3852 - t1176*t3853;
-  const double t4208 = -t1176*t3887 + t1175*t3886;
-  const double t4209 = -t3904*t1176 + t1175*t3903;
-  const double t4210 = t3942*t1175 - t3943*t1176;
-  const double t4211 = t1175*t3977 - t3978*t1176;
-  const double t4212 = -t3997*t1176 + t1175*t3996;
-  const double t4213 = t1175*t4041 - t4042*t1176;
-  const double t4214 = t1175*t4083 - t4084*t1176;
-  const double t4215 = -t4107*t1176 + t4106*t1175;
-  const double t4216 = -t4148*t1176 + t4147*t1175;
-  const double t4217 = -t4182*t1176 + t1175*t4181;
-  const double t4218 = -t4200*t1176 + t4199*t1175;
-  const double t4219 = t2797*t1104 - t2800*t1166 - t4201*t1105;
-  const double t4220 = t2882*t1104 - t2887*t1166 - t4202*t1105;
-  const double t4221 = t2957*t1104 - t2963*t1166 - t1105*t4203;
-  const double t4222 = t3255*t1104 - t3265*t1166 - t4204*t1105;
-  const double t4223 = t3577*t1104 - t3585*t1166 - t4205*t1105;
-  const double t4224 = t3811*t1104 - t3816*t1166 - t4206*t1105;
-  const double t4225 = t3851*t1104 - t1166*t3853 - t4207*t1105;
-  const double t4226 = t3885*t1104 - t1166*t3887 - t4208*t1105;
-  const double t4227 = t3902*t1104 - t3904*t1166 - t4209*t1105;
-  const double t4228 = t3941*t1104 - t1166*t3943 - t4210*t1105;
-  const double t4229 = t3976*t1104 - t3978*t1166 - t4211*t1105;
-  const double t4230 = t3995*t1104 - t3997*t1166 - t4212*t1105;
-  const double t4231 = t4040*t1104 - t4042*t1166 - t4213*t1105;
-  const double t4232 = t4082*t1104 - t1166*t4084 - t4214*t1105;
-  const double t4233 = t4105*t1104 - t4107*t1166 - t4215*t1105;
-  const double t4234 = t4146*t1104 - t4148*t1166 - t4216*t1105;
-  const double t4235 = t4180*t1104 - t1166*t4182 - t4217*t1105;
-  const double t4236 = t4198*t1104 - t4200*t1166 - t4218*t1105;
-  const double t4237 = t1037*t2793 - t2800*t1151 - t1081*t4201 - t4219*t1047;
-  const double t4238 = t1037*t2877 - t2887*t1151 - t1081*t4202 - t4220*t1047;
-  const double t4239 = t2956*t1037 - t2963*t1151 - t1081*t4203 - t4221*t1047;
-  const double t4240 = t1037*t3251 - t3265*t1151 - t1081*t4204 - t4222*t1047;
-  const double t4241 = t3576*t1037 - t3585*t1151 - t1081*t4205 - t4223*t1047;
-  const double t4242 = t3802*t1037 - t3816*t1151 - t1081*t4206 - t4224*t1047;
-  const double t4243 = t1037*t3850 - t3853*t1151 - t1081*t4207 - t4225*t1047;
-  const double t4244 = t1037*t3884 - t3887*t1151 - t1081*t4208 - t4226*t1047;
-  const double t4245 = t3901*t1037 - t3904*t1151 - t1081*t4209 - t1047*t4227;
-  const double t4246 = t1037*t3940 - t3943*t1151 - t1081*t4210 - t4228*t1047;
-  const double t4247 = t3975*t1037 - t3978*t1151 - t1081*t4211 - t4229*t1047;
-  const double t4248 = t3994*t1037 - t3997*t1151 - t1081*t4212 - t4230*t1047;
-  const double t4249 = t1037*t4039 - t4042*t1151 - t1081*t4213 - t4231*t1047;
-  const double t4250 = t1037*t4081 - t4084*t1151 - t4214*t1081 - t4232*t1047;
-  const double t4251 = t1037*t4104 - t4107*t1151 - t1081*t4215 - t1047*t4233;
-  const double t4252 = t1037*t4145 - t4148*t1151 - t1081*t4216 - t4234*t1047;
-  const double t4253 = t4179*t1037 - t4182*t1151 - t1081*t4217 - t4235*t1047;
-  const double t4254 = t1037*t4197 - t4200*t1151 - t1081*t4218 - t4236*t1047;
-  const double t4255 = t2785*t927 - t1140*t2800 - t4201*t1079 - t4219*t928 - t4237*t987;
-  const double t4256 = t2875*t927 - t1140*t2887 - t4202*t1079 - t928*t4220 - t4238*t987;
-  const double t4257 = t2944*t927 - t1140*t2963 - t4203*t1079 - t4221*t928 - t987*t4239;
-  const double t4258 = t3244*t927 - t1140*t3265 - t4204*t1079 - t928*t4222 - t4240*t987;
-  const double t4259 = t927*t3545 - t1140*t3585 - t4205*t1079 - t928*t4223 - t4241*t987;
-  const double t4260 = t3785*t927 - t1140*t3816 - t4206*t1079 - t4224*t928 - t4242*t987;
-  const double t4261 = t927*t3849 - t1140*t3853 - t4207*t1079 - t4225*t928 - t4243*t987;
-  const double t4262 = t3883*t927 - t1140*t3887 - t4208*t1079 - t4226*t928 - t987*t4244;
-  const double t4263 = t3900*t927 - t1140*t3904 - t4209*t1079 - t928*t4227 - t4245*t987;
-  const double t4264 = t3939*t927 - t1140*t3943 - t4210*t1079 - t4228*t928 - t4246*t987;
-  const double t4265 = t3974*t927 - t1140*t3978 - t4211*t1079 - t4229*t928 - t4247*t987;
-  const double t4266 = t3993*t927 - t1140*t3997 - t4212*t1079 - t4230*t928 - t4248*t987;
-  const double t4267 = t4038*t927 - t1140*t4042 - t4213*t1079 - t4231*t928 - t4249*t987;
-  const double t4268 = t4080*t927 - t1140*t4084 - t4214*t1079 - t4232*t928 - t4250*t987;
-  const double t4269 = t4103*t927 - t1140*t4107 - t4215*t1079 - t928*t4233 - t4251*t987;
-  const double t4270 = t4144*t927 - t1140*t4148 - t4216*t1079 - t4234*t928 - t4252*t987;
-  const double t4271 = t4178*t927 - t1140*t4182 - t4217*t1079 - t4235*t928 - t4253*t987;
-  const double t4272 = t4196*t927 - t1140*t4200 - t4218*t1079 - t928*t4236 - t4254*t987;
-  const double t4273 = t700*t2784 - t2800*t1135 - t4201*t1064 - t701*t4219 - t4237*t976 - t4255*t912;
-  const double t4274 = t2874*t700 - t2887*t1135 - t1064*t4202 - t701*t4220 - t976*t4238 - t4256*t912;
-  const double t4275 = t2942*t700 - t2963*t1135 - t1064*t4203 - t701*t4221 - t976*t4239 - t4257*t912;
-  const double t4276 = t3232*t700 - t3265*t1135 - t4204*t1064 - t701*t4222 - t4240*t976 - t4258*t912;
-  const double t4277 = t3544*t700 - t3585*t1135 - t1064*t4205 - t701*t4223 - t976*t4241 - t912*t4259;
-  const double t4278 = t700*t3781 - t3816*t1135 - t1064*t4206 - t701*t4224 - t4242*t976 - t4260*t912;
-  const double t4279 = t700*t3847 - t1135*t3853 - t4207*t1064 - t701*t4225 - t4243*t976 - t912*t4261;
-  const double t4280 = t3881*t700 - t1135*t3887 - t1064*t4208 - t701*t4226 - t976*t4244 - t4262*t912;
-  const double t4281 = t3899*t700 - t3904*t1135 - t4209*t1064 - t701*t4227 - t976*t4245 - t912*t4263;
-  const double t4282 = t3938*t700 - t3943*t1135 - t1064*t4210 - t4228*t701 - t976*t4246 - t4264*t912;
-  const double t4283 = t3972*t700 - t3978*t1135 - t4211*t1064 - t701*t4229 - t4247*t976 - t912*t4265;
-  const double t4284 = t3991*t700 - t3997*t1135 - t1064*t4212 - t701*t4230 - t976*t4248 - t4266*t912;
-  const double t4285 = t700*t4034 - t4042*t1135 - t1064*t4213 - t701*t4231 - t976*t4249 - t4267*t912;
-  const double t4286 = t4076*t700 - t4084*t1135 - t4214*t1064 - t4232*t701 - t4250*t976 - t4268*t912;
-  const double t4287 = t700*t4102 - t4107*t1135 - t1064*t4215 - t701*t4233 - t4251*t976 - t4269*t912;
-  const double t4288 = t700*t4142 - t4148*t1135 - t4216*t1064 - t701*t4234 - t4252*t976 - t4270*t912;
-  const double t4289 = t700*t4176 - t4182*t1135 - t1064*t4217 - t4235*t701 - t4253*t976 - t4271*t912;
-  const double t4290 = t4194*t700 - t4200*t1135 - t1064*t4218 - t701*t4236 - t4254*t976 - t4272*t912;
-  const double t4291 = t1207*t2783 - t57*t2800 - t1107*t4201 - t4219*t1053 - t4237*t1013 - t4255*t948 - t865*t4273;
-  const double t4292 = t2869*t1207 - t57*t2887 - t1107*t4202 - t4220*t1053 - t1013*t4238 - t4256*t948 - t865*t4274;
-  const double t4293 = t1207*t2937 - t57*t2963 - t1107*t4203 - t4221*t1053 - t1013*t4239 - t4257*t948 - t865*t4275;
-  const double t4294 = t1207*t3229 - t57*t3265 - t1107*t4204 - t4222*t1053 - t4240*t1013 - t4258*t948 - t865*t4276;
-  const double t4295 = t1207*t3529 - t3585*t57 - t1107*t4205 - t4223*t1053 - t1013*t4241 - t948*t4259 - t865*t4277;
-  const double t4296 = t1207*t3746 - t57*t3816 - t1107*t4206 - t4224*t1053 - t4242*t1013 - t4260*t948 - t865*t4278;
-  const double t4297 = t1207*t3839 - t57*t3853 - t1107*t4207 - t4225*t1053 - t4243*t1013 - t948*t4261 - t865*t4279;
-  const double t4298 = t3874*t1207 - t57*t3887 - t1107*t4208 - t4226*t1053 - t1013*t4244 - t4262*t948 - t865*t4280;
-  const double t4299 = t1207*t3895 - t57*t3904 - t1107*t4209 - t1053*t4227 - t1013*t4245 - t948*t4263 - t865*t4281;
-  const double t4300 = -(t1107*t4210 + t57*t3943 + t4228*t1053 + t1013*t4246 + t4264*t948 + t4282*t865);
-  const double t4301 = -(t57*t3978 + t1107*t4211 + t4229*t1053 + t4247*t1013 + t948*t4265 + t865*t4283);
-  const double t4302 = -(t1013*t4248 + (t1107*t4212 + t57*t3997 + t4230*t1053) + t4266*t948 + t865*t4284);
-  const double t4303 = -(t865*t4285 + (t4267*t948 + (t4231*t1053 + (t57*t4042 + t1107*t4213) + t1013*t4249)));
-  const double t4304 = -(t4232*t1053 + (t57*t4084 + t4214*t1107) + t4250*t1013 + t4268*t948 + t4286*t865);
-  const double t4305 = -(t4269*t948 + (t1053*t4233 + (t1107*t4215 + t57*t4107) + t4251*t1013) + t865*t4287);
-  const double t4306 = -(t4234*t1053 + (t4148*t57 + t1107*t4216) + t4252*t1013 + t4270*t948 + t865*t4288);
-  const double t4307 = -(t4235*t1053 + (t1107*t4217 + t57*t4182) + t4253*t1013 + t4271*t948 + t865*t4289);
-  const double t4308 = -(t1107*t4218 + t57*t4200 + t4236*t1053 + t4254*t1013 + t4272*t948 + t865*t4290);
-  const double t4309 = t1209*t2782 - t1177*t2800 - t1113*t4201 - t4219*t476 - t4237*t1014 - t946*t4255 - t703*t4273
-      - t4291*t171;
-  const double t4310 = t1209*t2835 - t1177*t2887 - t1113*t4202 - t4220*t476 - t4238*t1014 - t4256*t946 - t703*t4274
-      - t4292*t171;
-  const double t4311 = t1209*t2935 - t1177*t2963 - t1113*t4203 - t4221*t476 - t4239*t1014 - t946*t4257 - t703*t4275
-      - t171*t4293;
-  const double t4312 = t1209*t3154 - t1177*t3265 - t1113*t4204 - t4222*t476 - t4240*t1014 - t946*t4258 - t4276*t703
-      - t4294*t171;
-  const double t4313 = t1209*t3523 - t3585*t1177 - t1113*t4205 - t4223*t476 - t4241*t1014 - t946*t4259 - t703*t4277
-      - t4295*t171;
-  const double t4314 = t1209*t3745 - t1177*t3816 - t1113*t4206 - t4224*t476 - t4242*t1014 - t946*t4260 - t703*t4278
-      - t171*t4296;
-  const double t4315 = t1209*t3826 - t1177*t3853 - t1113*t4207 - t4225*t476 - t4243*t1014 - t946*t4261 - t4279*t703
-      - t171*t4297;
-  const double t4316 = t1209*t3860 - t1177*t3887 - t1113*t4208 - t4226*t476 - t4244*t1014 - t4262*t946 - t703*t4280
-      - t4298*t171;
-  const double t4317 = t1209*t3856 - t1177*t3904 - t1113*t4209 - t476*t4227 - t4245*t1014 - t946*t4263 - t703*t4281
-      - t171*t4299;
-  const double t4318 = -(t4228*t476 + (t1113*t4210 + t1177*t3943) + t4246*t1014 + t4264*t946 + t4282*t703 + t4300*t171);
-  const double t4319 = -(t4301*t171 + (t946*t4265 + (t1113*t4211 + t1177*t3978 + t4229*t476 + t4247*t1014)
-                                       + t4283*t703));
-  const double t4320 = -(t1113*t4212 + t1177*t3997 + t4230*t476 + t4248*t1014 + t946*t4266 + t703*t4284 + t171*t4302);
-  const double t4321 = -(t1113*t4213 + t4042*t1177 + t4231*t476 + t4249*t1014 + t4267*t946 + t703*t4285 + t4303*t171);
-  const double t4322 = -(t4286*t703 + (t4214*t1113 + t1177*t4084 + t4232*t476 + t4250*t1014 + t946*t4268) + t4304*t171);
-  const double t4323 = -(t171*t4305 + (t1113*t4215 + t4107*t1177 + t4233*t476 + t4251*t1014 + t4269*t946 + t703*t4287));
-  const double t4324 = -(t4270*t946 + (t4252*t1014 + (t1113*t4216 + t4148*t1177 + t4234*t476)) + t703*t4288
-                         + t171*t4306);
-  const double t4325 = -(t1177*t4182 + t1113*t4217 + t4235*t476 + t4253*t1014 + t946*t4271 + t703*t4289 + t4307*t171);
-  const double t4326 = -(t4200*t1177 + t1113*t4218 + t4236*t476 + t4254*t1014 + t946*t4272 + t703*t4290 + t4308*t171);
-  const double t4327 = t2768*t1212 - t2800*t1186 - t4201*t1110 - t605*t4219 - t4237*t1012 - t4255*t945 - t4273*t864;
-  const double t4328 = t2843*t1212 - t2887*t1186 - t1110*t4202 - t605*t4220 - t1012*t4238 - t4256*t945 - t864*t4274;
-  const double t4329 = t2933*t1212 - t2963*t1186 - t1110*t4203 - t605*t4221 - t1012*t4239 - t945*t4257 - t864*t4275;
-  const double t4330 = t3142*t1212 - t3265*t1186 - t4204*t1110 - t605*t4222 - t4240*t1012 - t945*t4258 - t4276*t864;
-  const double t4331 = t1212*t3383 - t3585*t1186 - t1110*t4205 - t605*t4223 - t1012*t4241 - t945*t4259 - t4277*t864;
-  const double t4332 = t3716*t1212 - t3816*t1186 - t1110*t4206 - t605*t4224 - t4242*t1012 - t945*t4260 - t864*t4278;
-  const double t4333 = -(t4243*t1012 + (t1110*t4207 + t1186*t3853 + t605*t4225) + t945*t4261 + t4279*t864);
-  const double t4334 = -(t605*t4226 + (t1186*t3887 + t1110*t4208) + t1012*t4244 + t4262*t945 + t4280*t864);
-  const double t4335 = -(t945*t4263 + (t1110*t4209 + t3904*t1186 + t605*t4227 + t1012*t4245) + t864*t4281);
-  const double t4336 = t1212*t3936 - t3943*t1186 - t1110*t4210 - t605*t4228 - t1012*t4246 - t4264*t945 - t4282*t864;
-  const double t4337 = t3962*t1212 - t3978*t1186 - t4211*t1110 - t605*t4229 - t4247*t1012 - t945*t4265 - t4283*t864;
-  const double t4338 = t3990*t1212 - t3997*t1186 - t1110*t4212 - t605*t4230 - t1012*t4248 - t945*t4266 - t864*t4284;
-  const double t4339 = -(t605*t4231 + (t1110*t4213 + t4042*t1186) + t1012*t4249 + t4267*t945 + t864*t4285);
-  const double t4340 = -(t4286*t864 + (t4214*t1110 + t4084*t1186 + t4232*t605 + t4250*t1012 + t945*t4268));
-  const double t4341 = -(t864*t4287 + (t4107*t1186 + t1110*t4215 + t605*t4233 + t4251*t1012 + t4269*t945));
-  const double t4342 = -(t4148*t1186 + t4216*t1110 + t605*t4234 + t4252*t1012 + t4270*t945 + t4288*t864);
-  const double t4343 = -(t945*t4271 + (t605*t4235 + (t4182*t1186 + t1110*t4217) + t4253*t1012) + t864*t4289);
-  const double t4344 = -(t4200*t1186 + t1110*t4218 + t605*t4236 + t4254*t1012 + t945*t4272 + t864*t4290);
-  const double t4345 = t1214*t2761 - t1179*t2800 - t4201*t240 - t4219*t561 - t4237*t1011 - t949*t4255 - t4273*t855
-      - t599*t4327;
-  const double t4346 = t2809*t1214 - t1179*t2887 - t240*t4202 - t561*t4220 - t4238*t1011 - t949*t4256 - t855*t4274
-      - t599*t4328;
-  const double t4347 = t1214*t2931 - t1179*t2963 - t240*t4203 - t561*t4221 - t1011*t4239 - t949*t4257 - t855*t4275
-      - t599*t4329;
-  const double t4348 = t1214*t3141 - t1179*t3265 - t4204*t240 - t561*t4222 - t4240*t1011 - t949*t4258 - t4276*t855
-      - t599*t4330;
-  const double t4349 = t3382*t1214 - t3585*t1179 - t4205*t240 - t561*t4223 - t4241*t1011 - t949*t4259 - t855*t4277
-      - t599*t4331;
-  const double t4350 = t3652*t1214 - t1179*t3816 - t4206*t240 - t4224*t561 - t4242*t1011 - t949*t4260 - t855*t4278
-      - t599*t4332;
-  const double t4351 = -(t599*t4333 + (t4207*t240 + t1179*t3853 + t4225*t561 + t4243*t1011 + t949*t4261 + t4279*t855));
-  const double t4352 = -(t599*t4334 + (t4208*t240 + t1179*t3887 + t4226*t561 + t1011*t4244 + t949*t4262 + t4280*t855));
-  const double t4353 = -(t1179*t3904 + t4209*t240 + t561*t4227 + t4245*t1011 + t949*t4263 + t855*t4281 + t599*t4335);
-  const double t4354 = t3933*t1214 - t1179*t3943 - t4210*t240 - t4228*t561 - t1011*t4246 - t949*t4264 - t4282*t855
-      - t599*t4336;
-  const double t4355 = t3961*t1214 - t1179*t3978 - t4211*t240 - t4229*t561 - t4247*t1011 - t949*t4265 - t4283*t855
-      - t599*t4337;
-  const double t4356 = t3963*t1214 - t1179*t3997 - t4212*t240 - t4230*t561 - t4248*t1011 - t949*t4266 - t855*t4284
-      - t599*t4338;
-  const double t4357 = -(t599*t4339 + (t1179*t4042 + t240*t4213 + t4231*t561 + t4249*t1011 + t4267*t949 + t855*t4285));
-  const double t4358 = -(t4250*t1011 + (t4232*t561 + (t4214*t240 + t1179*t4084)) + t949*t4268 + t4286*t855
-                         + t599*t4340);
-  const double t4359 = -(t855*t4287 + (t949*t4269 + (t1179*t4107 + t240*t4215 + t561*t4233 + t4251*t1011))
-                         + t599*t4341);
-  const double t4360 = -(t4234*t561 + (t4148*t1179 + t4216*t240) + t4252*t1011 + t949*t4270 + t855*t4288 + t599*t4342);
-  const double t4361 = -(t599*t4343 + (t4235*t561 + (t1179*t4182 + t4217*t240) + t4253*t1011 + t949*t4271
-                                       + t855*t4289));
-  const double t4362 = -(t4218*t240 + t1179*t4200 + t561*t4236 + t4254*t1011 + t949*t4272 + t855*t4290 + t599*t4344);
-  const double t4363 = t1217*t2758 - t2800*t1187 - t4201*t1109 - t4219*t1052 - t4237*t1021 - t944*t4255 - t856*t4273;
-  const double t4364 = t2866*t1217 - t2887*t1187 - t1109*t4202 - t4220*t1052 - t4238*t1021 - t4256*t944 - t856*t4274;
-  const double t4365 = t2911*t1217 - t2963*t1187 - t1109*t4203 - t4221*t1052 - t1021*t4239 - t944*t4257 - t856*t4275;
-  const double t4366 = t3165*t1217 - t3265*t1187 - t4204*t1109 - t4222*t1052 - t4240*t1021 - t944*t4258 - t856*t4276;
-  const double t4367 = t1217*t3471 - t3585*t1187 - t1109*t4205 - t4223*t1052 - t4241*t1021 - t944*t4259 - t856*t4277;
-  const double t4368 = t3748*t1217 - t3816*t1187 - t4206*t1109 - t4224*t1052 - t4242*t1021 - t944*t4260 - t856*t4278;
-  const double t4369 = -(t4225*t1052 + (t4207*t1109 + t1187*t3853) + t4243*t1021 + t944*t4261 + t856*t4279);
-  const double t4370 = -(t1021*t4244 + (t4208*t1109 + t1187*t3887 + t4226*t1052) + t4262*t944 + t856*t4280);
-  const double t4371 = -(t1052*t4227 + (t4209*t1109 + t3904*t1187) + t4245*t1021 + t944*t4263 + t856*t4281);
-  const double t4372 = -(t4228*t1052 + (t1187*t3943 + t4210*t1109) + t1021*t4246 + t4264*t944 + t4282*t856);
-  const double t4373 = -(t3978*t1187 + t4211*t1109 + t4229*t1052 + t4247*t1021 + t944*t4265 + t856*t4283);
-  const double t4374 = -(t1109*t4212 + t3997*t1187 + t4230*t1052 + t4248*t1021 + t944*t4266 + t856*t4284);
-  const double t4375 = t1217*t4028 - t4042*t1187 - t1109*t4213 - t4231*t1052 - t4249*t1021 - t4267*t944 - t856*t4285;
-  const double t4376 = t1217*t4075 - t1187*t4084 - t4214*t1109 - t4232*t1052 - t4250*t1021 - t944*t4268 - t4286*t856;
-  const double t4377 = t4101*t1217 - t4107*t1187 - t1109*t4215 - t1052*t4233 - t4251*t1021 - t4269*t944 - t856*t4287;
-  const double t4378 = -(t4270*t944 + (t4252*t1021 + (t4148*t1187 + t4216*t1109 + t4234*t1052)) + t856*t4288);
-  const double t4379 = -(t4217*t1109 + t1187*t4182 + t4235*t1052 + t4253*t1021 + t944*t4271 + t856*t4289);
-  const double t4380 = -(t4218*t1109 + t4200*t1187 + t4236*t1052 + t4254*t1021 + t944*t4272 + t856*t4290);
-  const double t4381 = t2757*t1219 - t2800*t1178 - t4201*t1114 - t606*t4219 - t4237*t1015 - t4255*t938 - t4273*t702
-      - t4363*t862;
-  const double t4382 = t1219*t2863 - t2887*t1178 - t1114*t4202 - t606*t4220 - t1015*t4238 - t4256*t938 - t4274*t702
-      - t4364*t862;
-  const double t4383 = t1219*t2894 - t2963*t1178 - t1114*t4203 - t606*t4221 - t1015*t4239 - t4257*t938 - t4275*t702
-      - t4365*t862;
-  const double t4384 = t1219*t3158 - t3265*t1178 - t4204*t1114 - t606*t4222 - t4240*t1015 - t4258*t938 - t4276*t702
-      - t4366*t862;
-  const double t4385 = t3294*t1219 - t3585*t1178 - t1114*t4205 - t606*t4223 - t1015*t4241 - t938*t4259 - t4277*t702
-      - t4367*t862;
-  const double t4386 = t1219*t3607 - t3816*t1178 - t1114*t4206 - t606*t4224 - t4242*t1015 - t4260*t938 - t702*t4278
-      - t4368*t862;
-  const double t4387 = -(t4279*t702 + (t938*t4261 + (t1114*t4207 + t1178*t3853 + t4225*t606 + t4243*t1015))
-                         + t4369*t862);
-  const double t4388 = -(t1015*t4244 + (t1178*t3887 + t1114*t4208 + t4226*t606) + t4262*t938 + t4280*t702 + t862*t4370);
-  const double t4389 = -(t862*t4371 + (t938*t4263 + (t1114*t4209 + t3904*t1178 + t606*t4227 + t1015*t4245)
-                                       + t702*t4281));
-  const double t4390 = -(t4372*t862 + (t1114*t4210 + t1178*t3943 + t4228*t606 + t1015*t4246 + t4264*t938 + t4282*t702));
-  const double t4391 = -(t938*t4265 + (t3978*t1178 + t4211*t1114 + t606*t4229 + t1015*t4247) + t4283*t702 + t4373*t862);
-  const double t4392 = -(t702*t4284 + (t1114*t4212 + t3997*t1178 + t606*t4230 + t1015*t4248 + t4266*t938) + t4374*t862);
-  const double t4393 = t1219*t4023 - t4042*t1178 - t1114*t4213 - t4231*t606 - t1015*t4249 - t4267*t938 - t4285*t702
-      - t4375*t862;
-  const double t4394 = t1219*t4072 - t4084*t1178 - t4214*t1114 - t4232*t606 - t4250*t1015 - t4268*t938 - t4286*t702
-      - t4376*t862;
-  const double t4395 = t1219*t4069 - t4107*t1178 - t1114*t4215 - t606*t4233 - t1015*t4251 - t4269*t938 - t4287*t702
-      - t862*t4377;
-  const double t4396 = -(t4252*t1015 + (t4216*t1114 + t4148*t1178 + t4234*t606) + t4270*t938 + t4288*t702 + t862*t4378);
-  const double t4397 = -(t4289*t702 + (t4271*t938 + (t4235*t606 + (t4182*t1178 + t1114*t4217) + t1015*t4253))
-                         + t4379*t862);
-  const double t4398 = -(t1015*t4254 + (t1114*t4218 + t4200*t1178 + t606*t4236) + t4272*t938 + t4290*t702 + t4380*t862);
-  const double t4399 = t2780*t1228 - t2800*t1180 - t367*t4201 - t4219*t567 - t4237*t1018 - t4255*t950 - t852*t4273;
-  const double t4400 = t2855*t1228 - t2887*t1180 - t367*t4202 - t4220*t567 - t1018*t4238 - t4256*t950 - t852*t4274;
-  const double t4401 = t2909*t1228 - t2963*t1180 - t367*t4203 - t4221*t567 - t1018*t4239 - t4257*t950 - t852*t4275;
-  const double t4402 = t1228*t3084 - t3265*t1180 - t367*t4204 - t4222*t567 - t4240*t1018 - t4258*t950 - t4276*t852;
-  const double t4403 = t1228*t3478 - t3585*t1180 - t367*t4205 - t4223*t567 - t1018*t4241 - t950*t4259 - t852*t4277;
-  const double t4404 = t1228*t3779 - t3816*t1180 - t367*t4206 - t4224*t567 - t4242*t1018 - t4260*t950 - t852*t4278;
-  const double t4405 = -(t367*t4207 + t1180*t3853 + t4225*t567 + t4243*t1018 + t950*t4261 + t4279*t852);
-  const double t4406 = -(t4226*t567 + (t1180*t3887 + t367*t4208) + t1018*t4244 + t4262*t950 + t852*t4280);
-  const double t4407 = -(t852*t4281 + (t567*t4227 + (t3904*t1180 + t367*t4209) + t1018*t4245 + t950*t4263));
-  const double t4408 = -(t4228*t567 + (t367*t4210 + t3943*t1180) + t1018*t4246 + t4264*t950 + t4282*t852);
-  const double t4409 = -(t4247*t1018 + (t3978*t1180 + t367*t4211 + t4229*t567) + t950*t4265 + t852*t4283);
-  const double t4410 = -(t4230*t567 + (t3997*t1180 + t367*t4212) + t1018*t4248 + t4266*t950 + t852*t4284);
-  const double t4411 = -(t4231*t567 + (t367*t4213 + t4042*t1180) + t1018*t4249 + t4267*t950 + t852*t4285);
-  const double t4412 = -(t4286*t852 + (t4084*t1180 + t367*t4214 + t4232*t567 + t4250*t1018 + t4268*t950));
-  const double t4413 = -(t1018*t4251 + (t567*t4233 + (t367*t4215 + t4107*t1180)) + t4269*t950 + t852*t4287);
-  const double t4414 = t4141*t1228 - t4148*t1180 - t367*t4216 - t4234*t567 - t4252*t1018 - t4270*t950 - t852*t4288;
-  const double t4415 = t4170*t1228 - t4182*t1180 - t367*t4217 - t4235*t567 - t1018*t4253 - t4271*t950 - t852*t4289;
-  const double t4416 = t4190*t1228 - t4200*t1180 - t367*t4218 - t4236*t567 - t4254*t1018 - t4272*t950 - t852*t4290;
-  const double t4417 = t2752*t1230 - t2800*t1191 - t4201*t1115 - t868*t4219 - t4237*t1019 - t4255*t947 - t4273*t866
-      - t461*t4399;
-  const double t4418 = t2852*t1230 - t2887*t1191 - t1115*t4202 - t868*t4220 - t1019*t4238 - t4256*t947 - t866*t4274
-      - t461*t4400;
-  const double t4419 = t1230*t2907 - t2963*t1191 - t1115*t4203 - t868*t4221 - t1019*t4239 - t4257*t947 - t866*t4275
-      - t461*t4401;
-  const double t4420 = t1230*t3075 - t3265*t1191 - t1115*t4204 - t868*t4222 - t4240*t1019 - t4258*t947 - t4276*t866
-      - t4402*t461;
-  const double t4421 = t1230*t3461 - t3585*t1191 - t1115*t4205 - t868*t4223 - t4241*t1019 - t947*t4259 - t4277*t866
-      - t461*t4403;
-  const double t4422 = t3761*t1230 - t3816*t1191 - t1115*t4206 - t868*t4224 - t4242*t1019 - t4260*t947 - t866*t4278
-      - t461*t4404;
-  const double t4423 = -(t4225*t868 + (t3853*t1191 + t1115*t4207) + t4243*t1019 + t947*t4261 + t4279*t866 + t461*t4405);
-  const double t4424 = -(t4280*t866 + (t4262*t947 + (t3887*t1191 + t1115*t4208 + t4226*t868 + t1019*t4244))
-                         + t4406*t461);
-  const double t4425 = -(t947*t4263 + (t1019*t4245 + (t868*t4227 + (t1115*t4209 + t3904*t1191))) + t866*t4281
-                         + t461*t4407);
-  const double t4426 = -(t4408*t461 + (t4228*t868 + (t1115*t4210 + t3943*t1191) + t1019*t4246 + t4264*t947
-                                       + t4282*t866));
-  const double t4427 = -(t4409*t461 + (t3978*t1191 + t4211*t1115 + t868*t4229 + t4247*t1019 + t947*t4265 + t4283*t866));
-  const double t4428 = -(t3997*t1191 + t1115*t4212 + t868*t4230 + t4248*t1019 + t4266*t947 + t866*t4284 + t461*t4410);
-  const double t4429 = -(t1019*t4249 + (t4231*t868 + (t4042*t1191 + t1115*t4213)) + t4267*t947 + t866*t4285
-                         + t461*t4411);
-  const double t4430 = -(t4250*t1019 + (t4232*t868 + (t4084*t1191 + t4214*t1115)) + t4268*t947 + t4286*t866
-                         + t4412*t461);
-  const double t4431 = -(t4107*t1191 + t1115*t4215 + t868*t4233 + t4251*t1019 + t4269*t947 + t866*t4287 + t461*t4413);
-  const double t4432 = t1230*t4138 - t4148*t1191 - t4216*t1115 - t4234*t868 - t4252*t1019 - t4270*t947 - t4288*t866
-      - t461*t4414;
-  const double t4433 = t1230*t4155 - t4182*t1191 - t1115*t4217 - t4235*t868 - t4253*t1019 - t4271*t947 - t866*t4289
-      - t4415*t461;
-  const double t4434 = t4189*t1230 - t4200*t1191 - t1115*t4218 - t868*t4236 - t4254*t1019 - t4272*t947 - t866*t4290
-      - t4416*t461;
-  const double t4435 = t1176*t1200;
-  const double t4436 = -t4435;
-  const double t4437 = -t1166 + t1176*t1105;
-  const double t4438 = t4437*t1200;
-  const double t4439 = -t1081 + t1047*t1105;
-  const double t4440 = t1166*t1047 - t1151 - t1176*t4439;
-  const double t4441 = t4440*t1200;
-  const double t4442 = -t928 + t1047*t987;
-  const double t4443 = t1081*t987 - t1079 - t4442*t1105;
-  const double t4444 = (t1151*t987 - t1140 - t1166*t4442 - t4443*t1176)*t1200;
-  const double t4445 = t912*t987 - t976;
-  const double t4446 = t928*t912 - t701 - t4445*t1047;
-  const double t4447 = t912*t1079 - t1064 - t1081*t4445 - t4446*t1105;
-  const double t4448 = (t1140*t912 - t1135 - t4445*t1151 - t1166*t4446 - t4447*t1176)*t1200;
-  const Pair t4449 = -t876 + t672*t912;
-  const Pair t4450 = t672*t976 - t965 - t4449*t987;
-  const Pair t4451 = t701*t672 - t604 - t4449*t928 - t4450*t1047;
-  const Pair t4452 = t672*t1064 - t1059 - t4449*t1079 - t1081*t4450 - t4451*t1105;
-  const Pair t4453 = t672*t1135 - t56 - t1140*t4449 - t4450*t1151 - t4451*t1166 - t1176*t4452;
-  const Pair t4454 = t4453*t1200;
-  const Pair t4455 = t672*t39 - t637;
-  const Pair t4456 = t876*t39 - t873 - t4455*t912;
-  const Pair t4457 = t965*t39 - t959 - t976*t4455 - t4456*t987;
-  const Pair t4458 = t604*t39 - t475 - t701*t4455 - t4456*t928 - t4457*t1047;
-  const Pair t4459 = t1059*t39 - t239 - t4455*t1064 - t4456*t1079 - t1081*t4457 - t4458*t1105;
-  const Pair t4460 = (t56*t39 - t27 - t4455*t1135 - t1140*t4456 - t4457*t1151 - t4458*t1166 - t1176*t4459)*t1200;
-  const Pair t4461 = Pair{-k0, -k1};
-  const Pair t4462 = t20*t4461;
-  const Pair t4463 = Pair{k0, -k1};
-  const Pair t4464 = t4463*t14 - t4462*t39;
-  const Pair t4465 = t4461*t630 - t4462*t637 - t672*t4464;
-  const Pair t4466 = t870*t4461 - t4462*t873 - t4464*t876 - t4465*t912;
-  const Pair t4467 = t4463*t957 - t959*t4462 - t4464*t965 - t976*t4465 - t4466*t987;
-  const Pair t4468 = t473 - t4462*t475 - t4464*t604 - t701*t4465 - t4466*t928 - t4467*t1047;
-  const Pair t4469 = t4461*t237 - t4462*t239 - t1059*t4464 - t4465*t1064 - t4466*t1079 - t1081*t4467 - t4468*t1105;
-  const Pair t4470 = t22 - t27*t4462 - t4464*t56 - t4465*t1135 - t1140*t4466 - t4467*t1151 - t1166*t4468 - t4469*t1176;
-  const Pair t4471 = t4470*t1200;
-  const Pair t4472 = -t889 + t912*t659;
-  const Pair t4473 = t976*t659 - t968 - t4472*t987;
-  const Pair t4474 = t701*t659 - t566 - t4472*t928 - t4473*t1047;
-  const Pair t4475 = t1064*t659 - t366 - t4472*t1079 - t1081*t4473 - t1105*t4474;
-  const Pair t4476 = t659*t1135 - t1122 - t1140*t4472 - t4473*t1151 - t1166*t4474 - t4475*t1176;
-  const Pair t4477 = t4476*t1200;
-  const Pair t4478 = -t652 + t659*t344;
-  const Pair t4479 = t889*t344 - t883 - t4478*t912;
-  const Pair t4480 = t968*t344 - t963 - t4478*t976 - t4479*t987;
-  const Pair t4481 = t566*t344 - t565 - t701*t4478 - t4479*t928 - t4480*t1047;
-  const Pair t4482 = t366*t344 - t360 - t4478*t1064 - t4479*t1079 - t1081*t4480 - t4481*t1105;
-  const Pair t4483 = (t1122*t344 - t1119 - t4478*t1135 - t1140*t4479 - t4480*t1151 - t1166*t4481 - t1176*t4482)*t1200;
-  const Pair t4484 = Pair{-k60, -k61};
-  const Pair t4485 = t315*t4484;
-  const Pair t4486 = t343 - t4485*t344;
-  const Pair t4487 = t645*t4484 - t652*t4485 - t4486*t659;
-  const Pair t4488 = t879*t4484 - t883*t4485 - t889*t4486 - t4487*t912;
-  const Pair t4489 = t955 - t4485*t963 - t968*t4486 - t976*t4487 - t4488*t987;
-  const Pair t4490 = t559 - t565*t4485 - t566*t4486 - t701*t4487 - t4488*t928 - t4489*t1047;
-  const Pair t4491 = t358*t4484 - t360*t4485 - t4486*t366 - t1064*t4487 - t4488*t1079 - t1081*t4489 - t4490*t1105;
-  const Pair t4492 = (Pair{k60, -k61}*t641 - t1119*t4485 - t4486*t1122 - t4487*t1135 - t4488*t1140 - t4489*t1151
-                      - t4490*t1166 - t4491*t1176)*t1200;
-  const double t4493 = t4435*t1176 + t1175;
-  const double t4494 = -t4438*t1176 - t1175*t1105;
-  const double t4495 = t1175*t4439 - t4441*t1176;
-  const double t4496 = -t4444*t1176 + t1175*t4443;
-  const double t4497 = -t1176*t4448 + t4447*t1175;
-  const Pair t4498 = t1175*t4452 - t4454*t1176;
-  const Pair t4499 = -t4460*t1176 + t1175*t4459;
-  const Pair t4500 = t1175*t4469 - t4471*t1176;
-  const Pair t4501 = t4475*t1175 - t4477*t1176;
-  const Pair t4502 = -t4483*t1176 + t1175*t4482;
-  const Pair t4503 = -t4492*t1176 + t1175*t4491;
-  const double t4504 = t4435*t1105 - t1166*t1200;
-  const double t4505 = -t4493*t1105 + t1166*t4435;
-  const double t4506 = t1104 - t4438*t1166 - t4494*t1105;
-  const double t4507 = -(t1166*t4441 + t1047*t1104 + t4495*t1105);
-  const double t4508 = t4442*t1104 - t4444*t1166 - t4496*t1105;
-  const double t4509 = t4446*t1104 - t1166*t4448 - t4497*t1105;
-  const Pair t4510 = t4451*t1104 - t1166*t4454 - t4498*t1105;
-  const Pair t4511 = t4458*t1104 - t4460*t1166 - t4499*t1105;
-  const Pair t4512 = t4468*t1104 - t4471*t1166 - t4500*t1105;
-  const Pair t4513 = t4474*t1104 - t4477*t1166 - t4501*t1105;
-  const Pair t4514 = t4481*t1104 - t1166*t4483 - t4502*t1105;
-  const Pair t4515 = t4490*t1104 - t1166*t4492 - t4503*t1105;
-  const double t4516 = t1081*t4435 - t1151*t1200 - t4504*t1047;
-  const double t4517 = t4435*t1151 - t1081*t4493 - t4505*t1047;
-  const double t4518 = -(t1081*t4494 + t4438*t1151 + t4506*t1047);
-  const double t4519 = t1037 - t4441*t1151 - t1081*t4495 - t4507*t1047;
-  const double t4520 = -(t1037*t987 + t4444*t1151 + t1081*t4496 + t4508*t1047);
-  const double t4521 = t4445*t1037 - t1151*t4448 - t4497*t1081 - t4509*t1047;
-  const Pair t4522 = t1037*t4450 - t4454*t1151 - t1081*t4498 - t4510*t1047;
-  const Pair t4523 = t1037*t4457 - t4460*t1151 - t1081*t4499 - t4511*t1047;
-  const Pair t4524 = t4467*t1037 - t4471*t1151 - t1081*t4500 - t4512*t1047;
-  const Pair t4525 = t1037*t4473 - t4477*t1151 - t1081*t4501 - t4513*t1047;
-  const Pair t4526 = t1037*t4480 - t4483*t1151 - t1081*t4502 - t4514*t1047;
-  const Pair t4527 = t4489*t1037 - t4492*t1151 - t1081*t4503 - t4515*t1047;
-  const double t4528 = t4435*t1079 - t1140*t1200 - t4504*t928 - t4516*t987;
-  const double t4529 = t1140*t4435 - t4493*t1079 - t4505*t928 - t4517*t987;
-  const double t4530 = -(t987*t4518 + (t4494*t1079 + t4438*t1140 + t928*t4506));
-  const double t4531 = -(t4519*t987 + (t4495*t1079 + t1140*t4441 + t4507*t928));
-  const double t4532 = t927 - t1140*t4444 - t4496*t1079 - t928*t4508 - t4520*t987;
-  const double t4533 = -(t4509*t928 + (t4497*t1079 + (t1140*t4448 + t912*t927)) + t4521*t987);
-  const Pair t4534 = t4449*t927 - t1140*t4454 - t4498*t1079 - t4510*t928 - t4522*t987;
-  const Pair t4535 = t4456*t927 - t1140*t4460 - t4499*t1079 - t928*t4511 - t4523*t987;
-  const Pair t4536 = t4466*t927 - t1140*t4471 - t4500*t1079 - t4512*t928 - t4524*t987;
-  const Pair t4537 = t4472*t927 - t1140*t4477 - t4501*t1079 - t4513*t928 - t4525*t987;
-  const Pair t4538 = t4479*t927 - t1140*t4483 - t4502*t1079 - t928*t4514 - t4526*t987;
-  const Pair t4539 = t4488*t927 - t1140*t4492 - t4503*t1079 - t928*t4515 - t4527*t987;
-  const double t4540 = t1064*t4435 - t1135*t1200 - t701*t4504 - t976*t4516 - t4528*t912;
-  const double t4541 = t4435*t1135 - t4493*t1064 - t701*t4505 - t4517*t976 - t4529*t912;
-  const double t4542 = -(t701*t4506 + (t1064*t4494 + t4438*t1135) + t976*t4518 + t4530*t912);
-  const double t4543 = -(t4441*t1135 + t1064*t4495 + t4507*t701 + t4519*t976 + t4531*t912);
-  const double t4544 = -(t4444*t1135 + t1064*t4496 + t701*t4508 + t976*t4520 + t4532*t912);
-  const double t4545 = t700 - t1135*t4448 - t4497*t1064 - t701*t4509 - t976*t4521 - t4533*t912;
-  const Pair t4546 = -(t672*t700 + t4454*t1135 + t4498*t1064 + t701*t4510 + t976*t4522 + t4534*t912);
-  const Pair t4547 = t4455*t700 - t4460*t1135 - t4499*t1064 - t701*t4511 - t4523*t976 - t4535*t912;
-  const Pair t4548 = t4465*t700 - t4471*t1135 - t4500*t1064 - t701*t4512 - t976*t4524 - t4536*t912;
-  const Pair t4549 = -(t701*t4513 + (t700*t659 + t4477*t1135 + t4501*t1064) + t976*t4525 + t4537*t912);
-  const Pair t4550 = t4478*t700 - t4483*t1135 - t4502*t1064 - t701*t4514 - t976*t4526 - t4538*t912;
-  const Pair t4551 = t700*t4487 - t4492*t1135 - t4503*t1064 - t701*t4515 - t976*t4527 - t4539*t912;
-  const Pair t4552 = t1059*t4435 - t56*t1200 - t4504*t604 - t4516*t965 - t876*t4528 - t672*t4540;
-  const Pair t4553 = t56*t4435 - t4493*t1059 - t4505*t604 - t4517*t965 - t4529*t876 - t672*t4541;
-  const Pair t4554 = -(t604*t4506 + (t4438*t56 + t1059*t4494) + t965*t4518 + t4530*t876 + t672*t4542);
-  const Pair t4555 = -(t4519*t965 + (t4507*t604 + (t1059*t4495 + t56*t4441)) + t4531*t876 + t672*t4543);
-  const Pair t4556 = -(t4520*t965 + (t4444*t56 + t1059*t4496 + t604*t4508) + t876*t4532 + t672*t4544);
-  const Pair t4557 = -(t4497*t1059 + t56*t4448 + t4509*t604 + t965*t4521 + t4533*t876 + t672*t4545);
-  const Pair t4558 = t55 - t56*t4454 - t4498*t1059 - t4510*t604 - t4522*t965 - t4534*t876 - t672*t4546;
-  const Pair t4559 = -(t55*t39 + t4460*t56 + t1059*t4499 + t604*t4511 + t4523*t965 + t4535*t876 + t672*t4547);
-  const Pair t4560 = t4464*t55 - t4471*t56 - t1059*t4500 - t4512*t604 - t965*t4524 - t4536*t876 - t672*t4548;
-  const Pair t4561 = Pair{s_FR_KFE, s_FL_KFE};
-  const Pair t4562 = t4561*k4;
-  const Pair t4563 = Pair{c_FR_HFE, c_FL_HFE};
-  const Pair t4564 = t4562*t4563;
-  const Pair t4565 = Pair{s_FR_HFE, s_FL_HFE};
-  const Pair t4566 = Pair{c_FR_KFE, c_FL_KFE};
-  const Pair t4567 = Pair{k3, k2};
-  const Pair t4568 = (t4565*t4566 + t4561*t4563)*t4567;
-  const Pair t4569 = t4566*k4;
-  const Pair t4570 = t4568*Pair{-k6, k5} + t4569*t4565;
-  const Pair t4571 = t4564 + t4570;
-  const Pair t4572 = t41*t4571;
-  const Pair t4573 = Pair{k1, k0};
-  const Pair t4574 = Pair{s_FR_HAA, s_FL_HAA};
-  const Pair t4575 = Pair{k13, k12};
-  const Pair t4576 = Pair{k11, k10} + t4566*t4575;
-  const Pair t4577 = Pair{k46, k32};
-  const Pair t4578 = t4576 + t4568*t4577;
-  const Pair t4579 = Pair{k45, k31};
-  const Pair t4580 = Pair{-k3, -k2}*t4566*t4563 + t4565*t4567*t4561;
-  const Pair t4581 = Pair{k6, k5};
-  const Pair t4582 = Pair{c_FR_HFE, -c_FL_HFE};
-  const Pair t4583 = Pair{s_FR_HFE, -s_FL_HFE};
-  const Pair t4584 = t4580*t4581 + (t4569*t4582 - t4562*t4583);
-  const Pair t4585 = Pair{c_FR_HAA, c_FL_HAA};
-  const Pair t4586 = t4574*t4578 + t4579*t4580 + t4584*t4585;
-  const Pair t4587 = t4573*t4586;
-  const Pair t4588 = t4561*t4567 + Pair{k9, k8};
-  const Pair t4589 = k7 + t4566*t4567;
-  const Pair t4590 = -t4588*t4565 + t4589*t4563;
-  const Pair t4591 = Pair{k75, k74};
-  const Pair t4592 = t4590*t4585 + t4574*t4591;
-  const Pair t4593 = t4561*t4561;
-  const Pair t4594 = Pair{k26, k29};
-  const Pair t4595 = (t4566*t4594 + t4575)*t4561 + Pair{k28, k27};
-  const Pair t4596 = t4595*t4565;
-  const Pair t4597 = Pair{k26, k25};
-  const Pair t4598 = t4597*(t4566*t4566) + (Pair{k24, k23} + t4566*Pair{k16, -k22});
-  const Pair t4599 = -t4565*(t4593*(t4594*t4563) + t4596) + (t4598*t4583 + t4595*t4563)*t4563;
-  const Pair t4600 = t4589*t4565 + t4588*t4563;
-  const Pair t4601 = Pair{k17, k4};
-  const Pair t4602 = t4601*t4561 + Pair{k21, k20};
-  const Pair t4603 = Pair{k19, k18};
-  const Pair t4604 = t4601*t4566 + t4603;
-  const Pair t4605 = (t4600*t4581 + t4563*t4602) + t4565*t4604;
-  const Pair t4606 = t4605 + Pair{k89, k49};
-  const Pair t4607 = k14 + Pair{k16, k15}*t4566;
-  const Pair t4608 = -t4576*(t4576*t4573) + t4607;
-  const Pair t4609 = 1.0/t4608;
-  const Pair t4610 = Pair{k1, -k0};
-  const Pair t4611 = t4609*(-t4576*(t4571*t4610) - t4605);
-  const Pair t4612 = t4608*t4611;
-  const Pair t4613 = t4590*t4581 + (t4604*t4563 - t4565*t4602);
-  const Pair t4614 = t4607 + t4600*t4577;
-  const Pair t4615 = (t4590*Pair{-k45, -k31} - t4613*t4585 + t4574*t4614 - t4576*t4587)*t4609;
-  const Pair t4616 = (-t4595*t4582 + t4597*t4565*t4593)*t4583 + (-(-t4582*t4598 + t4596)*t4563 + k30);
-  const Pair t4617 = 1.0/(t4616 - t4573*t4571*t4571 - t4612*t4611);
-  const Pair t4618 = -(t4572*t4587 + (t4592*t4577 + t4599*t4585 + t4574*t4606) + t4612*t4615)*t4617;
-  const Pair t4619 = t4573*t4580;
-  const Pair t4620 = (t4590 + t4576*t4619)*t4609;
-  const Pair t4621 = (t4571*(t4580*t4610) - t4612*t4620)*t4617;
-  const Pair t4622 = -t4574*t4590 + t4591*t4585;
-  const Pair t4623 = -t4584*t4574 + t4578*t4585;
-  const Pair t4624 = t4623*t4573;
-  const Pair t4625 = (t4614*t4585 + t4613*t4574 - t4576*t4624)*t4609;
-  const Pair t4626 = -((t4622*t4577 + t4606*t4585 - t4599*t4574) + t4572*t4624 + t4612*t4625)*t4617;
-  const Pair t4627 = -t4626 + t4618*t912;
-  const Pair t4628 = t4568*t4585;
-  const Pair t4629 = t4564 + t4570 + Pair{-k45, k31}*t4628;
-  const Pair t4630 = (-t4576*(t4610*t4629) - (t4605 + t4579*t4585*t4600))*t4609;
-  const Pair t4631 = t4617*(t4579*t4622 - t4573*t4629*t4571 + t4616 - t4612*t4630);
-  const Pair t4632 = t976*t4618 - t4631 - t4627*t987;
-  const Pair t4633 = t4628*t4573;
-  const Pair t4634 = t4609*(t4576*t4633 - t4600*t4585);
-  const Pair t4635 = (t4628*t4610*t4571 + t4622 - t4612*t4634)*t4617;
-  const Pair t4636 = t701*t4618 - t4635 - t928*t4627 - t4632*t1047;
-  const Pair t4637 = t4574*t4568;
-  const Pair t4638 = (-t4576*(t4637*t4573) + t4574*t4600)*t4609;
-  const Pair t4639 = -(t4592 + t4637*t4610*t4571 + t4612*t4638)*t4617;
-  const Pair t4640 = t1064*t4618 - t4639 - t4627*t1079 - t1081*t4632 - t4636*t1105;
-  const Pair t4641 = t4618*t1135 - t4621 - t1140*t4627 - t4632*t1151 - t4636*t1166 - t1176*t4640;
-  const Pair t4642 = t4641*t1200;
-  const Pair t4643 = -t4642*t1176 + t1175*t4640;
-  const Pair t4644 = t4636*t1104 - t4642*t1166 - t1105*t4643;
-  const Pair t4645 = t1037*t4632 - t4642*t1151 - t1081*t4643 - t1047*t4644;
-  const Pair t4646 = t4627*t927 - t4642*t1140 - t4643*t1079 - t928*t4644 - t987*t4645;
-  const Pair t4647 = -(t1064*t4643 + (t4642*t1135 + t4618*t700) + t701*t4644 + t976*t4645 + t4646*t912);
-  const Pair t4648 = -(t1059*t4643 + t4642*t56 + t604*t4644 + t965*t4645 + t876*t4646 + t672*t4647);
-  const Pair t4649 = -t4615 + t4618*t4611;
-  const Pair t4650 = t4611*t4626 - t4625 - t4649*t912;
-  const Pair t4651 = t4631*t4611 - t4630 - t4649*t976 - t4650*t987;
-  const Pair t4652 = t4635*t4611 - t4634 - t4649*t701 - t928*t4650 - t4651*t1047;
-  const Pair t4653 = t4639*t4611 - t4638 - t4649*t1064 - t4650*t1079 - t1081*t4651 - t4652*t1105;
-  const Pair t4654 = t4611*t4621 - t4620 - t4649*t1135 - t1140*t4650 - t4651*t1151 - t1166*t4652 - t4653*t1176;
-  const Pair t4655 = t4654*t1200;
-  const Pair t4656 = -t4655*t1176 + t4653*t1175;
-  const Pair t4657 = t4652*t1104 - t1166*t4655 - t4656*t1105;
-  const Pair t4658 = t4651*t1037 - t4655*t1151 - t1081*t4656 - t4657*t1047;
-  const Pair t4659 = t4650*t927 - t1140*t4655 - t4656*t1079 - t4657*t928 - t4658*t987;
-  const Pair t4660 = t4649*t700 - t4655*t1135 - t1064*t4656 - t701*t4657 - t4658*t976 - t4659*t912;
-  const Pair t4661 = -(t672*t4660 + (t56*t4655 + t1059*t4656 + t4657*t604 + t4658*t965 + t876*t4659));
-  const Pair t4662 = Pair{-k1, -k0};
-  const Pair t4663 = t4576*t4662;
-  const Pair t4664 = Pair{-k1, k0};
-  const Pair t4665 = -t4663*t4611 + t4664*t4571;
-  const Pair t4666 = t4662*t4586 - t4663*t4615 - t4618*t4665;
-  const Pair t4667 = t4623*t4662 - t4663*t4625 - t4665*t4626 - t4666*t912;
-  const Pair t4668 = t4664*t4629 - t4630*t4663 - t4631*t4665 - t976*t4666 - t987*t4667;
-  const Pair t4669 = t4633 - t4663*t4634 - t4635*t4665 - t701*t4666 - t928*t4667 - t4668*t1047;
-  const Pair t4670 = t4637*t4662 - t4638*t4663 - t4639*t4665 - t4666*t1064 - t1079*t4667 - t1081*t4668 - t4669*t1105;
-  const Pair t4671 = (t4619 - t4620*t4663 - t4621*t4665 - t4666*t1135 - t1140*t4667 - t4668*t1151 - t1166*t4669
-                      - t1176*t4670)*t1200;
-  const Pair t4672 = -t4671*t1176 + t1175*t4670;
-  const Pair t4673 = t4669*t1104 - t1166*t4671 - t4672*t1105;
-  const Pair t4674 = t1037*t4668 - t4671*t1151 - t1081*t4672 - t4673*t1047;
-  const Pair t4675 = t927*t4667 - t1140*t4671 - t4672*t1079 - t4673*t928 - t4674*t987;
-  const Pair t4676 = t4666*t700 - t4671*t1135 - t1064*t4672 - t701*t4673 - t976*t4674 - t4675*t912;
-  const Pair t4677 = -(t604*t4673 + (t56*t4671 + t1059*t4672) + t965*t4674 + t876*t4675 + t672*t4676);
-  const Pair t4678 = -(t4501*t1059 + t56*t4477 + t4513*t604 + t4525*t965 + t876*t4537 + t672*t4549);
-  const Pair t4679 = -(t1059*t4502 + t56*t4483 + t604*t4514 + t4526*t965 + t876*t4538 + t672*t4550);
-  const Pair t4680 = -(t4527*t965 + (t604*t4515 + (t4503*t1059 + t56*t4492)) + t4539*t876 + t672*t4551);
-  const Pair t4681 = Pair{c_HR_HFE, c_HL_HFE};
-  const Pair t4682 = Pair{s_HR_KFE, s_HL_KFE};
-  const Pair t4683 = Pair{c_HR_KFE, c_HL_KFE};
-  const Pair t4684 = Pair{k59, k58};
-  const Pair t4685 = t4682*(t4683*k29 + t4684) + Pair{k71, k70};
-  const Pair t4686 = Pair{s_HR_HFE, s_HL_HFE};
-  const Pair t4687 = k25*(t4683*t4683) + (k23 + Pair{-k73, -k72}*t4683);
-  const Pair t4688 = t4682*t4682;
-  const Pair t4689 = -t4681*(t4685*t4686 + t4681*t4687) + (k30 - (t4688*(k25*t4686) + t4685*t4681)*t4686);
-  const Pair t4690 = Pair{k67, k66};
-  const Pair t4691 = Pair{k65, k64} + t4682*t4690;
-  const Pair t4692 = k7 + t4683*t4690;
-  const Pair t4693 = t4691*t4681 + t4692*t4686;
-  const Pair t4694 = Pair{k63, k62};
-  const Pair t4695 = Pair{k69, k68} + t4682*t4601;
-  const Pair t4696 = t4683*t4601 + t4603;
-  const Pair t4697 = (t4693*t4694 + t4695*t4681) + t4696*t4686;
-  const Pair t4698 = Pair{k57, k56} + t4683*t4684;
-  const Pair t4699 = Pair{k61, k60};
-  const Pair t4700 = t4682*k4;
-  const Pair t4701 = Pair{c_HR_HFE, -c_HL_HFE};
-  const Pair t4702 = t4690*(t4683*t4686 + t4682*t4681);
-  const Pair t4703 = -t4700*t4701 + t4702*t4694;
-  const Pair t4704 = t4683*Pair{k17, -k17}*t4686;
-  const Pair t4705 = t4703 + t4704;
-  const Pair t4706 = t4699*t4705;
-  const Pair t4707 = t4683*Pair{k55, k54} + k14;
-  const Pair t4708 = t4707 - t4698*(t4699*t4698);
-  const Pair t4709 = 1.0/t4708;
-  const Pair t4710 = (-t4697 + t4698*t4706)*t4709;
-  const Pair t4711 = t4710*t4708;
-  const Pair t4712 = 1.0/(t4689 - t4705*t4706 - t4711*t4710);
-  const Pair t4713 = Pair{s_HR_HFE, -s_HL_HFE};
-  const Pair t4714 = t4692*t4701 - t4691*t4713;
-  const Pair t4715 = t41*(t4696*t4701 - t4695*t4713 + t4714*t4694);
-  const Pair t4716 = Pair{c_HR_HAA, c_HL_HAA};
-  const Pair t4717 = t4682*Pair{-k67, k66}*t4686 + t4683*Pair{k67, -k66}*t4681;
-  const Pair t4718 = (t4694*t4717 + (t4681*(t4683*k17) + t4700*t4686))*t41;
-  const Pair t4719 = Pair{-k77, k85};
-  const Pair t4720 = Pair{k78, k86};
-  const Pair t4721 = t4698 + t4720*t4702;
-  const Pair t4722 = Pair{s_HR_HAA, s_HL_HAA};
-  const Pair t4723 = t4719*t4717 + t4721*t4722 - t4716*t4718;
-  const Pair t4724 = t4699*t4723;
-  const Pair t4725 = t4693*t4720 + t4707;
-  const Pair t4726 = (t4725*t4722 + t4719*t4714 - t4715*t4716 - t4698*t4724)*t4709;
-  const Pair t4727 = Pair{k82, k92} + t4697;
-  const Pair t4728 = (t4685*t4713 + t4688*(t4681*Pair{k29, k25}))*t4686 - (-t4713*t4687 + t4685*t4701)*t4681;
-  const Pair t4729 = Pair{c_HR_HAA, -c_HL_HAA};
-  const Pair t4730 = t4729*t4714 + t4591*t4722;
-  const Pair t4731 = t4712*(t4724*t4705 - (t4727*t4722 + t4720*t4730 - t4728*t4729) - t4711*t4726);
-  const Pair t4732 = t4721*t4716 + t4722*t4718;
-  const Pair t4733 = t4699*t4732;
-  const Pair t4734 = (t4715*t4722 + t4725*t4716 - t4698*t4733)*t4709;
-  const Pair t4735 = t41*t4714;
-  const Pair t4736 = t4591*t4716 - t4735*t4722;
-  const Pair t4737 = (t4733*t4705 - (t4736*t4720 + t4727*t4716 + t4728*t41*t4722) - t4711*t4734)*t4712;
-  const Pair t4738 = t4731*t912 - t4737;
-  const Pair t4739 = t4699*t4717;
-  const Pair t4740 = (-t41*t4698*t4739 + t4735)*t4709;
-  const Pair t4741 = (-t4711*t4740 + t41*t4705*t4739)*t4712;
-  const Pair t4742 = Pair{k77, k85};
-  const Pair t4743 = t4742*t4716;
-  const Pair t4744 = t4699*(t4703 + (t4743*t4702 + t4704));
-  const Pair t4745 = (-(t4693*t4743 + t4697) + t4698*t4744)*t4709;
-  const Pair t4746 = (t4689 + (t4736*t4742 - t4744*t4705) - t4711*t4745)*t4712;
-  const Pair t4747 = t4731*t976 - t4746 - t4738*t987;
-  const Pair t4748 = t4699*t4702;
-  const Pair t4749 = t4748*t4722;
-  const Pair t4750 = (t4693*t4722 - t4698*t4749)*t4709;
-  const Pair t4751 = t4712*(t4749*t4705 - t4730 - t4711*t4750);
-  const Pair t4752 = t4748*t4716;
-  const Pair t4753 = (-t4693*t4716 + t4752*t4698)*t4709;
-  const Pair t4754 = (t4736 - t4752*t4705 - t4711*t4753)*t4712;
-  const Pair t4755 = t4731*t701 - t4754 - t928*t4738 - t4747*t1047;
-  const Pair t4756 = t4731*t1064 - t4751 - t4738*t1079 - t1081*t4747 - t4755*t1105;
-  const Pair t4757 = t4731*t1135 - t4741 - t1140*t4738 - t4747*t1151 - t4755*t1166 - t4756*t1176;
-  const Pair t4758 = t4757*t1200;
-  const Pair t4759 = -t4758*t1176 + t1175*t4756;
-  const Pair t4760 = t4755*t1104 - t4758*t1166 - t4759*t1105;
-  const Pair t4761 = t1037*t4747 - t4758*t1151 - t1081*t4759 - t4760*t1047;
-  const Pair t4762 = t4738*t927 - t1140*t4758 - t4759*t1079 - t4760*t928 - t4761*t987;
-  const Pair t4763 = -(t1064*t4759 + (t4758*t1135 + t4731*t700) + t701*t4760 + t4761*t976 + t4762*t912);
-  const Pair t4764 = -(t4758*t56 + t1059*t4759 + t4760*t604 + t4761*t965 + t4762*t876 + t672*t4763);
-  const Pair t4765 = -t4726 + t4710*t4731;
-  const Pair t4766 = t4710*t4737 - t4734 - t4765*t912;
-  const Pair t4767 = t4710*t4746 - t4745 - t976*t4765 - t4766*t987;
-  const Pair t4768 = t4710*t4754 - t4753 - t701*t4765 - t4766*t928 - t4767*t1047;
-  const Pair t4769 = t4710*t4751 - t4750 - t1064*t4765 - t4766*t1079 - t1081*t4767 - t4768*t1105;
-  const Pair t4770 = (t4710*t4741 - t4740 - t4765*t1135 - t1140*t4766 - t4767*t1151 - t4768*t1166 - t4769*t1176)*t1200;
-  const Pair t4771 = -t4770*t1176 + t1175*t4769;
-  const Pair t4772 = t4768*t1104 - t1166*t4770 - t4771*t1105;
-  const Pair t4773 = t1037*t4767 - t4770*t1151 - t4771*t1081 - t1047*t4772;
-  const Pair t4774 = t4766*t927 - t1140*t4770 - t4771*t1079 - t928*t4772 - t4773*t987;
-  const Pair t4775 = t700*t4765 - t4770*t1135 - t4771*t1064 - t701*t4772 - t976*t4773 - t912*t4774;
-  const Pair t4776 = -(t672*t4775 + (t876*t4774 + (t604*t4772 + (t56*t4770 + t4771*t1059) + t4773*t965)));
-  const Pair t4777 = Pair{-k61, -k60};
-  const Pair t4778 = t4698*t4777;
-  const Pair t4779 = -t4710*t4778 + t4706;
-  const Pair t4780 = t4777*t4723 - t4726*t4778 - t4731*t4779;
-  const Pair t4781 = t4777*t4732 - t4778*t4734 - t4779*t4737 - t912*t4780;
-  const Pair t4782 = t4744 - t4778*t4745 - t4779*t4746 - t976*t4780 - t4781*t987;
-  const Pair t4783 = t4752 - t4778*t4753 - t4779*t4754 - t701*t4780 - t4781*t928 - t4782*t1047;
-  const Pair t4784 = t4702*(t4777*t4722) - t4750*t4778 - t4751*t4779 - t1064*t4780 - t4781*t1079 - t1081*t4782
-      - t4783*t1105;
-  const Pair t4785 = t4717*Pair{-k61, k60} - t4778*t4740 - t4741*t4779 - t4780*t1135 - t1140*t4781 - t4782*t1151
-      - t1166*t4783 - t4784*t1176;
-  const Pair t4786 = t4785*t1200;
-  const Pair t4787 = t4784*t1175 - t1176*t4786;
-  const Pair t4788 = t4783*t1104 - t1166*t4786 - t4787*t1105;
-  const Pair t4789 = t1037*t4782 - t4786*t1151 - t1081*t4787 - t4788*t1047;
-  const Pair t4790 = t4781*t927 - t1140*t4786 - t4787*t1079 - t4788*t928 - t987*t4789;
-  const Pair t4791 = t700*t4780 - t1135*t4786 - t1064*t4787 - t701*t4788 - t976*t4789 - t4790*t912;
-  const Pair t4792 = -(t1059*t4787 + t56*t4786 + t4788*t604 + t965*t4789 + t876*t4790 + t672*t4791);
-  const Pair t4793 = t239*t4435 - t27*t1200 - t4504*t475 - t959*t4516 - t4528*t873 - t637*t4540 - t4552*t39;
-  const Pair t4794 = t27*t4435 - t4493*t239 - t475*t4505 - t959*t4517 - t4529*t873 - t637*t4541 - t4553*t39;
-  const Pair t4795 = -(t637*t4542 + (t4530*t873 + (t4494*t239 + t4438*t27 + t475*t4506 + t959*t4518)) + t4554*t39);
-  const Pair t4796 = -(t4507*t475 + (t4495*t239 + t27*t4441) + t959*t4519 + t4531*t873 + t637*t4543 + t4555*t39);
-  const Pair t4797 = -(t475*t4508 + (t27*t4444 + t239*t4496) + t959*t4520 + t4532*t873 + t637*t4544 + t4556*t39);
-  const Pair t4798 = -(t4557*t39 + (t637*t4545 + (t27*t4448 + t4497*t239 + t475*t4509 + t959*t4521 + t4533*t873)));
-  const Pair t4799 = -(t27*t4454 + t4498*t239 + t4510*t475 + t959*t4522 + t4534*t873 + t637*t4546 + t4558*t39);
-  const Pair t4800 = t26 - t4460*t27 - t4499*t239 - t475*t4511 - t959*t4523 - t4535*t873 - t637*t4547 - t4559*t39;
-  const Pair t4801 = t26*t4462 - t4471*t27 - t4500*t239 - t475*t4512 - t959*t4524 - t4536*t873 - t637*t4548 - t4560*t39;
-  const Pair t4802 = -(t4646*t873 + (t4642*t27 + t239*t4643 + t475*t4644 + t959*t4645) + t4647*t637 + t4648*t39);
-  const Pair t4803 = -(t4660*t637 + (t4656*t239 + t27*t4655 + t4657*t475 + t959*t4658 + t4659*t873) + t4661*t39);
-  const Pair t4804 = -(t475*t4673 + (t4672*t239 + t27*t4671) + t959*t4674 + t4675*t873 + t637*t4676 + t4677*t39);
-  const Pair t4805 = -(t4537*t873 + (t4501*t239 + t27*t4477 + t475*t4513 + t959*t4525) + t637*t4549 + t4678*t39);
-  const Pair t4806 = -(t959*t4526 + (t4502*t239 + t27*t4483 + t475*t4514) + t4538*t873 + t637*t4550 + t4679*t39);
-  const Pair t4807 = -(t4503*t239 + t27*t4492 + t475*t4515 + t959*t4527 + t4539*t873 + t637*t4551 + t4680*t39);
-  const Pair t4808 = -(t27*t4758 + t4759*t239 + t475*t4760 + t959*t4761 + t4762*t873 + t637*t4763 + t4764*t39);
-  const Pair t4809 = -(t4776*t39 + (t4771*t239 + t27*t4770 + t475*t4772 + t959*t4773 + t873*t4774 + t637*t4775));
-  const Pair t4810 = -(t475*t4788 + (t27*t4786 + t239*t4787) + t959*t4789 + t4790*t873 + t637*t4791 + t4792*t39);
-  const Pair t4811 = t4552*t38 + (t22*t1200 + t238*t4435 + t4504*t473 + t958*t4516 - t871*t4528 - t4540*t632)
-      - t4793*t23;
-  const Pair t4812 = t4517*t958 + (t473*t4505 - (t22*t4435 + t238*t4493)) - t4529*t871 - t632*t4541 + t38*t4553
-      - t23*t4794;
-  const Pair t4813 = t4438*t22 - t238*t4494 + t473*t4506 + t958*t4518 - t4530*t871 - t632*t4542 + t38*t4554 - t23*t4795;
-  const Pair t4814 = t38*t4555 + (t22*t4441 - t238*t4495 + t4507*t473 + t4519*t958 - t4531*t871 - t632*t4543)
-      - t23*t4796;
-  const Pair t4815 = t4444*t22 - t238*t4496 + t473*t4508 + t958*t4520 - t871*t4532 - t632*t4544 + t38*t4556 - t23*t4797;
-  const Pair t4816 = t4509*t473 + (t22*t4448 - t238*t4497) + t41*t4521*t961 - t4533*t871 - t632*t4545 + t38*t4557
-      - t23*t4798;
-  const Pair t4817 = t22*t4454 - t238*t4498 + t4510*t473 + t4522*t958 - t4534*t871 - t632*t4546 + t38*t4558 - t23*t4799;
-  const Pair t4818 = t473*t4511 + (t4460*t22 - t238*t4499) + t4523*t958 - t4535*t871 - t632*t4547 + t38*t4559
-      - t4800*t23;
-  const Pair t4819 = t4471*t22 + t21 - t238*t4500 + t473*t4512 + t958*t4524 - t4536*t871 - t632*t4548 + t38*t4560
-      - t4801*t23;
-  const Pair t4820 = t4642*t22 - t238*t4643 + t473*t4644 + t958*t4645 - t871*t4646 - t4647*t632 + t38*t4648 - t23*t4802;
-  const Pair t4821 = t22*t4655 - t238*t4656 + t4657*t473 + t4658*t958 - t871*t4659 - t4660*t632 + t41*t4661*t53
-      - t4803*t23;
-  const Pair t4822 = t958*t4674 + (t22*t4671 - t238*t4672 + t473*t4673) - t871*t4675 - t4676*t632 + t38*t4677
-      - t4804*t23;
-  const Pair t4823 = t473*t4513 + (t22*t4477 - t238*t4501) + t4525*t958 - t871*t4537 - t632*t4549 + t38*t4678
-      - t4805*t23;
-  const Pair t4824 = t473*t4514 + (t22*t4483 - t238*t4502) + t41*t4526*t961 - t871*t4538 - t632*t4550 + t41*t4679*t53
-      - t23*t4806;
-  const Pair t4825 = t958*t4527 + (t473*t4515 + (t22*t4492 - t238*t4503)) - t4539*t871 - t632*t4551 + t38*t4680
-      - t4807*t23;
-  const Pair t4826 = t4758*t22 - t238*t4759 + t4760*t473 + t4761*t958 - t4762*t871 - t632*t4763 + t53*(t41*t4764)
-      - t23*t4808;
-  const Pair t4827 = t22*t4770 - t4771*t238 + t473*t4772 + t958*t4773 - t871*t4774 - t632*t4775 + t38*t4776 - t23*t4809;
-  const Pair t4828 = t958*t4789 + (t473*t4788 + (t22*t4786 - t238*t4787)) - t871*t4790 - t632*t4791 + t38*t4792
-      - t23*t4810;
-  const Pair t4829 = t4435*t366 - t1122*t1200 - t566*t4504 - t968*t4516 - t889*t4528 - t4540*t659;
-  const Pair t4830 = t1122*t4435 - t4493*t366 - t566*t4505 - t4517*t968 - t4529*t889 - t4541*t659;
-  const Pair t4831 = -(t4494*t366 + t4438*t1122 + t566*t4506 + t968*t4518 + t4530*t889 + t4542*t659);
-  const Pair t4832 = -(t4543*t659 + (t4519*t968 + (t4495*t366 + t4441*t1122 + t4507*t566) + t4531*t889));
-  const Pair t4833 = -(t968*t4520 + (t4444*t1122 + t366*t4496 + t566*t4508) + t889*t4532 + t4544*t659);
-  const Pair t4834 = -(t4497*t366 + t1122*t4448 + t566*t4509 + t968*t4521 + t4533*t889 + t4545*t659);
-  const Pair t4835 = -(t4534*t889 + (t4498*t366 + t4454*t1122 + t566*t4510 + t4522*t968) + t4546*t659);
-  const Pair t4836 = -(t4460*t1122 + t4499*t366 + t566*t4511 + t4523*t968 + t4535*t889 + t659*t4547);
-  const Pair t4837 = -(t968*t4524 + (t4500*t366 + t4471*t1122 + t566*t4512) + t889*t4536 + t4548*t659);
-  const Pair t4838 = -(t366*t4643 + t4642*t1122 + t566*t4644 + t968*t4645 + t889*t4646 + t4647*t659);
-  const Pair t4839 = -(t889*t4659 + (t4656*t366 + t1122*t4655 + t4657*t566 + t4658*t968) + t4660*t659);
-  const Pair t4840 = -(t4672*t366 + t4671*t1122 + t566*t4673 + t968*t4674 + t889*t4675 + t4676*t659);
-  const Pair t4841 = t356 - t4477*t1122 - t4501*t366 - t566*t4513 - t4525*t968 - t889*t4537 - t659*t4549;
-  const Pair t4842 = -(t968*t4526 + (t566*t4514 + (t4502*t366 + (t1122*t4483 + t356*t344))) + t889*t4538 + t659*t4550);
-  const Pair t4843 = t356*t4486 - t4492*t1122 - t4503*t366 - t566*t4515 - t968*t4527 - t889*t4539 - t4551*t659;
-  const Pair t4844 = -(t889*t4762 + (t4759*t366 + t4758*t1122 + t566*t4760 + t4761*t968) + t659*t4763);
-  const Pair t4845 = -(t889*t4774 + (t4771*t366 + t1122*t4770 + t566*t4772 + t968*t4773) + t4775*t659);
-  const Pair t4846 = -(t366*t4787 + t1122*t4786 + t566*t4788 + t968*t4789 + t889*t4790 + t659*t4791);
-  const Pair t4847 = t360*t4435 - t1119*t1200 - t4504*t565 - t4516*t963 - t883*t4528 - t652*t4540 - t4829*t344;
-  const Pair t4848 = t1119*t4435 - t360*t4493 - t565*t4505 - t4517*t963 - t4529*t883 - t652*t4541 - t4830*t344;
-  const Pair t4849 = -(t565*t4506 + (t4438*t1119 + t360*t4494) + t963*t4518 + t883*t4530 + t652*t4542 + t4831*t344);
-  const Pair t4850 = -(t883*t4531 + (t4519*t963 + (t4507*t565 + (t1119*t4441 + t360*t4495))) + t652*t4543 + t4832*t344);
-  const Pair t4851 = -(t4520*t963 + (t360*t4496 + t1119*t4444 + t565*t4508) + t883*t4532 + t652*t4544 + t4833*t344);
-  const Pair t4852 = -(t652*t4545 + (t963*t4521 + (t360*t4497 + t1119*t4448 + t565*t4509) + t883*t4533) + t4834*t344);
-  const Pair t4853 = -(t4522*t963 + (t360*t4498 + t1119*t4454 + t4510*t565) + t4534*t883 + t652*t4546 + t4835*t344);
-  const Pair t4854 = -(t360*t4499 + t1119*t4460 + t565*t4511 + t4523*t963 + t883*t4535 + t652*t4547 + t4836*t344);
-  const Pair t4855 = -(t652*t4548 + (t360*t4500 + t1119*t4471 + t565*t4512 + t4524*t963 + t883*t4536) + t4837*t344);
-  const Pair t4856 = -(t883*t4646 + (t565*t4644 + (t360*t4643 + t4642*t1119) + t963*t4645) + t4647*t652 + t4838*t344);
-  const Pair t4857 = -(t883*t4659 + (t4658*t963 + (t4657*t565 + (t1119*t4655 + t360*t4656))) + t4660*t652 + t4839*t344);
-  const Pair t4858 = -(t565*t4673 + (t1119*t4671 + t360*t4672) + t963*t4674 + t883*t4675 + t652*t4676 + t4840*t344);
-  const Pair t4859 = -(t360*t4501 + t1119*t4477 + t565*t4513 + t4525*t963 + t883*t4537 + t652*t4549 + t4841*t344);
-  const Pair t4860 = t319 - t1119*t4483 - t360*t4502 - t565*t4514 - t4526*t963 - t883*t4538 - t652*t4550 - t4842*t344;
-  const Pair t4861 = t319*t4485 - t1119*t4492 - t360*t4503 - t565*t4515 - t4527*t963 - t883*t4539 - t652*t4551
-      - t4843*t344;
-  const Pair t4862 = -(t565*t4760 + (t1119*t4758 + t360*t4759) + t4761*t963 + t883*t4762 + t652*t4763 + t4844*t344);
-  const Pair t4863 = -(t883*t4774 + (t1119*t4770 + t4771*t360 + t565*t4772 + t4773*t963) + t652*t4775 + t4845*t344);
-  const Pair t4864 = -(t883*t4790 + (t360*t4787 + t1119*t4786 + t565*t4788 + t963*t4789) + t652*t4791 + t4846*t344);
-  const Pair t4865 = t41/t1199;
-  const Pair t4866 = t343*t4829 + (t4504*t559 + (t359*t4435 + t1121*t4865) + t4516*t955 - t880*t4528 - t4540*t646)
-      - t317*t4847;
-  const Pair t4867 = t4505*t559 - (t359*t4493 + t4435*t1118) + t4517*t955 - t880*t4529 - t646*t4541 + t343*t4830
-      - t317*t4848;
-  const Pair t4868 = t1121*(t41*t4437*t1200) - t359*t4494 + t559*t4506 + t955*t4518 - t880*t4530 - t4542*t646
-      + t4831*t343 - t317*t4849;
-  const Pair t4869 = t1121*(t4440*t4865) - t359*t4495 + t4507*t559 + t4519*t955 - t880*t4531 - t4543*t646 + t4832*t343
-      - t317*t4850;
-  const Pair t4870 = t4520*t955 + (t4444*t1118 - t359*t4496 + t559*t4508) - t880*t4532 - t646*t4544 + t4833*t343
-      - t317*t4851;
-  const Pair t4871 = t1118*t4448 - t4497*t359 + t4509*t559 + t955*t4521 - t880*t4533 - t4545*t646 + t343*t4834
-      - t317*t4852;
-  const Pair t4872 = t4510*t559 + (t1121*(t4453*t4865) - t359*t4498) + t4522*t955 - t4534*t880 - t4546*t646 + t343*t4835
-      - t317*t4853;
-  const Pair t4873 = t4460*t1118 - t359*t4499 + t559*t4511 + t4523*t955 - t880*t4535 - t646*t4547 + t343*t4836
-      - t317*t4854;
-  const Pair t4874 = t1121*(t4470*t4865) - t359*t4500 + t4512*t559 + t955*t4524 - t880*t4536 - t646*t4548 + t343*t4837
-      - t317*t4855;
-  const Pair t4875 = t955*t4645 + (t1121*(t41*t4641*t1200) - t359*t4643 + t559*t4644) - t880*t4646 - t4647*t646
-      + t343*t4838 - t317*t4856;
-  const Pair t4876 = t4658*t955 + (t4657*t559 + (t1121*(t41*t4654*t1200) - t359*t4656)) - t880*t4659 - t4660*t646
-      + t343*t4839 - t317*t4857;
-  const Pair t4877 = t4671*t1118 - t359*t4672 + t4673*t559 + t955*t4674 - t880*t4675 - t4676*t646 + t343*t4840
-      - t317*t4858;
-  const Pair t4878 = t1121*(t41*t4476*t1200) - t359*t4501 + t4513*t559 + t4525*t955 - t880*t4537 - t646*t4549
-      + t4841*t343 - t317*t4859;
-  const Pair t4879 = t4483*t1118 - t359*t4502 + t559*t4514 + t4526*t955 - t880*t4538 - t646*t4550 + t343*t4842
-      - t317*t4860;
-  const Pair t4880 = t4492*t1118 + t316 - t359*t4503 + t559*t4515 + t4527*t955 - t880*t4539 - t4551*t646 + t4843*t343
-      - t317*t4861;
-  const Pair t4881 = t1121*(t41*t4757*t1200) - t359*t4759 + t4760*t559 + t4761*t955 - t880*t4762 - t646*t4763
-      + t4844*t343 - t317*t4862;
-  const Pair t4882 = t4770*t1118 - t4771*t359 + t559*t4772 + t4773*t955 - t880*t4774 - t4775*t646 + t4845*t343
-      - t317*t4863;
-  const Pair t4883 = t4846*t343 + (t4788*t559 + (t1121*(t41*t4785*t1200) - t359*t4787) + t955*t4789 - t880*t4790
-                                   - t646*t4791) - t317*t4864;
-  qdd[0] = t1201;  // base_vx
-  qdd[1] = t1202;  // base_vy
-  qdd[2] = t1203;  // base_vz
-  qdd[3] = t1204;  // base_wx
-  qdd[4] = t1205;  // base_wy
-  qdd[5] = t1206;  // base_wz
-  qdd[6] = t1208;  // FL_HAA
-  qdd[7] = t1210;  // FL_HFE
-  qdd[8] = t1211;  // FL_KFE
-  qdd[9] = t1213;  // FR_HAA
-  qdd[10] = t1215;  // FR_HFE
-  qdd[11] = t1216;  // FR_KFE
-  qdd[12] = t1218;  // HL_HAA
-  qdd[13] = t1220;  // HL_HFE
-  qdd[14] = t1227;  // HL_KFE
-  qdd[15] = t1229;  // HR_HAA
-  qdd[16] = t1231;  // HR_HFE
-  qdd[17] = t1238;  // HR_KFE
+  const double t3474 = t3470 + t3472;
+  const double t3475 = -t3469 + t3471;
+  const double t3476 = t3428*t329;
+  const double t3477 = t3429*t323;
+  const double t3478 = c_FR_KFE*t3445 + t3430*qd[11] + t3444*s_FR_KFE;
+  const double t3479 = t315*t3430 + c_FR_HAA*t308;
+  const double t3480 = (t3473*k3 + (k40*t3478 + t3436*k26)) + t3479*k47;
+  const double t3481 = t3480 - t3434*k11;
+  const double t3482 = t3481*t344 - (t3480 + (t3474*k36 + (t3460 + k52*t3445 + (t3434*k38 - t3444*k21 - t3467) + t3476
+                                                           + t3477) - k9*t3475 + k48*t3442));
+  const double t3483 = t3466 + t628*t3481 - t656*t3482;
+  const Pair t3484 = -t848*t404;
+  const Pair t3485 = t848*t623;
+  const Pair t3486 = t360*t398;
+  const Pair t3487 = t363*t398;
+  const Pair t3488 = -t3486*t346 + t3487*t357;
+  const Pair t3489 = t623*t360;
+  const Pair t3490 = -t376*t398*t346 - t357*t3489;
+  const Pair t3491 = t544*t3488 + t3490*t559;
+  const Pair t3492 = t528*t398;
+  const Pair t3493 = t3491*t358 + t3492*t701;
+  const Pair t3494 = t898*t3492;
+  const Pair t3495 = t42*t3493;
+  const Pair t3496 = (t544*t3490 + t553*t530)*t3098;
+  const Pair t3497 = t3495*t346 + t357*t3496;
+  const Pair t3498 = qd[5]*t571 + t3366;
+  const Pair t3499 = t398*t3498;
+  const Pair t3500 = t573*qd[3];
+  const Pair t3501 = t3500 + qd[4]*t571;
+  const Pair t3502 = t3500*t530;
+  const Pair t3503 = t532*t398;
+  const Pair t3504 = t3499 + t3502 + t3127*t3503;
+  const Pair t3505 = t348*t530 + t570*t3488;
+  const Pair t3506 = t528*t530;
+  const Pair t3507 = t534 + t528;
+  const Pair t3508 = t3487*t548 - t3506*t360;
+  const Pair t3509 = t548*t3486 + t3506*t363;
+  const Pair t3510 = t357*t3508 + t552*t3488 - t3509*t346;
+  const Pair t3511 = t541*t3487;
+  const Pair t3512 = t615*t360*t398 + t530*t592;
+  const Pair t3513 = t553*Pair{k135, -k122};
+  const Pair t3514 = t530*t3513 - t559*t3505 + t3510*k25 - t833*t3488
+      + (t3511*t3116 + (t3509*t612 - (t3502 + t3499)) + (t3512*t537 + t3503*t3118) - t595*t3486)*t358;
+  const Pair t3515 = t3510*t358;
+  const Pair t3516 = Pair{-k70, -k71};
+  const Pair t3517 = (t368*t530 + (t3516*t360 + k23*t363)*t398)*t42;
+  const Pair t3518 = t3516*t363*t530 + t398*t33;
+  const Pair t3519 = Pair{k104, k52};
+  const Pair t3520 = (t363*t368 + t360*t3519)*t398 + k43*t530;
+  const Pair t3521 = t833 + t553*k25;
+  const Pair t3522 = t3521*t3490 + (t544*(k25*t530 + t3505) + t555*t3492);
+  const Pair t3523 = t843*t3497 + (t851*t3504 + (t3509*t854 + t850*t3492) + (t542*t3520 - t554*t3517) - t855*t404
+                                   + t3487*t852 + t3522*t346 + t42*t3514*t357);
+  const Pair t3524 = t537*t3517 - t855*t3489;
+  const Pair t3525 = t897*t3497;
+  const Pair t3526 = t554*Pair{k131, -k138};
+  const Pair t3527 = t3496*t539 + (t3489*t791 + (t104*t3492 + t3526*t530 - t537*(t42*t3273))) + t3493*t346;
+  const Pair t3528 = t3527*t360;
+  const Pair t3529 = t554*k119;
+  const Pair t3530 = t3492*t790 + t3529*t530 + t541*t3273 + t3487*t791 + t3496*t346 - t3495*t357;
+  const Pair t3531 = t530*k82;
+  const Pair t3532 = (t559*t530 + t553*t3488)*t358;
+  const Pair t3533 = t363*t385*t398 + t530*t33;
+  const Pair t3534 = k7*t3504 + (t3509*k23 + t3533*t554) + (t3508*t385 + t832*t3492 - t537*t3520) + t830*t530
+      + t821*t3486 + (t3532 + t3515)*t612 + t3522*t539 - t3514*t346
+      + t843*(-Pair{c_HL_KFE, -c_HR_KFE}*t3496 + t3493*t357);
+  const Pair t3535 = -t3533*t542 - t3487*t888;
+  const Pair t3536 = (t832*t363 + t360*t33)*t530 + k43*t398;
+  const Pair t3537 = t3484 + (t3506*t816 + t817*(t208 + t3374) - t563*t3531) + t3534*t376 - t3523*t360
+      + t355*(t3528 + t376*t3530);
+  const Pair t3538 = t3537*t398;
+  const Pair t3539 = t3537*t530;
+  const double t3540 = t3508[1];
+  const double t3541 = t3509[1];
+  const double t3542 = t3490[1];
+  const double t3543 = t410*c_HR_HAA;
+  const double t3544 = t457*s_HR_HAA;
+  const double t3545 = t3498[1]*c_HR_HAA;
+  const double t3546 = t3500[1]*s_HR_HAA;
+  const Pair t3547 = t402*(-t3500*t398 + t530*t3498);
+  const double t3548 = k63*(t3543 + t3544) + (t3546 - t3545);
+  const double t3549 = t208 + t3374[1] - k63*((t413 + qd[15])*c_HR_HAA);
+  const Pair t3550 = t208 + t3374 + t597*(t3507*t530);
+  const Pair t3551 = qd[1] + t759 + t597*(t3507*t398);
+  const double t3552 = t3487[1];
+  const double t3553 = (c_HR_HAA*k76*t419 - (t3540*k76 + c_HR_HFE*t3549) + t3552*(t416*k79 + t501)
+                        + (s_HR_HFE*t3548 - k79*(s_HR_HAA*qd[15] + t3486[1]*t419)))*c_HR_KFE;
+  const double t3554 = k67*(s_HR_KFE*(c_HR_HFE*t3548 - t471*c_HR_HAA
+                                      + (s_HR_HFE*t3549 - t3541*k76 - t437*t3512[1] + t2489*t3552)) + t3553)
+      + ((t436*t3542 + c_HR_HAA*t426)*k47 + k29*(t3488[1]*t426 + t421*t3542));
+  const double t3555 = (t3540*c_HR_KFE + s_HR_KFE*t3541 + qd[17]*t3542)*k40 + t3554;
+  const double t3556 = k165*t426;
+  const double t3557 = -s_HR_HAA*(k57*qd[15]) + t3555;
+  const Pair t3558 = t894*t3508;
+  const Pair t3559 = t893*t3509;
+  const Pair t3560 = t532*t530;
+  const Pair t3561 = t3560 + t563*t398;
+  const Pair t3562 = t404*t3498 - Pair{k86, -k78}*qd[3]*t398 + t3561*t587;
+  const Pair t3563 = k7*(t42*t3550*t360 + t3562*t363);
+  const Pair t3564 = t3562*t360;
+  const Pair t3565 = -t376*t3550;
+  const Pair t3566 = t356*(t3564 + t3565);
+  const double t3567 = t3557*t507 - (t3524[1] + (t3558[1] + t3494[1] + t3559[1]) + t3566[1] + (t3535[1] + t3563[1])
+                                     + t3555 + t3525[1]);
+  const Pair t3568 = t554*t3487;
+  const Pair t3569 = t541*t530;
+  const Pair t3570 = -t42*(t3487*t613 + (t615*t3508 - t3550*t360) + (t3492 + t541*t3486)*t592
+                           + (t594*(t3568 + t3569) - t376*t3562))*t346 + t357*
+      (t3564 + (t554*(t3512*t42) + (t3565 + t608*t3509) + t3078*t3511) + t595*t404);
+  const Pair t3571 = t3503*t3259 + t782*t530 + k36*(t3509 + t554*t3486) + (t356*(t3568 + t3508 + t3569) + t3515)
+      + t3532;
+  const Pair t3572 = t376*t3527;
+  const Pair t3573 = t3530*t360;
+  const double t3574 = -((k62*(-t3573[0] + t3572[0]) + ((t943 + t946)*s_HL_HAA + k74*(t3364 + t3367) + t3369
+                                                        - t3534[0]*c_HL_HFE) - s_HL_HFE*t3523[0])
+                         + (t3393*t947 + t3394*t948));
+  const Pair t3575 = t402*t3561 - t3572 + t3573;
+  const Pair t3576 = -t42*t3571*t398 + t3575*t404;
+  const Pair t3577 = t1013*t3576;
+  const Pair t3578 = t1071*t3576;
+  const Pair t3579 = t534*t398;
+  const Pair t3580 = (t544*t530 + t553*t3490)*t895 + t3524 + (t3563 + t3566)
+      + (t3491*k29 + (t3485 + t3558 + (t3559 + (t3579*t816 + t3494 + t532*t3531))
+                      + (t3509*t357 + t3508*t346 - t42*t3490*t552)*t892 + t3535)) + t3570*t358 + t3525;
+  const Pair t3581 = t3579*t847;
+  const Pair t3582 = t534*t530;
+  const Pair t3583 = t3506*t847;
+  const Pair t3584 = t3580*t530;
+  const Pair t3585 = t3580*t398;
+  const double t3586 = k83*t410;
+  const double t3587 = t3586*c_HR_HAA + (-t3546 + t3545)*k80 + t510*s_HR_HAA - t3557*t511 + c_HR_HFE*t3534[1]
+      + (k63*(t3573[1] - t3572[1]) - s_HR_HFE*t3523[1]) - t509*t3567;
+  const Pair t3588 = t3534*t360;
+  const Pair t3589 = t3523*t363;
+  const double t3590 = k49*c_FL_HAA;
+  const double t3591 = (c_FL_HFE*k104 + s_FL_HFE*k20)*s_FL_HAA + k43*c_FL_HAA;
+  const double t3592 = c_FL_HAA*k20 + s_FL_HAA*(k23*s_FL_HFE - k27*c_FL_HFE);
+  const double t3593 = k40*t3401 - k10*c_FL_HAA;
+  const double t3594 = t3397*t1756 + (k47*t3395 + t133*(c_FL_HAA*k25 - t3593));
+  const double t3595 = t133*k165;
+  const double t3596 = t125*s_FL_HAA;
+  const double t3597 = -t3416*s_FL_HAA - t3596*k120;
+  const Pair t3598 = t3400*t85 + t4*t3408 - t3*t3406;
+  const double t3599 = (t3313*t3410 + (t3407*k37 + t3415) + (t3597 - t130*t3423) + t3422*t179)*k2
+      + (t3598[0]*k25 + (t3593*t137 + t1760*c_FL_HAA) + t1755*t3401);
+  const double t3600 = t3415 + t3597;
+  const Pair t3601 = t3*(t3404*t42);
+  const Pair t3602 = (t86*t76 + t3396*t98)*t3159;
+  const Pair t3603 = t3602*t88;
+  const double t3604 = t3601[0] - t3603[0];
+  const double t3605 = k104*t3395 + k27*t3407 + (t126*t3591 - t3592*t146) + t3600*k8 - t148*c_FL_HAA + t1749*t3410
+      + t3594*c_FL_KFE + t3599*s_FL_KFE + k39*t3604;
+  const Pair t3606 = t76*t82;
+  const Pair t3607 = Pair{-k118, k128};
+  const Pair t3608 = Pair{k36, k7};
+  const Pair t3609 = t76*(t5*t3608 + t2*t102);
+  const Pair t3610 = t80*(t104*t5 + t2*Pair{k8, -k9});
+  const Pair t3611 = t3606*t3607 + t3403*t3608 + t3610*t95 - t3399*t105 - t3603 + t3601;
+  const Pair t3612 = t3404*t4;
+  const Pair t3613 = t3602*t3;
+  const Pair t3614 = t105*t3278 + (t3403*t2847 + t3606*k119 + t3610*t97) + t3613 + t3612;
+  const Pair t3615 = t6*(t86*t3400 + t76*t108);
+  const Pair t3616 = t3598*t6;
+  const double t3617 = c_FL_HAA*k18 + k27*s_FL_HFE*s_FL_HAA;
+  const double t3618 = (((t3412 + t3421)*k8 + k7*(t3420 - t3411))
+                        + (((-t151*t3410 - t126*t3617) + t3407*k20) + t3409*k18))
+      + (t3425 + ((k154*t3395 - t3604*k37) + (-t3422*t148 + t3592*t130)));
+  const double t3619 = t146*t3617 - k20*t3395 - t130*t3591 + (t3407*k23 + t3409*k27) + t151*c_FL_HAA + t3600*k36
+      + t3422*t1749 + k37*(t3615[0] + t3616[0]) - t3599*c_FL_KFE + s_FL_KFE*t3594 + k39*(t3613[0] + t3612[0]);
+  const double t3620 = t1792*c_FL_HAA;
+  const double t3621 = (k50*t123 - t1792)*s_FL_HAA + t3590*t125 + t3618;
+  const double t3622 = t3618 - t3427*t174;
+  const double t3623 = k83*c_FL_HAA;
+  const double t3624 = (t208 + k32*qd[4] - t63)*k35 + qd[6]*t3623 - t3590*t154 - t3620 - t3619*s_FL_HFE + c_FL_HFE*t3605
+      + (c_FL_HFE*t3611[0] - t3614[0]*s_FL_HFE)*k5;
+  const Pair t3625 = t91*t80;
+  const Pair t3626 = t91*t76;
+  const Pair t3627 = Pair{-k123, -k129};
+  const Pair t3628 = t76*t908 + t3625*t3627 + (t3399*t82 + t3406)*k36 + (t16*(t82*t3398 + t3408 + t96*t76) + t3616)
+      + t3615;
+  const Pair t3629 = t80*t3628;
+  const Pair t3630 = t76*t3628;
+  const Pair t3631 = t3614*t115;
+  const Pair t3632 = t5*t3611;
+  const double t3633 = s_FL_HAA*(k51*qd[6] + k49*t123 + k83*t154) + ((t3414 + t3417)*k35 + t3418*k50) + t3427*t252
+      + t3619*c_FL_HFE + (s_FL_HFE*t3605 + k5*(t3632[0] + t3631[0])) - t3622*t188;
+  const Pair t3634 = t2*t3611;
+  const Pair t3635 = t3631 + (t817*t80*t190 + t902*t3626) + t3632;
+  const Pair t3636 = (t3631 + t3632)*t1060;
+  const Pair t3637 = t3629 - t1008*t3635;
+  const Pair t3638 = t3637*t221;
+  const Pair t3639 = t220*t3637;
+  const double t3640 = c_FR_HAA*t2057;
+  const double t3641 = c_FR_HAA*k89;
+  const double t3642 = t3641*t281 + k19*t3445 + t3444*k21 + (t3467 - t3460) + (t287*k50 + qd[9]*k53 + t2057)*s_FR_HAA
+      + (k47*t3478 - t3476) - t3477 + (k9*t3475 + t3474*k7) + (t3436*k44 + k40*t3479) - t3473*k3 - k48*t3442;
+  const double t3643 = t3640 + (k83*t3443 + k80*(t208 + t271) - t279*t3641) - k6*(s_FR_HFE*t3441 + c_FR_HFE*t3440)
+      - s_FR_HFE*t3459 + c_FR_HFE*t3465;
+  const Pair t3644 = t530*t932;
+  const Pair t3645 = t932*t398;
+  const Pair t3646 = t402*t3506;
+  const Pair t3647 = t3530*t363;
+  const Pair t3648 = t1062*(t363*t3527 - t42*t3530*t360);
+  const Pair t3649 = t577*(t3644 + t3646 - t3647 - t360*(t42*t3527));
+  const Pair t3650 = (t3630 + t42*t3635*t80)*t221;
+  const Pair t3651 = t917*(t817*(t76*t866) + t3634 - t42*t3614*t5);
+  const Pair t3652 = t5*t3614;
+  const Pair t3653 = t80*t866;
+  const Pair t3654 = t3571*t530;
+  const Pair t3655 = t3571*t398;
+  const Pair t3656 = t3575*t398;
+  const Pair t3657 = t3575*t530;
+  const Pair t3658 = t573*(t3654 + t3656);
+  const double t3659 = k147*qd[3] - s_FR_HAA*t3642 - t3585[0] + t3585[1] - c_FR_HAA*t3643 - t3539[1]
+      + (t3649[0] + t3651[0] + (t3649[1] + t3651[1]) - c_FL_HAA*t3624) + (t3650[0] + (t3658[0] + t3658[1]))
+      + (t3650[1] + t3539[0] - t3621*s_FL_HAA);
+  const double t3660 = t3481*t940 + t1304*t3393 + (t1320*t3557 - t3427*t939) - t954*t3567 - (t3394*t767 + t3482*t941)
+      - t952*t3483 - t942*t3574 - (t3622*t768 + t938*t3587) - t953*t3633 - t3659;
+  const double t3661 = t3538[0] + (t3557*t1316 - t3427*t1020 + (t3481*t1019 + (c_FR_HAA*t3642 + t3393*t1306)) + t3584[0]
+                                   - (t3394*t1018 + t3584[1])) + (t3577[0] + t3577[1]
+      - (t1024*t3567 + t1026*t3482 + s_FR_HAA*t3643)) - (t1021*t3574 + t3587*t1027) - t3633*t1025
+      + (t3638[0] + t3638[1] - t1022*t3483 + t3621*c_FL_HAA - (t3538[1] + s_FL_HAA*t3624 + t1023*t3622)) - t3660*t995;
+  const Pair t3662 = t76*t3635;
+  const Pair t3663 = t80*t3635;
+  const Pair t3664 = t3492*t1064;
+  const Pair t3665 = t3582*t1064;
+  const Pair t3666 = t3625*Pair{-k120, -k126};
+  const Pair t3667 = t3625 + t190*t76;
+  const Pair t3668 = qd[5]*t220 + t3366;
+  const Pair t3669 = -t80*t3668 + qd[3]*t210*t1008;
+  const Pair t3670 = t402*(t80*(Pair{-k32, -k46}*qd[3]) + t76*t3668);
+  const Pair t3671 = -Pair{qd[0], t3366} + qd[5]*Pair{k95, -k96};
+  const Pair t3672 = t3171*t3626 + t1008*t3671;
+  const Pair t3673 = t906*t3671;
+  const Pair t3674 = t3666 + t3669;
+  const Pair t3675 = t76*t197 + k40*t3400;
+  const Pair t3676 = t3403*k47 - t3675*t199 + t202*t76 + t3181*t3396;
+  const Pair t3677 = t86*k122;
+  const Pair t3678 = t3675*t108 + t76*t3677 + t3598*t43 + t234*
+      (t3666 + t3669 + t238*t3406 + (t96*(t3174*t3398) - (t76*t238 + t80*t3033)*t95) + t3399*t239) + t198*t3400;
+  const Pair t3679 = k43*t76 + (t5*t35 + t2*t3519)*t80;
+  const Pair t3680 = t45*t3408 + t3403*t3253 - t3679*t95 + (t82*(t76*t33 + t80*t45*t5) + t189*t3406) + t3674*k36
+      + t205*t76 + t3399*t195 + t238*(t3615 + t3616) - t118*t3678 + t3676*t88 + (t3612 + t3613)*t194;
+  const Pair t3681 = t45*t3406 + t3403*t3519 - t82*(t80*(t5*t189 + t2*t3201) + t76*t35) + t96*t3679 + t16*t3674
+      + t195*t3398 - t76*t253 + t3678*t88 + t3676*t118 + (-t3602*t4 + t3404*t3)*t194;
+  const Pair t3682 = t5*t3681;
+  const Pair t3683 = t2*t3680;
+  const Pair t3684 = t5*t3201*t76 + t80*t33;
+  const Pair t3685 = t3403*t730;
+  const double t3686 = t3578[1] + (qd[5]*k155 + t3282[1] + t3282[0] + (t3581[1] + t3664[0]) + t3418*k83
+                                   + (t3547[0] + t3670[0] + (t3581[0] + t3685[1] + t3670[1]))
+                                   + (t3463 + (t3685[0] + t3664[1] + t3547[1]))
+                                   + (k50*(t3543 + t3544 + s_FL_HAA*t154) + t3369) - t3588[1] - t3588[0]
+                                   + (t3589[1] - (t3682[1] + t3683[0]))) + t3639[0]
+      + (t3578[0] + t3639[1] + (t3648[0] + (t3636[0] - (t3683[1] + t3682[0])) + (t3648[1] + (t3636[1] - t3589[0]))));
+  const double t3687 = t3427*t1080 - t3393*t1307 + (t1083*t3481 - t3557*t1317) - t3394*t1078
+      - (t1082*t3567 + t3482*t1074) - t1075*t3483 - t1081*t3587 - t1076*t3633 - (t3574*t1084 + t3622*t1077 + t3686)
+      - t3660*t1053 - t1059*t3661;
+  const double t3688 = t3427*t1110 - t3393*t1305 - (t3481*t1029 + t3557*t1315) - t3394*t663 - (t3482*t621 + t956*t3567)
+      - (t3662[1] + (t3655[0] + k109*qd[0] + t3629[0] + (t3629[1] + t3655[1])) - t3657[1] - (t3662[0] + t3657[0]))
+      - t662*t3483 - t3574*t1113 - (t3622*t527 + t3587*t627) - t3633*t1114 - t3660*t766 - t1007*t3661 - t3687*t1109;
+  const double t3689 = t3393*t1303 - t3427*t1178 + (t1318*t3557 + t3481*t1179) - t3394*t1181
+      - (t1182*t3567 + t3482*t265) - (t3656[0] + (t3630[1] + t3654[1] + (t3630[0] + t3654[0])) - t3663[1]
+                                      + (t3663[0] + t3656[1])) - t1177*t3483 - t3574*t1176 - (t407*t3587 + t1180*t3622)
+      - t1174*t3633 - t3660*t1126 - t1145*t3661 - t3687*t1147 - t3688*t1173;
+  const Pair t3690 = t80*t730;
+  const Pair t3691 = t402*t3402;
+  const Pair t3692 = t76*t1244;
+  const double t3693 = qd[2]*k108 + t3644[1] + t3692[1] + t3646[0]
+      + (t3691[0] + (t3644[0] + t3692[0]) + (t3646[1] + t3691[1])) - t3528[0] + t3528[1] + t3634[0]
+      - (t3647[1] + t3634[1] + (t3652[1] + t3652[0] + t3647[0]));
+  const double t3694 = t3557*t1319 - t3393*t1308 + (t3427*t1249 - t1250*t3481) - t3394*t1241 - t3567*t1251
+      - (t3693 + t1242*t3482) - t1247*t3483 - t3622*t1240 - (t3587*t1243 + t1248*t3574) - t60*t3633 - t3660*t1211
+      - t1214*t3661 - t3687*t1220 - t1222*t3688 - t3689*t1239;
+  const double t3695 = t3694*t1255;
+  const Pair t3696 = t80*t1244;
+  const double t3697 = -t3695*t1239 + t3689*t1238;
+  const double t3698 = t3688*t1172 - t3695*t1222 - t3697*t1173;
+  const double t3699 = t3687*t1099 - t3695*t1220 - t1147*t3697 - t3698*t1109;
+  const double t3700 = t1006*t3661 - t1214*t3695 - t3697*t1145 - t1007*t3698 - t3699*t1059;
+  const double t3701 = t3660*t765 - t3695*t1211 - t1126*t3697 - t766*t3698 - t1053*t3699 - t995*t3700;
+  const double t3702 = t1278*t3633 - t3695*t60 - t1174*t3697 - t3698*t1114 - t1076*t3699 - t1025*t3700 - t953*t3701;
+  const double t3703 = t1280*t3622 - t3695*t1240 - t1180*t3697 - t3698*t527 - t3699*t1077 - t1023*t3700 - t768*t3701
+      - t3702*t188;
+  dqdd_dqd[148] = t3427*k0 + t3695*t1249 - t3697*t1178 + t1110*t3698 + t3699*t1080 - t3700*t1020 - t3701*t939
+      + t3702*t252 - t3703*t174;  // (8, 4)
+  dqdd_dqd[112] = t3702;  // (6, 4)
+  dqdd_dqd[130] = t3703;  // (7, 4)
+  const double t3704 = t1292*t3483 - t3695*t1247 - t1177*t3697 - t662*t3698 - t1075*t3699 - t1022*t3700 - t3701*t952;
+  const double t3705 = t3482*t1294 - t3695*t1242 - t3697*t265 - t621*t3698 - t3699*t1074 - t1026*t3700 - t941*t3701
+      - t656*t3704;
+  dqdd_dqd[202] = t3695*t1250 - k1*t3481 - t3697*t1179 + t1029*t3698 - t1083*t3699 - t1019*t3700 - t3701*t940
+      - t3704*t628 - t3705*t344;  // (11, 4)
+  dqdd_dqd[166] = t3704;  // (9, 4)
+  dqdd_dqd[184] = t3705;  // (10, 4)
+  const double t3706 = t1299*t3574 - t3695*t1248 - t1176*t3697 - t3698*t1113 - t3699*t1084 - t1021*t3700 - t942*t3701;
+  const double t3707 = t3394*t1301 - t3695*t1241 - t1181*t3697 - t663*t3698 - t1078*t3699 - t1018*t3700 - t3701*t767
+      - t3706*t948;
+  dqdd_dqd[256] = t3695*t1308 - t3393*k60 - t1303*t3697 + t1305*t3698 + t1307*t3699 - t1306*t3700 - t1304*t3701
+      + t3706*t947 - t673*t3707;  // (14, 4)
+  dqdd_dqd[220] = t3706;  // (12, 4)
+  dqdd_dqd[238] = t3707;  // (13, 4)
+  const double t3708 = t1311*t3587 - t3695*t1243 - t407*t3697 - t3698*t627 - t1081*t3699 - t1027*t3700 - t938*t3701;
+  const double t3709 = t1313*t3567 - t3695*t1251 - t1182*t3697 - t956*t3698 - t3699*t1082 - t1024*t3700 - t3701*t954
+      - t509*t3708;
+  dqdd_dqd[310] = t3708*t511 + (t1315*t3698 - (t3695*t1319 + k61*t3557 + t1318*t3697) + t3699*t1317 - t3700*t1316
+                                - t1320*t3701) - t3709*t507;  // (17, 4)
+  dqdd_dqd[4] = t3695;  // (0, 4)
+  dqdd_dqd[22] = t3697;  // (1, 4)
+  dqdd_dqd[40] = t3698;  // (2, 4)
+  dqdd_dqd[58] = t3699;  // (3, 4)
+  dqdd_dqd[76] = t3700;  // (4, 4)
+  dqdd_dqd[94] = t3701;  // (5, 4)
+  dqdd_dqd[274] = t3708;  // (15, 4)
+  dqdd_dqd[292] = t3709;  // (16, 4)
+  const double t3710 = -s_HL_HFE*t3375;
+  const double t3711 = t3375*c_HL_HFE;
+  const double t3712 = c_HL_HAA*t944;
+  const double t3713 = t669*s_HL_HAA;
+  const double t3714 = -(-qd[5]*k93 + qd[0])*s_HL_HAA;
+  const double t3715 = k62*t3712 + (t3365 + t3714) - t3713*k62;
+  const double t3716 = k50*t3713 + k83*t3712;
+  const double t3717 = t3715*c_HL_HFE;
+  const double t3718 = s_HL_HFE*t3715;
+  const double t3719 = c_HL_HAA*c_HL_HFE;
+  const double t3720 = s_HL_HFE*t3387 - t3719*qd[13];
+  const double t3721 = s_HL_HFE*c_HL_HAA;
+  const double t3722 = -t3387*c_HL_HFE - qd[13]*t3721;
+  const double t3723 = -c_HL_KFE*(t677*(k88*s_HL_HAA) - (t3711 + t3722*k88) + (-k87*t681 - t675*k88)*t3721
+                                  + (k87*(t3719*t677 + t3383) - t3718)) + s_HL_KFE*
+      (k88*t3720 + t3710 + t675*(-k87*s_HL_HAA + t3391*c_HL_HFE) + t677*(k130*t3721) + t2201*s_HL_HAA + t3717);
+  const double t3724 = t3721*c_HL_KFE + t3719*s_HL_KFE;
+  const double t3725 = t664*t3724 + (-s_HL_KFE*t3721 + t3719*c_HL_KFE)*t665;
+  const double t3726 = s_HL_KFE*t3720 + t3722*c_HL_KFE - t3724*qd[14];
+  const double t3727 = t3724*t671;
+  const double t3728 = t665*s_HL_HAA;
+  const double t3729 = k56*t3383 + t3725*k25 + (t3726 + t3727 + t3728)*k84 - t3723*k66;
+  const double t3730 = (t3710 + t3717)*k64 + (k68*t3720 + k38*t3383 + t3722*k18
+                                              + (-t677*(k18*s_HL_HAA - s_HL_HFE*k70*c_HL_HAA) + t679*t3721)) + k29*t3725
+      + (t681*(k68*s_HL_HAA + c_HL_HAA*(k117*s_HL_HFE + k70*c_HL_HFE)) + t3719*t682 + k7*(t3718 + t3711))
+      + k91*(t3726 + (t3727 + t3728)) + t3723*k66 + t673*t3729 + k87*
+      (s_HL_KFE*(k132*(s_HL_HAA*t671 + t3724*t665)) + (t3725*k66 - t3383*k66)*c_HL_KFE);
+  const Pair t3731 = t2*t76;
+  const Pair t3732 = t88*t3731 + t3*(t5*t1008);
+  const Pair t3733 = t872*(t86*t3732 + t80*t98);
+  const Pair t3734 = t3159*(t3732*t98 + t86*t80);
+  const Pair t3735 = t5*t76;
+  const Pair t3736 = -t2*t3403 - t3735*t78;
+  const Pair t3737 = t3403*t5 - t3731*t78;
+  const Pair t3738 = t3*t3736 + t3737*t4 - t85*(t42*t3732);
+  const Pair t3739 = k40*t3738;
+  const Pair t3740 = qd[5]*Pair{-k100, k101} - Pair{qd[1], -qd[1]} + t10*t3653;
+  const Pair t3741 = t3740*t5;
+  const Pair t3742 = t3740*t115;
+  const Pair t3743 = t96*t3735;
+  const Pair t3744 = t222*t76;
+  const Pair t3745 = t3744 + t3673 + t30*t3667;
+  const Pair t3746 = t115*t3745;
+  const Pair t3747 = t5*t3745;
+  const Pair t3748 = (t3741 + t3737*t878 - t82*(t42*t3036) + Pair{k116, -k124}*t3743 + t3746 - t80*t879)*t4
+      - ((t80*t194 + t238*t3731)*t96 + (t3742 + t238*t3402) + t862*t3735*t95 + t237*(t82*t3735 + t3736) - t3747)*t118;
+  const Pair t3749 = -t222*t80;
+  const Pair t3750 = t6*t3748;
+  const Pair t3751 = -t4*t3735 + t3*t3731;
+  const Pair t3752 = t3732*t108 + t3751*t98;
+  const Pair t3753 = t46*t3752;
+  const Pair t3754 = t3402*t6 + t3752*t110;
+  const Pair t3755 = t85*t3751 - t3737*t3 + t4*t3736;
+  const Pair t3756 = (t86*t3751 + t80*t108)*t6;
+  const Pair t3757 = t3755*t6;
+  const Pair t3758 = t3756 + (t3757 + (t82*(t3735*t2847) + t3259*t3626 + t3737*k36)
+                              + (k7*(t80*t95 + t82*t3731) + t16*(t80*t96 + t3736)));
+  const Pair t3759 = t3739 + t3402*t197 + t3753 + t3733 + t3750;
+  const Pair t3760 = k40*t3751 + t80*t197;
+  const Pair t3761 = t42*(t3755*t43 + t80*t3677 + t108*t3760 + t198*t3751
+                          + t234*(t3743*Pair{-k121, -k127} - t3036*t95 + (t3672 + (t3749 + t3737*t238)) - t3731*t239));
+  const Pair t3762 = t80*t202 + k40*t3402 - t199*t3760 + t3181*t3732;
+  const Pair t3763 = t3672 + t3749;
+  const double t3764 = t3732[1];
+  const Pair t3765 = t24*t3759;
+  const double t3766 = t3759[1];
+  const double t3767 = -t3746[1] - t3741[1];
+  const double t3768 = (((t3737[0]*k20 + (((t3741[0] + t3746[0])*k8 + t3753[0]) + k38*qd[6]*c_FL_HAA)) + t3750[0])
+                        + (t3733[0] + k7*(t3747[0] - t3742[0]))) + (t3189[0]*t130 + t148*t3731[0]);
+  const double t3769 = -t3742[1] + t3747[1];
+  const double t3770 = t3735[1]*t329;
+  const double t3771 = t292*t3684[1];
+  const double t3772 = t3737[1];
+  const Pair t3773 = t3754*t3 - t4*t3734;
+  const Pair t3774 = t3737*t45 + t3402*t33 - t3189*t82 + t96*t3256 + t16*t3763 - t195*t3735 - t80*t253 + t3761*t4
+      + t118*t3762 + t194*t3773;
+  const double t3775 = t300*t3189[1];
+  const double t3776 = (t3768 + (t151*t3735[0] - t126*t3684[0])) + (t3739[0] + (-k37*t3773[0] + t3736[0]*k18));
+  const double t3777 = t3623*t123 + t125*t3690[0] + t3620 + t3776;
+  const double t3778 = t3773[1];
+  const double t3779 = t3736[1];
+  const double t3780 = t3731[1]*t323;
+  const double t3781 = t3690[1]*t281 + c_FR_HAA*(t2056 + qd[9]*k38) + t3772*k21 + t3775 + (t3779*k19 - t3771 - t3640)
+      + t3780 + (t3770 + t3738[1]*k47) + ((t303*t3764 + t308*t3751[1])*k44 + k40*(s_FR_HAA*t308 + t315*t3764))
+      + (t3769*k7 + t3767*k9) - t3748[1]*k3 - k48*t3778;
+  const double t3782 = t3769*k36 - t3767*k9 + (t3771 + k52*t3779 + (k53*t3443 - t3772*k21 - t3775) - t3770
+                                               + (t3739[1] - t3780)) + (t3753[1] + t3733[1]) + t3750[1] + k48*t3778;
+  const double t3783 = t3766*t344 - t3782;
+  const double t3784 = t315*k125;
+  const double t3785 = t308*k172;
+  const Pair t3786 = t360*t404;
+  const Pair t3787 = t3501*t404;
+  const Pair t3788 = t357*t3786 + t376*t530*t346;
+  const Pair t3789 = (t544*t3788 + t553*t398)*t3098;
+  const Pair t3790 = t895*(t553*t3788 + t544*t398);
+  const Pair t3791 = t363*t530;
+  const Pair t3792 = t3791*t888 - t542*t3518;
+  const Pair t3793 = t530*t360;
+  const Pair t3794 = -t3791*t357 + t346*t3793;
+  const Pair t3795 = t3794*t570 + t348*t398;
+  const Pair t3796 = (t559*t398 + t3794*t553)*t358;
+  const Pair t3797 = t3506*t892 + t544*(k25*t398 + t3795) + t3521*t3788;
+  const Pair t3798 = t3794*t544 + t559*t3788;
+  const Pair t3799 = t3506*t617 + t3798*t358;
+  const Pair t3800 = t3798*k29;
+  const Pair t3801 = (t363*k36 + t360*t790)*t530;
+  const Pair t3802 = t3789*t539 + (t3506*t3608 - t537*(t42*t3801) + t3526*t398 - t3786*t791) + t3799*t346;
+  const Pair t3803 = t541*t3801 + t356*t3506 + t3529*t398 - t3791*t791 + t3789*t346 - t3799*t539;
+  const Pair t3804 = t3147*t537 + t855*t3786;
+  const Pair t3805 = t3802*t360;
+  const Pair t3806 = t42*t3803;
+  const Pair t3807 = -t3791*t548 - t3492*t360;
+  const Pair t3808 = -t548*t3793 + t3492*t363;
+  const Pair t3809 = (t3808*t357 + t3807*t346 - t552*(t42*t3788))*t892;
+  const Pair t3810 = t3807*t357 - t3808*t346 + t3794*t552;
+  const Pair t3811 = t893*t3808;
+  const Pair t3812 = qd[5]*Pair{-k93, -k94} + qd[0];
+  const Pair t3813 = t3812*t530;
+  const Pair t3814 = t3791*t541;
+  const Pair t3815 = t3501*t398;
+  const Pair t3816 = t3810*k25 + t3513*t398 - t3795*t559 - t833*t3794
+      + (t3127*t3560 - (t3813 + t3815) + t3808*t612 + t3071*t537 + Pair{-k133, -k141}*t3814 + t595*t3793)*t358;
+  const Pair t3817 = t3560*t3118 + (t3813 + t3815);
+  const Pair t3818 = t3810*t358;
+  const Pair t3819 = t830*t398 + t3817*k7 + (t3807*t385 + t3506*t368 - t537*t3536 + (t3808*k23 + t554*t3518))
+      - t821*t3793 + (t3796 + t3818)*t612 - t3816*t346 + t3797*t539 + t843*(t3799*t357 - t42*t3789*t346);
+  const Pair t3820 = t3796 + (t3791*t790*t554 + t3808*k36 + t3560*t3627 + t356*(t541*t398 + t3807)
+                              + (t3818 + (t537*t398 + t554*t3793)*k7));
+  const Pair t3821 = t3799*t42*t346 + t357*t3789;
+  const Pair t3822 = t3821*t843 + (t3817*t851 + (t894*t3506 + t3808*t854) + (t42*t3536*t541 - t3147*t554) - t623*t855
+                                   - t3791*t852 + t3816*t539 + t3797*t346);
+  const Pair t3823 = t3821*t897;
+  const Pair t3824 = t894*t3807;
+  const Pair t3825 = t402*(-t3812*t398 + t3501*t530);
+  const Pair t3826 = t42*t3812*t398;
+  const Pair t3827 = k82*t398;
+  const Pair t3828 = t817*(qd[1] + t759) + t3492*t816 - t563*t3827 - t3485 + t376*t3819 + t355*(t3805 + t363*t3806)
+      - t3822*t360;
+  const Pair t3829 = t563*t530;
+  const Pair t3830 = t3503*t587 + (t3787 - t3826) + t1062*t3829;
+  const Pair t3831 = (t363*t3802 - t360*t3806)*t1062;
+  const Pair t3832 = t402*t3492;
+  const Pair t3833 = t3828*t398;
+  const Pair t3834 = t3828*t530;
+  const Pair t3835 = t80*t82;
+  const Pair t3836 = t105*t3731 + (t104*t3402 + t3609*t95 + t3835*t3607) + t118*t3754 - t4*(t42*t3734);
+  const Pair t3837 = t3754*t4;
+  const Pair t3838 = t3*t3734;
+  const Pair t3839 = (t3756 + t3757)*t238 + (t205*t80 - t195*t3731
+                                             + (t3737*t189 + t3402*t35 - t3256*t95 + (t3684*t82 + t45*t3736)
+                                                + t3763*k36)) - t3761*t3 + t88*t3762 + t194*(t3838 + t3837);
+  const Pair t3840 = t3838 + (t3835*k119 + t16*t3402 + t3609*t97 - t42*t105*t3735) + t3837;
+  const Pair t3841 = t5*t3836;
+  const Pair t3842 = t2*t3836;
+  const Pair t3843 = t42*t3840;
+  const Pair t3844 = t5*t3840;
+  const Pair t3845 = t2*t3843;
+  const Pair t3846 = t3667*t902 + t3841 + t3845;
+  const Pair t3847 = -t5*t3843;
+  const Pair t3848 = (qd[1] + qd[5]*t760)*t777 + t3403*k83 - t190*t3690 - t883*t906 - t5*t3839
+      + (t2*t3774 + t10*(t3847 + t3842));
+  const Pair t3849 = (t3847 + t817*t3653 + t3842)*t917;
+  const Pair t3850 = t2*t3839;
+  const Pair t3851 = (t3841 + t3845)*t1060;
+  const Pair t3852 = t5*t3774;
+  const Pair t3853 = t402*t3403;
+  const double t3854 = k83*(c_FR_HAA*t279 + s_FR_HAA*t281);
+  const double t3855 = t3766*t628 - t3783*t656 - (t3854 + ((t3744[1] + t3673[1])*k75 + (t651 + t652)*c_FR_HAA)
+                                                  - t3774[1]*s_FR_HFE + (k6*(t3841[1] + t3845[1]) - c_FR_HFE*t3839[1]));
+  const Pair t3856 = -t3551*t376;
+  const Pair t3857 = t3830*t360;
+  const Pair t3858 = t357*(t42*t3071*t554 + (t608*t3808 + t3856) + Pair{k130, -k136}*t3814 + t623*t595 + t3857)
+      - t42*(t3807*t615 + t3506*t612 - t3551*t360 + (t594*t398 + t612*t3793)*t541 + t3791*(t554*t615 + t537*t592)
+             - t376*t3830)*t346;
+  const Pair t3859 = t356*(t3856 + t3857);
+  const Pair t3860 = t3858*t358;
+  const Pair t3861 = k7*(t363*t3830 + t3551*t42*t360);
+  const Pair t3862 = t376*t3802;
+  const Pair t3863 = Pair{k38, k139}*t3506;
+  const Pair t3864 = t3824 + (t3863 + t3582*Pair{k83, k50} + t532*t3827) + t3811 + t3484 + t3809 + t3804 + t3792 + t3790
+      + (t3861 + t3859 + t3800) + t3860 + t3823;
+  const double t3865 = (t3800[1] + t3790[1]) + (t3860[1] + t3809[1]);
+  const double t3866 = c_HR_HAA*(qd[15]*k57) + t3865;
+  const double t3867 = -(t3792[1] + (t3863[1] + t3824[1] + t3811[1]) + t3861[1] + (t3859[1] + t3804[1]) + t3865
+                         + t3823[1]) + t3866*t507;
+  const Pair t3868 = t360*t3803;
+  const Pair t3869 = t402*t3503 + t3829*t777 - t3862 + t3868;
+  const double t3870 = k63*(-t3862[1] + t3868[1]) - t3866*t511
+      + ((k50*t457 + (qd[15]*k82 + k81*t413))*c_HR_HAA + (k80*(t3826[1] - t3787[1]) + t3586*s_HR_HAA)
+         + c_HR_HFE*t3819[1] - s_HR_HFE*t3822[1]) - t3867*t509;
+  const double t3871 = -(t3730*t948 + t947*t3729 + (t3716 + (c_HL_HAA*(k81*t945 + qd[12]*k82) + k74*(t3365 + t3714))
+                                                    - t3819[0]*c_HL_HFE + k62*(-t3868[0] + t3862[0])
+                                                    - s_HL_HFE*t3822[0]));
+  const Pair t3872 = t3819*t360;
+  const Pair t3873 = t363*t3803;
+  const double t3874 = t3696[1] + qd[1]*k109 + t3645[0] + t3853[1]
+      + (t3696[0] + t3645[1] + t3832[1] + (t3832[0] + t3853[0])) - t3873[0] + t3805[1]
+      - (t3844[0] + t3844[1] + t3842[1]) + (t3842[0] - (t3805[0] + t3873[1]));
+  const Pair t3875 = t577*(t3645 + t3832 - t3802*t3051 - t3873);
+  const Pair t3876 = t3822*t363;
+  const Pair t3877 = (t3744 + t3673)*t402;
+  const Pair t3878 = -t42*t3820*t398 + t530*(t42*t3869);
+  const Pair t3879 = t1013*t3878;
+  const Pair t3880 = t1071*t3878;
+  const Pair t3881 = t80*t3848;
+  const Pair t3882 = t76*t3848;
+  const Pair t3883 = t957*t3759;
+  const double t3884 = t3759[0];
+  const double t3885 = t3776 - t3884*t174;
+  const double t3886 = s_FL_HFE*t3774[0] + (t3596*k50 + (t3744[0] + t3673[0])*k35 + c_FL_HAA*t260 + t3884*t252)
+      + ((t3845[0] + t3841[0])*k5 + c_FL_HFE*t3839[0]) - t3885*t188;
+  const Pair t3887 = t3864*t530;
+  const Pair t3888 = t3864*t398;
+  const Pair t3889 = t42*t3846;
+  const Pair t3890 = t3758*t76;
+  const Pair t3891 = t3758*t80;
+  const Pair t3892 = (t3889*t80 + t3890)*t221;
+  const Pair t3893 = -t3889*t76 + t3891;
+  const Pair t3894 = t3893*t221;
+  const Pair t3895 = t3893*t220;
+  const double t3896 = t1068[0] + qd[4]*k155 + t1068[1] + t410*(k50*s_HR_HAA) + t3877[1]
+      + (t3877[0] + (t3405[1] + t3583[0]) + (t3825[0] + (t3665[1] + t3665[0])))
+      + k83*(c_FL_HAA*t154 + c_HR_HAA*t457 + t3596) + (t3854 + (t3825[1] + (t3405[0] + t3583[1])) + t3716) - t3872[1]
+      - t3872[0] + (t3876[1] - t3850[0]) + (t3831[0] + t3851[0] + (t3831[1] - t3852[1]))
+      + (t3851[1] - t3850[1] - (t3876[0] + t3852[0])) + t3895[0] + (t3895[1] + (t3880[1] + t3880[0]));
+  const Pair t3897 = t76*t3846;
+  const Pair t3898 = t80*t3846;
+  const Pair t3899 = t3869*t398;
+  const Pair t3900 = t530*t3869;
+  const Pair t3901 = t530*t3820;
+  const Pair t3902 = t3820*t398;
+  const Pair t3903 = (t3899 + t3901)*t573;
+  const double t3904 = t3892[1] + (t3888[1] - s_FR_HAA*t3781 - t3888[0] + (t3875[0] + t3875[1]) + t3903[0])
+      + (t3849[1] + t3849[0] + t3903[1] - t3834[1] + t3892[0]) + (t3834[0] - t3882[0] - (t3777*s_FL_HAA + t3882[1]));
+  const Pair t3905 = t691*t3759;
+  const double t3906 = t3905[1] - t3905[0] + t1304*t3729 - t3730*t767 + (t3866*t1320 - t3783*t941) - t3867*t954
+      - t768*t3885 - t942*t3871 - t953*t3886 - (t938*t3870 + t3855*t952) - t3904;
+  const double t3907 = c_FR_HAA*t3781 + (k153*qd[3] - t3883[0] + (t1306*t3729 + t3883[1])) + t3866*t1316
+      + (t3887[0] - t3887[1]) - (t3730*t1018 + t3783*t1026) - t3867*t1024 + (t3833[0] + t3879[1])
+      + (t3879[0] - t3881[0] - t3855*t1022) + (c_FL_HAA*t3777 - t1023*t3885 - t1021*t3871 - t3886*t1025)
+      + (t3894[0] + t3894[1] - (t3881[1] + t3833[1] + t1027*t3870)) - t995*t3906;
+  const Pair t3908 = t3759*t1039;
+  const double t3909 = t3908[0] - t1307*t3729 + t3908[1] - t3866*t1317 - (t1078*t3730 + t3783*t1074) - t1082*t3867
+      - t3885*t1077 - t3855*t1075 - (t1081*t3870 + t3871*t1084) - t1076*t3886 - t3896 - t1053*t3906 - t3907*t1059;
+  const Pair t3910 = t524*t3759;
+  const double t3911 = t3910[0] - t1305*t3729 - t3910[1] - t3783*t621 - (t3730*t663 + t3866*t1315) - t956*t3867
+      - (t3891[1] + t3891[0] + (t3902[1] + t3902[0]) - t3900[1] - t3900[0] + (t3897[1] - t3897[0])) - t3871*t1113
+      - (t3855*t662 + t3885*t527) - (t3886*t1114 + t3870*t627) - t766*t3906 - t3907*t1007 - t3909*t1109;
+  const Pair t3912 = t263*t3759;
+  const double t3913 = t3912[1] + t1303*t3729 - t3912[0] - t3783*t265 + (t3866*t1318 - t3730*t1181) - t1182*t3867
+      - (t3898[0] + t3899[0] + (t3899[1] + (t3890[1] + k108*qd[0] + t3901[0] + (t3901[1] + t3890[0])) - t3898[1]))
+      - t3855*t1177 - t1174*t3886 - (t3871*t1176 + t1180*t3885 + t407*t3870) - t1126*t3906 - t3907*t1145 - t1147*t3909
+      - t3911*t1173;
+  const double t3914 = t3765[0] - t3765[1] - t1308*t3729 - t3730*t1241 + (t3866*t1319 - t3783*t1242) - t3874
+      - t3867*t1251 - t1240*t3885 - t3870*t1243 - (t60*t3886 + (t3855*t1247 + t3871*t1248)) - t1211*t3906 - t1214*t3907
+      - t3909*t1220 - t1222*t3911 - t3913*t1239;
+  const double t3915 = t3914*t1255;
+  const double t3916 = -t3915*t1239 + t3913*t1238;
+  const double t3917 = t3911*t1172 - t3915*t1222 - t3916*t1173;
+  const double t3918 = t3909*t1099 - t3915*t1220 - t1147*t3916 - t3917*t1109;
+  const double t3919 = t3907*t1006 - t1214*t3915 - t3916*t1145 - t3917*t1007 - t3918*t1059;
+  const double t3920 = t765*t3906 - t3915*t1211 - t1126*t3916 - t766*t3917 - t3918*t1053 - t3919*t995;
+  const double t3921 = t1278*t3886 - t60*t3915 - t1174*t3916 - t3917*t1114 - t3918*t1076 - t3919*t1025 - t953*t3920;
+  const double t3922 = t1280*t3885 - t1240*t3915 - t1180*t3916 - t3917*t527 - t3918*t1077 - t1023*t3919 - t768*t3920
+      - t188*t3921;
+  dqdd_dqd[149] = t3917*t1110 + (t3884*k0 + t3915*t1249 - t3916*t1178) + t3918*t1080 - t3919*t1020 - t939*t3920
+      + t3921*t252 - t3922*t174;  // (8, 5)
+  dqdd_dqd[113] = t3921;  // (6, 5)
+  dqdd_dqd[131] = t3922;  // (7, 5)
+  const double t3923 = t3855*t1292 - t3915*t1247 - t1177*t3916 - t662*t3917 - t3918*t1075 - t1022*t3919 - t952*t3920;
+  const double t3924 = t3783*t1294 - t1242*t3915 - t3916*t265 - t3917*t621 - t3918*t1074 - t1026*t3919 - t941*t3920
+      - t656*t3923;
+  dqdd_dqd[203] = t1250*t3915 - t3766*k1 - t3916*t1179 + t3917*t1029 - t3918*t1083 - t3919*t1019 - t940*t3920
+      - t628*t3923 - t3924*t344;  // (11, 5)
+  dqdd_dqd[167] = t3923;  // (9, 5)
+  dqdd_dqd[185] = t3924;  // (10, 5)
+  const double t3925 = t3871*t1299 - t3915*t1248 - t3916*t1176 - t3917*t1113 - t3918*t1084 - t1021*t3919 - t942*t3920;
+  const double t3926 = t1301*t3730 - t3915*t1241 - t1181*t3916 - t663*t3917 - t3918*t1078 - t3919*t1018 - t767*t3920
+      - t3925*t948;
+  dqdd_dqd[257] = t3915*t1308 - k60*t3729 - t3916*t1303 + t3917*t1305 + t3918*t1307 - t1306*t3919 - t1304*t3920
+      + t947*t3925 - t673*t3926;  // (14, 5)
+  dqdd_dqd[221] = t3925;  // (12, 5)
+  dqdd_dqd[239] = t3926;  // (13, 5)
+  const double t3927 = t1311*t3870 - t3915*t1243 - t407*t3916 - t3917*t627 - t3918*t1081 - t3919*t1027 - t938*t3920;
+  const double t3928 = t3867*t1313 - t3915*t1251 - t1182*t3916 - t956*t3917 - t3918*t1082 - t3919*t1024 - t954*t3920
+      - t509*t3927;
+  dqdd_dqd[311] = t3917*t1315 - (t3915*t1319 + t3866*k61 + t1318*t3916) + t3918*t1317 - t3919*t1316 - t1320*t3920
+      + t3927*t511 - t507*t3928;  // (17, 5)
+  dqdd_dqd[5] = t3915;  // (0, 5)
+  dqdd_dqd[23] = t3916;  // (1, 5)
+  dqdd_dqd[41] = t3917;  // (2, 5)
+  dqdd_dqd[59] = t3918;  // (3, 5)
+  dqdd_dqd[77] = t3919;  // (4, 5)
+  dqdd_dqd[95] = t3920;  // (5, 5)
+  dqdd_dqd[275] = t3927;  // (15, 5)
+  dqdd_dqd[293] = t3928;  // (16, 5)
+  const double t3929 = k156*t154;
+  const double t3930 = (s_FL_KFE*(t3929*s_FL_HFE + t3023[0] + k39*t3311 + t3021[0])
+                        - c_FL_KFE*(c_FL_HFE*t3929 + t1713 + t3034[0] - t3310*k39 + t3031[0]))*k2
+      + k40*(s_FL_KFE*t3311 - t3041[0] + t3310*c_FL_KFE);
+  const double t3931 = t1752 + t3219 + t3930;
+  const double t3932 = t3303*c_FR_KFE - t3041[1] + t3305*s_FR_KFE;
+  const double t3933 = c_FL_KFE*t3290;
+  const double t3934 = t3933 + t3231;
+  const double t3935 = (((c_FL_HFE*k36*t3929 + t3310*k18) + t3929*(s_FL_HFE*k8)) + t3227)
+      + (-k37*t3934 + (t3311*k20 + t3930));
+  const double t3936 = t3294 + (k27*t3311 + (t123*k158 + t1731)) + c_FL_KFE*t3301 + k39*t3934 + t3317*s_FL_KFE;
+  const double t3937 = t3933 + (k7*t125 + t3287);
+  const double t3938 = s_FL_KFE*t3290;
+  const double t3939 = k23*t3311 + (t1727 + k157*t123) + k27*t3310 + k37*(t3216 + t3318) + t3295 + s_FL_KFE*t3301
+      + (t3938 + t3232)*k39 - t3317*c_FL_KFE;
+  const double t3940 = t3310*k8 + t3262[0] + (t3261[0] + t3260[0]) + (t3311*k36 + t3216) + t3318;
+  const double t3941 = t3308 + (t3303*k9 + t3261[1] + (t3260[1] + t3262[1]) + (t3264 + t3305*k36));
+  const double t3942 = t125*k8 + t3288 + t3938;
+  const double t3943 = t3935 + (k38*t125 - t3931*t174);
+  const double t3944 = t3935 + k159*t125;
+  const double t3945 = c_FL_HFE*t3939;
+  const double t3946 = s_FL_HFE*t3936;
+  const double t3947 = c_FL_HFE*t3942 + t3937*s_FL_HFE;
+  const double t3948 = -t3942*s_FL_HFE;
+  const double t3949 = t3937*c_FL_HFE;
+  const double t3950 = k160*t154 + t3280[0] + (t3948 + t3949)*k5 + c_FL_HFE*t3936 - s_FL_HFE*t3939;
+  const double t3951 = t3948 - k123*t154 + t3949;
+  const double t3952 = t3946 - t3943*t188 + (t3945 + (t3947*k5 + t3931*t252));
+  const double t3953 = c_FL_HAA*t3940 + t3947*s_FL_HAA;
+  const double t3954 = t3940*s_FL_HAA - t3947*c_FL_HAA;
+  const double t3955 = -(t953*t3952 + (t3931*t939 + t768*t3943)
+                         + (k32*t3953 - k31*t3951 - t3944*s_FL_HAA - c_FL_HAA*t3950));
+  const double t3956 = k32*t3954 - t3931*t1020 + (c_FL_HAA*t3944 - t1023*t3943) - t3950*s_FL_HAA - t3952*t1025
+      - t995*t3955;
+  const double t3957 = t3931*t1080 - t3943*t1077 - (k31*t3954 - t3945 - (t3946 + k5*t3947)) - t1076*t3952 - t1053*t3955
+      - t1059*t3956;
+  const double t3958 = t3931*t1110 - t3954 - t3943*t527 - t3952*t1114 - t766*t3955 - t1007*t3956 - t1109*t3957;
+  const double t3959 = -(t3958*t1173 + (t3931*t1178 + t3953 + t1180*t3943 + t1174*t3952 + t1126*t3955 + t3956*t1145
+                                        + t1147*t3957));
+  const double t3960 = (t3931*t1249 - t3951 - t1240*t3943 - t60*t3952 - t1211*t3955 - t1214*t3956 - t3957*t1220
+                        - t1222*t3958 - t1239*t3959)*t1255;
+  const double t3961 = t1238*t3959 - t1239*t3960;
+  const double t3962 = t3958*t1172 - t1222*t3960 - t3961*t1173;
+  const double t3963 = t1099*t3957 - t3960*t1220 - t1147*t3961 - t3962*t1109;
+  const double t3964 = t1006*t3956 - t1214*t3960 - t3961*t1145 - t3962*t1007 - t3963*t1059;
+  const double t3965 = t765*t3955 - t1211*t3960 - t3961*t1126 - t766*t3962 - t3963*t1053 - t995*t3964;
+  const double t3966 = t1278*t3952 - t60*t3960 - t1174*t3961 - t3962*t1114 - t3963*t1076 - t1025*t3964 - t953*t3965;
+  const double t3967 = t1280*t3943 - t1240*t3960 - t1180*t3961 - t3962*t527 - t3963*t1077 - t1023*t3964 - t3965*t768
+      - t188*t3966;
+  dqdd_dqd[150] = t1249*t3960 + t3931*k0 - t3961*t1178 + t3962*t1110 + t3963*t1080 - t1020*t3964 - t3965*t939
+      + t3966*t252 - t3967*t174;  // (8, 6)
+  dqdd_dqd[114] = t3966;  // (6, 6)
+  dqdd_dqd[132] = t3967;  // (7, 6)
+  dqdd_dqd[6] = t3960;  // (0, 6)
+  dqdd_dqd[24] = t3961;  // (1, 6)
+  dqdd_dqd[42] = t3962;  // (2, 6)
+  dqdd_dqd[60] = t3963;  // (3, 6)
+  dqdd_dqd[78] = t3964;  // (4, 6)
+  dqdd_dqd[96] = t3965;  // (5, 6)
+  const double t3968 = s_FL_KFE*t3426;
+  const double t3969 = k37*t3968;
+  const double t3970 = t3969 + t1901;
+  const double t3971 = t1901 + t1843;
+  const double t3972 = t3970 + t1843 - t3971*t174;
+  const double t3973 = t3970 + t1843;
+  const double t3974 = c_FL_KFE*t3426;
+  const double t3975 = (t137*k164 + t3595*s_FL_KFE) + k39*c_FL_KFE*t3426;
+  const double t3976 = -k39*t3968 + t3595*c_FL_KFE;
+  const double t3977 = t3974 + t146*k119;
+  const double t3978 = -t3968 - k118*t146;
+  const double t3979 = c_FL_HFE*t3977 + t3978*s_FL_HFE;
+  const double t3980 = -s_FL_HFE*t3977 + t3978*c_FL_HFE;
+  const double t3981 = t137*k163;
+  const double t3982 = t137*k166;
+  const double t3983 = t130*k162 + t1760 + t3981;
+  const double t3984 = k161*t130 + t149 + t150 + t151 - c_FL_KFE*t3983 + t3975;
+  const double t3985 = t3976 + (t126*k43 - t146*k20 - k27*t130 - t148) + s_FL_KFE*t3983;
+  const double t3986 = k119*t130 + t126*k167 + t3982;
+  const double t3987 = t1760 + t3981;
+  const double t3988 = t3975 - t3987*c_FL_KFE;
+  const double t3989 = t3976 + s_FL_KFE*t3987;
+  const double t3990 = t3984*c_FL_HFE;
+  const double t3991 = t3980*k5 - t3984*s_FL_HFE + c_FL_HFE*t3985;
+  const double t3992 = s_FL_HFE*t3985;
+  const double t3993 = t3992 - t3972*t188 + (t3979*k5 + t3971*t252 + t3990);
+  const double t3994 = c_FL_HAA*t3986 + t3979*s_FL_HAA;
+  const double t3995 = s_FL_HAA*t3986 - c_FL_HAA*t3979;
+  const double t3996 = -(t953*t3993 + (t3972*t768 + t3971*t939
+                                       + (k32*t3994 - k31*t3980 - t3973*s_FL_HAA - c_FL_HAA*t3991)));
+  const double t3997 = c_FL_HAA*t3973 - t3971*t1020 + k32*t3995 - t1023*t3972 - t3991*s_FL_HAA - t3993*t1025
+      - t3996*t995;
+  const double t3998 = t3971*t1080 - t3972*t1077 - (t3995*k31 - k5*t3979 - t3992 - t3990) - t1076*t3993 - t1053*t3996
+      - t3997*t1059;
+  const double t3999 = t3971*t1110 - t3995 - t3972*t527 - t3993*t1114 - t766*t3996 - t3997*t1007 - t3998*t1109;
+  const double t4000 = -(t1147*t3998 + (t3997*t1145 + (t1126*t3996
+                                                       + (t1180*t3972 + (t3971*t1178 + t3994) + t1174*t3993)))
+                         + t3999*t1173);
+  const double t4001 = (t3971*t1249 - t3980 - t3972*t1240 - t60*t3993 - t3996*t1211 - t1214*t3997 - t3998*t1220
+                        - t1222*t3999 - t1239*t4000)*t1255;
+  const double t4002 = -t1239*t4001 + t1238*t4000;
+  const double t4003 = t3999*t1172 - t1222*t4001 - t4002*t1173;
+  const double t4004 = t1099*t3998 - t4001*t1220 - t1147*t4002 - t4003*t1109;
+  const double t4005 = t3997*t1006 - t1214*t4001 - t4002*t1145 - t4003*t1007 - t1059*t4004;
+  const double t4006 = t3996*t765 - t1211*t4001 - t1126*t4002 - t766*t4003 - t1053*t4004 - t4005*t995;
+  const double t4007 = t3993*t1278 - t60*t4001 - t1174*t4002 - t4003*t1114 - t1076*t4004 - t4005*t1025 - t953*t4006;
+  const double t4008 = t1280*t3972 - t1240*t4001 - t1180*t4002 - t4003*t527 - t4004*t1077 - t4005*t1023 - t768*t4006
+      - t4007*t188;
+  dqdd_dqd[151] = t1080*t4004 + (t4003*t1110 + (t3971*k0 + t1249*t4001 - t4002*t1178)) - t4005*t1020 - t4006*t939
+      + t4007*t252 - t4008*t174;  // (8, 7)
+  dqdd_dqd[115] = t4007;  // (6, 7)
+  dqdd_dqd[133] = t4008;  // (7, 7)
+  dqdd_dqd[7] = t4001;  // (0, 7)
+  dqdd_dqd[25] = t4002;  // (1, 7)
+  dqdd_dqd[43] = t4003;  // (2, 7)
+  dqdd_dqd[61] = t4004;  // (3, 7)
+  dqdd_dqd[79] = t4005;  // (4, 7)
+  dqdd_dqd[97] = t4006;  // (5, 7)
+  const double t4009 = -c_FL_HFE*t3968 - t3974*s_FL_HFE;
+  const double t4010 = c_FL_HFE*t3974 - s_FL_HFE*t3968;
+  const double t4011 = c_FL_HFE*t3988;
+  const double t4012 = t4009*k5 + t3989*c_FL_HFE - s_FL_HFE*t3988;
+  const double t4013 = t3989*s_FL_HFE;
+  const double t4014 = t4011 - t3969*t188 + (t4013 + k5*t4010);
+  const double t4015 = -c_FL_HAA*t4010 + s_FL_HAA*t3982;
+  const double t4016 = s_FL_HAA*t4010 + c_FL_HAA*t3982;
+  const double t4017 = -(t3969*t768 + (k32*t4016 - (t3969*s_FL_HAA + t4009*k31) - t4012*c_FL_HAA) + t953*t4014);
+  const double t4018 = k32*t4015 + t3969*(c_FL_HAA - t1023) - t4012*s_FL_HAA - t4014*t1025 - t4017*t995;
+  const double t4019 = -(t4018*t1059 + ((k31*t4015 - k5*t4010 - t4013 - t4011) + t3969*t1077 + t1076*t4014
+                                        + t4017*t1053));
+  const double t4020 = -(t4014*t1114 + (t4015 + t3969*t527) + t4017*t766 + t4018*t1007 + t4019*t1109);
+  const double t4021 = -(t4020*t1173 + (t4018*t1145 + (t1174*t4014 + (t4016 + t1180*t3969) + t4017*t1126)
+                                        + t1147*t4019));
+  const double t4022 = -(t3969*t1240 + t4009 + t60*t4014 + t4017*t1211 + t1214*t4018 + t4019*t1220 + t1222*t4020
+                         + t4021*t1239)*t1255;
+  const double t4023 = -t4022*t1239 + t1238*t4021;
+  const double t4024 = t4020*t1172 - t4022*t1222 - t4023*t1173;
+  const double t4025 = t4019*t1099 - t4022*t1220 - t1147*t4023 - t1109*t4024;
+  const double t4026 = t4018*t1006 - t1214*t4022 - t4023*t1145 - t1007*t4024 - t4025*t1059;
+  const double t4027 = t4017*t765 - t4022*t1211 - t4023*t1126 - t766*t4024 - t1053*t4025 - t995*t4026;
+  const double t4028 = t1278*t4014 - t60*t4022 - t1174*t4023 - t1114*t4024 - t1076*t4025 - t1025*t4026 - t953*t4027;
+  const double t4029 = t1280*t3969 - t1240*t4022 - t1180*t4023 - t527*t4024 - t4025*t1077 - t1023*t4026 - t768*t4027
+      - t188*t4028;
+  dqdd_dqd[8] = t4022;  // (0, 8)
+  dqdd_dqd[26] = t4023;  // (1, 8)
+  dqdd_dqd[44] = t4024;  // (2, 8)
+  dqdd_dqd[62] = t4025;  // (3, 8)
+  dqdd_dqd[80] = t4026;  // (4, 8)
+  dqdd_dqd[98] = t4027;  // (5, 8)
+  dqdd_dqd[116] = t4028;  // (6, 8)
+  dqdd_dqd[152] = t1110*t4024 + (t4022*t1249 - t4023*t1178) + t4025*t1080 - t1020*t4026 - t939*t4027 + t4028*t252
+      - t4029*t174;  // (8, 8)
+  dqdd_dqd[134] = t4029;  // (7, 8)
+  const double t4030 = t3225*c_FR_KFE;
+  const double t4031 = t3193[1] + t281*k36 + t3210 - t4030;
+  const double t4032 = t3217 + t4030;
+  const double t4033 = k169*t287 + t1966 - t3203[1] + k28*t3305 + t3166[1] + k42*t4032
+      - (t3307*s_FR_KFE + c_FR_KFE*t3184);
+  const double t4034 = t3225*s_FR_KFE;
+  const double t4035 = k48*(t3308 + t3264) + (t1978 - t287*k157 + t3186[1] + (t3305*k41 + k28*t3303) + t3165[1])
+      + k42*(t3197 + t4034) + (t3307*c_FR_KFE - t3184*s_FR_KFE);
+  const double t4036 = t3197 + (t3195[1] + t281*k9) + t4034;
+  const double t4037 = t279*k168;
+  const double t4038 = (t3031[1] + (t3034[1] - k42*t3303 + (t1953 - t4037*c_FR_HFE)))*c_FR_KFE
+      + (t3021[1] + (t3023[1] + t4037*s_FR_HFE - k42*t3305))*s_FR_KFE;
+  const double t4039 = t3303*k19 + (k159*t281 + t4037*(k7*c_FR_HFE - s_FR_HFE*k9)) + (t3183[1] + t3305*k21) + k47*t3932
+      + t3187[1] + t3205[1] + t3046[1] - t4038*k3 - k48*t4032;
+  const double t4040 = k40*t3932 + t4038*k3;
+  const double t4041 = t4040 + (t3218 + t1982);
+  const double t4042 = t4041*t344 - (t3220 + k48*t4032 + (k53*t281 + t4037*(s_FR_HFE*k9 + c_FR_HFE*k36) - k21*t3305
+                                                          + k52*t3303 + t4040));
+  const double t4043 = s_FR_HFE*t4036;
+  const double t4044 = -c_FR_HFE*t4036 + s_FR_HFE*t4031;
+  const double t4045 = c_FR_HFE*t4031;
+  const double t4046 = t3280[1] + t279*k160 - (t4043 + t4045)*k6 - t4035*s_FR_HFE + c_FR_HFE*t4033;
+  const double t4047 = -t4035*c_FR_HFE;
+  const double t4048 = k6*t4044 - s_FR_HFE*t4033;
+  const double t4049 = c_FR_HAA*t4044 + t3941*s_FR_HAA;
+  const double t4050 = -s_FR_HAA*t4044 + t3941*c_FR_HAA;
+  const double t4051 = t628*t4041 - t4042*t656 - (t4047 + t4048);
+  const double t4052 = t940*t4041 - t4042*t941 - t952*t4051 - ((t279*k129 + t4045 + t4043)*k45 - s_FR_HAA*t4039
+      + k46*t4050 - c_FR_HAA*t4046);
+  const double t4053 = c_FR_HAA*t4039 + t1019*t4041 + k46*t4049 - t4042*t1026 - t4046*s_FR_HAA - t1022*t4051
+      - t4052*t995;
+  const double t4054 = t1083*t4041 - t4042*t1074 - (t4047 + t4049*k45 + t4048) - t1075*t4051 - t4052*t1053
+      - t4053*t1059;
+  const double t4055 = -(t4054*t1109 + (t4042*t621 + (t4049 + t1029*t4041) + t662*t4051 + t766*t4052 + t1007*t4053));
+  const double t4056 = t4041*t1179 - t4050 - t4042*t265 - t1177*t4051 - t4052*t1126 - t4053*t1145 - t1147*t4054
+      - t4055*t1173;
+  const double t4057 = ((k129*t279 + t4045 + t4043) - t1250*t4041 - t4042*t1242 - t1247*t4051 - t4052*t1211
+                        - t1214*t4053 - t4054*t1220 - t1222*t4055 - t4056*t1239)*t1255;
+  const double t4058 = t4056*t1238 - t4057*t1239;
+  const double t4059 = t4055*t1172 - t1222*t4057 - t4058*t1173;
+  const double t4060 = t1099*t4054 - t4057*t1220 - t1147*t4058 - t4059*t1109;
+  const double t4061 = t4053*t1006 - t1214*t4057 - t4058*t1145 - t4059*t1007 - t4060*t1059;
+  const double t4062 = t4052*t765 - t4057*t1211 - t1126*t4058 - t4059*t766 - t1053*t4060 - t4061*t995;
+  const double t4063 = t1292*t4051 - t4057*t1247 - t1177*t4058 - t662*t4059 - t1075*t4060 - t4061*t1022 - t4062*t952;
+  const double t4064 = t4042*t1294 - t1242*t4057 - t4058*t265 - t4059*t621 - t1074*t4060 - t1026*t4061 - t4062*t941
+      - t656*t4063;
+  dqdd_dqd[207] = t1250*t4057 - k1*t4041 - t4058*t1179 + t4059*t1029 - t1083*t4060 - t4061*t1019 - t4062*t940
+      - t628*t4063 - t4064*t344;  // (11, 9)
+  dqdd_dqd[171] = t4063;  // (9, 9)
+  dqdd_dqd[189] = t4064;  // (10, 9)
+  dqdd_dqd[9] = t4057;  // (0, 9)
+  dqdd_dqd[27] = t4058;  // (1, 9)
+  dqdd_dqd[45] = t4059;  // (2, 9)
+  dqdd_dqd[63] = t4060;  // (3, 9)
+  dqdd_dqd[81] = t4061;  // (4, 9)
+  dqdd_dqd[99] = t4062;  // (5, 9)
+  const double t4065 = t303*k171 + (k42*c_FR_KFE*t3784 - t3785*s_FR_KFE);
+  const double t4066 = k173*t303;
+  const double t4067 = t303*k166;
+  const double t4068 = t1984 - t300*k162 + t4066;
+  const double t4069 = t300*k170 + t327 + t328 + t329 + t4068*c_FR_KFE + t4065;
+  const double t4070 = t1984 + t4066;
+  const double t4071 = t4070*c_FR_KFE + t4065;
+  const double t4072 = t3784*s_FR_KFE;
+  const double t4073 = t4072 + t1998;
+  const double t4074 = t3784*c_FR_KFE;
+  const double t4075 = t1993 + t4074;
+  const double t4076 = -t3785*c_FR_KFE - t4072*k42;
+  const double t4077 = k43*t292 - t322*k21 - t300*k28 - t323 + t4076 - t4068*s_FR_KFE;
+  const double t4078 = t4067 + (t300*k119 + k174*t292);
+  const double t4079 = t4076 - t4070*s_FR_KFE;
+  const double t4080 = t4073*s_FR_HFE - c_FR_HFE*t4075;
+  const double t4081 = c_FR_HFE*t4073;
+  const double t4082 = s_FR_HFE*t4075;
+  const double t4083 = -c_FR_HFE*t4069 + k6*t4080;
+  const double t4084 = -s_FR_HFE*t4077;
+  const double t4085 = t332*k3;
+  const double t4086 = -(-k48*t4072 + t4085) + t4085*t344;
+  const double t4087 = t628*t4085 - t656*t4086 - (t4083 + t4084);
+  const double t4088 = k48*t4072;
+  const double t4089 = -t332*k3 + t4088;
+  const double t4090 = t4081 + t4082;
+  const double t4091 = c_FR_HFE*t4077 - t4090*k6 - s_FR_HFE*t4069;
+  const double t4092 = c_FR_HAA*t4078 - s_FR_HAA*t4080;
+  const double t4093 = t4078*s_FR_HAA + c_FR_HAA*t4080;
+  const double t4094 = t940*t4085 - t941*t4086 - (t4090*k45 - s_FR_HAA*t4089 + k46*t4092 - c_FR_HAA*t4091) - t4087*t952;
+  const double t4095 = t1019*t4085 + c_FR_HAA*t4089 + k46*t4093 - t1026*t4086 - s_FR_HAA*t4091 - t1022*t4087
+      - t4094*t995;
+  const double t4096 = t1083*t4085 - t4086*t1074 - (t4083 + (t4093*k45 + t4084)) - t1075*t4087 - t4094*t1053
+      - t4095*t1059;
+  const double t4097 = -(t4095*t1007 + (t662*t4087 + (t621*t4086 + (t1029*t4085 + t4093)) + t4094*t766) + t4096*t1109);
+  const double t4098 = t4085*t1179 - t4092 - t4086*t265 - t1177*t4087 - t4094*t1126 - t4095*t1145 - t1147*t4096
+      - t4097*t1173;
+  const double t4099 = -(t4087*t1247 + (t1242*t4086 + (t1250*t4085 + (-t4082 - t4081))) + t4094*t1211 + t1214*t4095
+                         + t4096*t1220 + t1222*t4097 + t4098*t1239)*t1255;
+  const double t4100 = t1238*t4098 - t4099*t1239;
+  const double t4101 = t4097*t1172 - t4099*t1222 - t4100*t1173;
+  const double t4102 = t4096*t1099 - t4099*t1220 - t1147*t4100 - t4101*t1109;
+  const double t4103 = t4095*t1006 - t1214*t4099 - t4100*t1145 - t4101*t1007 - t4102*t1059;
+  const double t4104 = t4094*t765 - t4099*t1211 - t4100*t1126 - t766*t4101 - t4102*t1053 - t995*t4103;
+  const double t4105 = t4087*t1292 - t4099*t1247 - t4100*t1177 - t662*t4101 - t4102*t1075 - t1022*t4103 - t4104*t952;
+  const double t4106 = t4086*t1294 - t1242*t4099 - t4100*t265 - t4101*t621 - t4102*t1074 - t1026*t4103 - t4104*t941
+      - t656*t4105;
+  dqdd_dqd[208] = t332*k143 + t1250*t4099 - t4100*t1179 + t4101*t1029 - t1083*t4102 - t1019*t4103 - t4104*t940
+      - t628*t4105 - t4106*t344;  // (11, 10)
+  dqdd_dqd[172] = t4105;  // (9, 10)
+  dqdd_dqd[190] = t4106;  // (10, 10)
+  dqdd_dqd[10] = t4099;  // (0, 10)
+  dqdd_dqd[28] = t4100;  // (1, 10)
+  dqdd_dqd[46] = t4101;  // (2, 10)
+  dqdd_dqd[64] = t4102;  // (3, 10)
+  dqdd_dqd[82] = t4103;  // (4, 10)
+  dqdd_dqd[100] = t4104;  // (5, 10)
+  const double t4107 = s_FR_HFE*t4074;
+  const double t4108 = -c_FR_HFE*t4074 + s_FR_HFE*t4072;
+  const double t4109 = c_FR_HFE*t4072;
+  const double t4110 = t4107 + t4109;
+  const double t4111 = c_FR_HFE*t4079 - k6*t4110 - s_FR_HFE*t4071;
+  const double t4112 = -s_FR_HFE*t4079 - c_FR_HFE*t4071;
+  const double t4113 = t4067*c_FR_HAA - s_FR_HAA*t4108;
+  const double t4114 = c_FR_HAA*t4108 + t4067*s_FR_HAA;
+  const double t4115 = k6*t4108;
+  const double t4116 = -t656*t4088 - (t4115 + t4112);
+  const double t4117 = -(t941*t4088 + (t4110*k45 - s_FR_HAA*t4088 + k46*t4113 - c_FR_HAA*t4111) + t4116*t952);
+  const double t4118 = k46*t4114 + t4088*(c_FR_HAA - t1026) - s_FR_HAA*t4111 - t1022*t4116 - t4117*t995;
+  const double t4119 = -(t4088*t1074 + (t4115 + t4114*k45 + t4112) + t4116*t1075 + t4117*t1053 + t4118*t1059);
+  const double t4120 = -(t766*t4117 + (t662*t4116 + (t4114 + t621*t4088)) + t1007*t4118 + t4119*t1109);
+  const double t4121 = -(t4116*t1177 + (t4113 + t4088*t265) + t4117*t1126 + t4118*t1145 + t1147*t4119 + t4120*t1173);
+  const double t4122 = -(t1222*t4120 + (t4119*t1220 + (t1242*t4088 + (-t4107 - t4109) + t4116*t1247 + t4117*t1211
+                                                       + t1214*t4118)) + t1239*t4121)*t1255;
+  const double t4123 = -t4122*t1239 + t1238*t4121;
+  const double t4124 = t4120*t1172 - t4122*t1222 - t4123*t1173;
+  const double t4125 = t4119*t1099 - t4122*t1220 - t1147*t4123 - t4124*t1109;
+  const double t4126 = t4118*t1006 - t1214*t4122 - t4123*t1145 - t4124*t1007 - t4125*t1059;
+  const double t4127 = t4117*t765 - t4122*t1211 - t1126*t4123 - t766*t4124 - t1053*t4125 - t4126*t995;
+  const double t4128 = t4116*t1292 - t4122*t1247 - t1177*t4123 - t662*t4124 - t1075*t4125 - t1022*t4126 - t952*t4127;
+  const double t4129 = t4088*t1294 - t1242*t4122 - t4123*t265 - t4124*t621 - t4125*t1074 - t1026*t4126 - t941*t4127
+      - t656*t4128;
+  dqdd_dqd[11] = t4122;  // (0, 11)
+  dqdd_dqd[29] = t4123;  // (1, 11)
+  dqdd_dqd[47] = t4124;  // (2, 11)
+  dqdd_dqd[65] = t4125;  // (3, 11)
+  dqdd_dqd[83] = t4126;  // (4, 11)
+  dqdd_dqd[101] = t4127;  // (5, 11)
+  dqdd_dqd[173] = t4128;  // (9, 11)
+  dqdd_dqd[209] = t1250*t4122 - t4123*t1179 + t4124*t1029 - t1083*t4125 - t4126*t1019 - t940*t4127 - t628*t4128
+      - t4129*t344;  // (11, 11)
+  dqdd_dqd[191] = t4129;  // (10, 11)
+  const double t4130 = t3129[0] + k84*t669 + t3123[0];
+  const double t4131 = t3129[1] + t410*k47 + t3123[1];
+  const double t4132 = c_HL_KFE*t3093;
+  const double t4133 = s_HL_KFE*t3093;
+  const double t4134 = t3102[0];
+  const double t4135 = t3102[1];
+  const double t4136 = t4132 + t4134;
+  const double t4137 = t4132 + (k7*t669 + t3096[0] + t4134);
+  const double t4138 = t3113[0] - t3057*c_HL_KFE + s_HL_KFE*t3060;
+  const double t4139 = t3113[1] - c_HR_KFE*t3058 + s_HR_KFE*t3061;
+  const double t4140 = t3122[0] + k25*t4138 + (k87*t3057 + t3119[0] + t3117[0] + t3120[0])*k66;
+  const double t4141 = t3122[1] + t4139*k25 + k67*(t3119[1] + k79*t3058 + t3117[1] + t3120[1]);
+  const double t4142 = t4138*k66;
+  const double t4143 = k67*t4139;
+  const double t4144 = k175*t945 + t669*k104 - t3111[0] + k70*t3057 + t3107[0] + t4130*c_HL_KFE + s_HL_KFE*t4140
+      - t4136*k88;
+  const double t4145 = t3138[0];
+  const double t4146 = t3138[1];
+  const double t4147 = t3100[0];
+  const double t4148 = t4130*s_HL_KFE + (t3108[0] + (k157*t945 - t669*k68 + t3144[0] + k23*t3057 + t3060*k70)
+                                         + k87*(t4145 + t4142)) - t4140*c_HL_KFE - (t4133 - t4147)*k88;
+  const double t4149 = t4147 + (t3095[0] - k64*t669) - t4133;
+  const double t4150 = t3271[0] + t3270[0] + t4145 + t775[0] + (t3057*k36 + t3060*k64) + t4142;
+  const double t4151 = t4146 + t3271[1] + t3061*k65 + (k36*t3058 + t3270[1] + t775[1]) + t4143;
+  const double t4152 = t3100[1];
+  const double t4153 = s_HL_HFE*t4149;
+  const double t4154 = c_HL_HFE*t4149;
+  const double t4155 = t4137*c_HL_HFE;
+  const double t4156 = s_HL_HFE*t4137;
+  const double t4157 = k176*t944 + t3244[0] - t4144*c_HL_HFE + (s_HL_HFE*t4148 + k62*(t4153 + t4155));
+  const double t4158 = -(k123*t944 + t4153 + t4155);
+  const double t4159 = k177*t944;
+  const double t4160 = k62*(-t4154 + t4156) - t4148*c_HL_HFE;
+  const double t4161 = -t4156 + t4154;
+  const double t4162 = -s_HL_HFE*t4144;
+  const double t4163 = -(t3074[0] + (t3070[0] - t3060*k88 - (c_HL_HFE*t4159 + k87*t669)))*c_HL_KFE
+      + s_HL_KFE*(t3082[0] - s_HL_HFE*t4159 + k88*t3057 + t3080[0]);
+  const double t4164 = t3060*c_HL_KFE - t3055[0] + s_HL_KFE*t3057;
+  const double t4165 = k66*t4163 + ((k68*t3057 + (t3137 + k87*t4136))
+                                    + (((t3060*k18 + k91*t4164) - s_HL_HFE*k64*t4159) + k7*c_HL_HFE*t4159));
+  const double t4166 = t3054[0] + (t4164*k84 + (t3065[0] - t669*k56)) - k66*t4163;
+  const double t4167 = t669*k14 + t673*t4166 + t4165;
+  const double t4168 = k178*t669 + t4165;
+  const double t4169 = -(t4167*t948 + (t947*t4166 + (t4160 + t4162)));
+  const double t4170 = t4161*s_HL_HAA + c_HL_HAA*t4150;
+  const double t4171 = t4161*c_HL_HAA;
+  const double t4172 = s_HL_HAA*t4150;
+  const double t4173 = t1304*t4166 - t4167*t767 - (t4157*c_HL_HAA + (t4170*k86 - k85*t4158) - t4168*s_HL_HAA)
+      - t942*t4169;
+  const double t4174 = t4171 - t4172;
+  const double t4175 = t4157*s_HL_HAA + (t1306*t4166 - k86*t4174) - t4167*t1018 + t4168*c_HL_HAA - t1021*t4169
+      - t995*t4173;
+  const double t4176 = -((t4160 + t4162 - t4174*k85) + t1307*t4166 + t1078*t4167 + t1084*t4169 + t1053*t4173
+                         + t4175*t1059);
+  const double t4177 = -((-t4171 + t4172) + t4166*t1305 + t663*t4167 + t4169*t1113 + t766*t4173 + t4175*t1007
+                         + t4176*t1109);
+  const double t4178 = t4166*t1303 - t4170 - t4167*t1181 - t1176*t4169 - t1126*t4173 - t4175*t1145 - t1147*t4176
+      - t4177*t1173;
+  const double t4179 = -(t1214*t4175 + (t1308*t4166 + t4158 + t4167*t1241 + t1248*t4169 + t1211*t4173) + t4176*t1220
+                         + t4177*t1222 + t4178*t1239)*t1255;
+  const double t4180 = t1238*t4178 - t4179*t1239;
+  const double t4181 = t4177*t1172 - t4179*t1222 - t4180*t1173;
+  const double t4182 = t1099*t4176 - t4179*t1220 - t1147*t4180 - t4181*t1109;
+  const double t4183 = t4175*t1006 - t1214*t4179 - t4180*t1145 - t4181*t1007 - t4182*t1059;
+  const double t4184 = t765*t4173 - t4179*t1211 - t1126*t4180 - t766*t4181 - t1053*t4182 - t4183*t995;
+  const double t4185 = t1299*t4169 - t4179*t1248 - t1176*t4180 - t4181*t1113 - t4182*t1084 - t4183*t1021 - t942*t4184;
+  const double t4186 = t1301*t4167 - t4179*t1241 - t1181*t4180 - t4181*t663 - t1078*t4182 - t4183*t1018 - t4184*t767
+      - t4185*t948;
+  dqdd_dqd[264] = t4179*t1308 - t4166*k60 - t1303*t4180 + t4181*t1305 + t1307*t4182 - t4183*t1306 - t1304*t4184
+      + t947*t4185 - t673*t4186;  // (14, 12)
+  dqdd_dqd[228] = t4185;  // (12, 12)
+  dqdd_dqd[246] = t4186;  // (13, 12)
+  dqdd_dqd[12] = t4179;  // (0, 12)
+  dqdd_dqd[30] = t4180;  // (1, 12)
+  dqdd_dqd[48] = t4181;  // (2, 12)
+  dqdd_dqd[66] = t4182;  // (3, 12)
+  dqdd_dqd[84] = t4183;  // (4, 12)
+  dqdd_dqd[102] = t4184;  // (5, 12)
+  const double t4187 = t664*k166;
+  const double t4188 = t4187 + (t677*k167 + t681*k119);
+  const double t4189 = k132*t671;
+  const double t4190 = k135*t671;
+  const double t4191 = s_HL_KFE*t4189;
+  const double t4192 = k131*t675 + t4191;
+  const double t4193 = s_HL_HFE*t4192;
+  const double t4194 = t4192*c_HL_HFE;
+  const double t4195 = t4189*c_HL_KFE;
+  const double t4196 = t675*k119 + t4195;
+  const double t4197 = t4196*c_HL_HFE;
+  const double t4198 = t4196*s_HL_HFE;
+  const double t4199 = -t4193 + t4197;
+  const double t4200 = c_HL_HAA*t4188 + t4199*s_HL_HAA;
+  const double t4201 = s_HL_HAA*t4188;
+  const double t4202 = t4199*c_HL_HAA;
+  const double t4203 = k179*t664;
+  const double t4204 = t4203 + (t681*k162 + t4190);
+  const double t4205 = t4203 + t4190;
+  const double t4206 = t665*k165;
+  const double t4207 = t664*k180 + (t4206*s_HL_KFE + k88*c_HL_KFE*t4189);
+  const double t4208 = t679 + t681*k161 + (t676 + t678) - c_HL_KFE*t4204 + t4207;
+  const double t4209 = -c_HL_HFE*t4208 + k62*(t4193 - t4197);
+  const double t4210 = -t4191*k88 + t4206*c_HL_KFE;
+  const double t4211 = s_HL_KFE*t4204 + (k43*t677 - (k70*t681 + t675*k68) - t682) + t4210;
+  const double t4212 = s_HL_HFE*t4208 + (k62*(t4194 + t4198) - t4211*c_HL_HFE);
+  const double t4213 = -t4198 - t4194;
+  const double t4214 = -s_HL_HFE*t4211;
+  const double t4215 = s_HL_KFE*t4205 + t4210;
+  const double t4216 = -t4205*c_HL_KFE + t4207;
+  const double t4217 = k87*t4191;
+  const double t4218 = (k91*t665 + t4217) + t2202*k66;
+  const double t4219 = t2424 + t4218;
+  const double t4220 = t2424 + t4218 + t2423*t673;
+  const double t4221 = -(t947*t2423 + t4220*t948 + (t4214 + t4209));
+  const double t4222 = t1304*t2423 - t4220*t767 - (t4200*k86 - k85*t4213 - t4219*s_HL_HAA + c_HL_HAA*t4212)
+      - t942*t4221;
+  const double t4223 = -t4201 + t4202;
+  const double t4224 = t1306*t2423 - k86*t4223 + t4219*c_HL_HAA - t4220*t1018 + t4212*s_HL_HAA - t1021*t4221
+      - t4222*t995;
+  const double t4225 = -(t4222*t1053 + (t1078*t4220 + t1307*t2423 + (t4214 - t4223*k85 + t4209) + t1084*t4221)
+                         + t4224*t1059);
+  const double t4226 = -(t2423*t1305 + (t4201 - t4202) + t663*t4220 + t1113*t4221 + t766*t4222 + t4224*t1007
+                         + t1109*t4225);
+  const double t4227 = t2423*t1303 - t4200 - t1181*t4220 - t1176*t4221 - t4222*t1126 - t4224*t1145 - t1147*t4225
+      - t4226*t1173;
+  const double t4228 = -(t4227*t1239 + (t4220*t1241 + (t2423*t1308 + t4213) + t1248*t4221 + t4222*t1211 + t1214*t4224
+                                        + t4225*t1220 + t4226*t1222))*t1255;
+  const double t4229 = t1238*t4227 - t4228*t1239;
+  const double t4230 = t4226*t1172 - t1222*t4228 - t4229*t1173;
+  const double t4231 = t1099*t4225 - t4228*t1220 - t4229*t1147 - t4230*t1109;
+  const double t4232 = t4224*t1006 - t1214*t4228 - t4229*t1145 - t4230*t1007 - t4231*t1059;
+  const double t4233 = t4222*t765 - t4228*t1211 - t4229*t1126 - t4230*t766 - t4231*t1053 - t4232*t995;
+  const double t4234 = t1299*t4221 - t1248*t4228 - t4229*t1176 - t4230*t1113 - t4231*t1084 - t1021*t4232 - t4233*t942;
+  const double t4235 = t1301*t4220 - t4228*t1241 - t4229*t1181 - t4230*t663 - t4231*t1078 - t4232*t1018 - t4233*t767
+      - t4234*t948;
+  dqdd_dqd[265] = t1308*t4228 - t2423*k60 - t4229*t1303 + t4230*t1305 + t4231*t1307 - t4232*t1306 - t4233*t1304
+      + t947*t4234 - t673*t4235;  // (14, 13)
+  dqdd_dqd[229] = t4234;  // (12, 13)
+  dqdd_dqd[247] = t4235;  // (13, 13)
+  dqdd_dqd[13] = t4228;  // (0, 13)
+  dqdd_dqd[31] = t4229;  // (1, 13)
+  dqdd_dqd[49] = t4230;  // (2, 13)
+  dqdd_dqd[67] = t4231;  // (3, 13)
+  dqdd_dqd[85] = t4232;  // (4, 13)
+  dqdd_dqd[103] = t4233;  // (5, 13)
+  const double t4236 = s_HL_HFE*t4191;
+  const double t4237 = t4191*c_HL_HFE;
+  const double t4238 = c_HL_HFE*t4195;
+  const double t4239 = s_HL_HFE*t4195;
+  const double t4240 = -t4236 + t4238;
+  const double t4241 = k62*(t4236 - t4238) - t4216*c_HL_HFE;
+  const double t4242 = (t4239 + t4237)*k62 - t4215*c_HL_HFE + s_HL_HFE*t4216;
+  const double t4243 = -t4237 - t4239;
+  const double t4244 = -s_HL_HFE*t4215;
+  const double t4245 = t4240*c_HL_HAA;
+  const double t4246 = c_HL_HAA*t4187 + t4240*s_HL_HAA;
+  const double t4247 = t4187*s_HL_HAA;
+  const double t4248 = t4245 - t4247;
+  const double t4249 = -t4217*t948 - (t4241 + t4244);
+  const double t4250 = -(t4217*t767 + (c_HL_HAA*t4242 + (t4246*k86 - (t4217*s_HL_HAA + t4243*k85))) + t942*t4249);
+  const double t4251 = t4217*(c_HL_HAA - t1018) - k86*t4248 + t4242*s_HL_HAA - t4249*t1021 - t995*t4250;
+  const double t4252 = -((t4241 + (t4244 - k85*t4248)) + t4217*t1078 + t4249*t1084 + t1053*t4250 + t4251*t1059);
+  const double t4253 = -(t4251*t1007 + (t4217*t663 + (t4247 - t4245) + t4249*t1113 + t766*t4250) + t4252*t1109);
+  const double t4254 = -(t4251*t1145 + (t1126*t4250 + (t4249*t1176 + (t4217*t1181 + t4246))) + t1147*t4252
+                         + t4253*t1173);
+  const double t4255 = -(t4217*t1241 + t4243 + t4249*t1248 + t1211*t4250 + t1214*t4251 + t4252*t1220 + t1222*t4253
+                         + t4254*t1239)*t1255;
+  const double t4256 = -t4255*t1239 + t4254*t1238;
+  const double t4257 = t4253*t1172 - t4255*t1222 - t4256*t1173;
+  const double t4258 = t1099*t4252 - t4255*t1220 - t1147*t4256 - t1109*t4257;
+  const double t4259 = t4251*t1006 - t1214*t4255 - t4256*t1145 - t1007*t4257 - t4258*t1059;
+  const double t4260 = t765*t4250 - t4255*t1211 - t1126*t4256 - t766*t4257 - t4258*t1053 - t4259*t995;
+  const double t4261 = t4249*t1299 - t4255*t1248 - t1176*t4256 - t1113*t4257 - t4258*t1084 - t4259*t1021 - t942*t4260;
+  const double t4262 = t1301*t4217 - t4255*t1241 - t1181*t4256 - t663*t4257 - t1078*t4258 - t4259*t1018 - t4260*t767
+      - t948*t4261;
+  dqdd_dqd[14] = t4255;  // (0, 14)
+  dqdd_dqd[32] = t4256;  // (1, 14)
+  dqdd_dqd[50] = t4257;  // (2, 14)
+  dqdd_dqd[68] = t4258;  // (3, 14)
+  dqdd_dqd[86] = t4259;  // (4, 14)
+  dqdd_dqd[104] = t4260;  // (5, 14)
+  dqdd_dqd[230] = t4261;  // (12, 14)
+  dqdd_dqd[266] = t1307*t4258 + (t4255*t1308 - t1303*t4256 + t1305*t4257) - t4259*t1306 - t1304*t4260 + t947*t4261
+      - t4262*t673;  // (14, 14)
+  dqdd_dqd[248] = t4262;  // (13, 14)
+  const double t4263 = t3148*c_HR_KFE;
+  const double t4264 = t4135 + (t3096[1] + t410*k36) + t4263;
+  const double t4265 = -t4263 - t4135;
+  const double t4266 = t4131*c_HR_KFE + (t410*k19 - k182*t413 - t3111[1] - k71*t3058 + t3107[1]) - s_HR_KFE*t4141
+      + t4265*k76;
+  const double t4267 = t3148*s_HR_KFE;
+  const double t4268 = (t4267 + t4152)*k76 + (t3061*k71 + k23*t3058 + (t3144[1] - (k157*t413 + k69*t410)) + t3108[1]
+                                              + k79*(t4146 + t4143) - s_HR_KFE*t4131 - t4141*c_HR_KFE);
+  const double t4269 = t4267 + (t3095[1] - t410*k65 + t4152);
+  const double t4270 = k181*t457;
+  const double t4271 = ((t3070[1] - (k79*t410 + c_HR_HFE*t4270) - t3061*k76 + t3074[1])*c_HR_KFE
+                        + s_HR_KFE*(t3080[1] + (s_HR_HFE*t4270 + t3082[1] - k76*t3058)))*k67;
+  const double t4272 = k40*(s_HR_KFE*t3058 - t3055[1] + t3061*c_HR_KFE) + t4271;
+  const double t4273 = ((-k79*t4265 + t4272) + ((k52*t3061 + t3140) + c_HR_HFE*k36*t4270))
+      + (-k69*t3058 + s_HR_HFE*k65*t4270);
+  const double t4274 = t3135 - t410*k57 + t4272;
+  const double t4275 = t410*k159 + t4273;
+  const double t4276 = -(k38*t410 + t4273) + t4274*t507;
+  const double t4277 = c_HR_HFE*t4264;
+  const double t4278 = c_HR_HFE*t4269 + s_HR_HFE*t4264;
+  const double t4279 = -t4269*s_HR_HFE;
+  const double t4280 = k160*t457 + t3244[1] - c_HR_HFE*t4266 + ((t4277 + t4279)*k63 - s_HR_HFE*t4268);
+  const double t4281 = t4277 - k129*t457 + t4279;
+  const double t4282 = s_HR_HFE*t4266;
+  const double t4283 = c_HR_HFE*t4268;
+  const double t4284 = t4278*s_HR_HAA + t4151*c_HR_HAA;
+  const double t4285 = t4151*s_HR_HAA - t4278*c_HR_HAA;
+  const double t4286 = t4283 + k63*t4278 - (t4274*t511 + t4282) - t509*t4276;
+  const double t4287 = t1320*t4274 - t954*t4276 - (s_HR_HAA*t4275 + (t4284*k78 - k77*t4281) - t4280*c_HR_HAA)
+      - t938*t4286;
+  const double t4288 = t4274*t1316 + k78*t4285 - t4280*s_HR_HAA - (t1024*t4276 + c_HR_HAA*t4275) - t4286*t1027
+      - t995*t4287;
+  const double t4289 = -(t1053*t4287 + (t1082*t4276 + ((t4282 - (t4283 + k63*t4278) + t4285*k77) + t4274*t1317)
+                                        + t4286*t1081) + t4288*t1059);
+  const double t4290 = -(t766*t4287 + (t4285 + t1315*t4274 + t956*t4276 + t4286*t627) + t4288*t1007 + t1109*t4289);
+  const double t4291 = t1318*t4274 - t4284 - t1182*t4276 - t407*t4286 - t1126*t4287 - t4288*t1145 - t1147*t4289
+      - t4290*t1173;
+  const double t4292 = (t4274*t1319 - t4281 - t4276*t1251 - t4286*t1243 - t1211*t4287 - t1214*t4288 - t4289*t1220
+                        - t1222*t4290 - t4291*t1239)*t1255;
+  const double t4293 = -t4292*t1239 + t4291*t1238;
+  const double t4294 = t4290*t1172 - t4292*t1222 - t4293*t1173;
+  const double t4295 = t1099*t4289 - t4292*t1220 - t1147*t4293 - t4294*t1109;
+  const double t4296 = t4288*t1006 - t1214*t4292 - t4293*t1145 - t4294*t1007 - t4295*t1059;
+  const double t4297 = t765*t4287 - t4292*t1211 - t4293*t1126 - t766*t4294 - t4295*t1053 - t4296*t995;
+  const double t4298 = t4286*t1311 - t4292*t1243 - t407*t4293 - t4294*t627 - t4295*t1081 - t4296*t1027 - t938*t4297;
+  const double t4299 = t1313*t4276 - t4292*t1251 - t4293*t1182 - t4294*t956 - t4295*t1082 - t4296*t1024 - t4297*t954
+      - t509*t4298;
+  dqdd_dqd[321] = t4295*t1317 + (t4294*t1315 - (t4292*t1319 + k61*t4274 + t1318*t4293)) - t4296*t1316 - t1320*t4297
+      + t4298*t511 - t4299*t507;  // (17, 15)
+  dqdd_dqd[285] = t4298;  // (15, 15)
+  dqdd_dqd[303] = t4299;  // (16, 15)
+  dqdd_dqd[15] = t4292;  // (0, 15)
+  dqdd_dqd[33] = t4293;  // (1, 15)
+  dqdd_dqd[51] = t4294;  // (2, 15)
+  dqdd_dqd[69] = t4295;  // (3, 15)
+  dqdd_dqd[87] = t4296;  // (4, 15)
+  dqdd_dqd[105] = t4297;  // (5, 15)
+  const double t4300 = k67*t472;
+  const double t4301 = t436*k137;
+  const double t4302 = -k122*t436;
+  const double t4303 = s_HR_KFE*t4301;
+  const double t4304 = -k79*t4303;
+  const double t4305 = t4300 + t4304;
+  const double t4306 = t507*t4300 - t4305;
+  const double t4307 = t4301*c_HR_KFE;
+  const double t4308 = (k184*t421 - s_HR_KFE*t3556) + t4301*(c_HR_KFE*k76);
+  const double t4309 = k76*t4303 + t3556*c_HR_KFE;
+  const double t4310 = t437*k119 + t4307;
+  const double t4311 = -t437*k138 - t4303;
+  const double t4312 = t4310*c_HR_HFE + s_HR_HFE*t4311;
+  const double t4313 = -t4310*s_HR_HFE + c_HR_HFE*t4311;
+  const double t4314 = k183*t421;
+  const double t4315 = k166*t421;
+  const double t4316 = t4314 + (t416*k162 + t4302);
+  const double t4317 = t484 + t416*k161 + (t482 + t483) - c_HR_KFE*t4316 + t4308;
+  const double t4318 = t479 - t419*k43 + t480 + t4309 - s_HR_KFE*t4316;
+  const double t4319 = t416*k119 + k174*t419 + t4315;
+  const double t4320 = t4314 + t4302;
+  const double t4321 = -t4320*c_HR_KFE + t4308;
+  const double t4322 = t4309 - s_HR_KFE*t4320;
+  const double t4323 = c_HR_HFE*t4317;
+  const double t4324 = k63*t4313 - t4317*s_HR_HFE - c_HR_HFE*t4318;
+  const double t4325 = s_HR_HFE*t4318;
+  const double t4326 = k63*t4312 - t4300*t511 + t4323 - (t509*t4306 + t4325);
+  const double t4327 = t4312*s_HR_HAA + t4319*c_HR_HAA;
+  const double t4328 = t4319*s_HR_HAA - t4312*c_HR_HAA;
+  const double t4329 = t1320*t4300 - t954*t4306 - (t4327*k78 - t4313*k77 + t4305*s_HR_HAA - t4324*c_HR_HAA)
+      - t938*t4326;
+  const double t4330 = t4300*t1316 - c_HR_HAA*t4305 + t4328*k78 - t1024*t4306 - t4324*s_HR_HAA - t4326*t1027
+      - t995*t4329;
+  const double t4331 = -(t1082*t4306 + t1317*t4300 + (t4328*k77 - k63*t4312 + t4325 - t4323) + t1081*t4326 + t1053*t4329
+                         + t4330*t1059);
+  const double t4332 = -(t4328 + t1315*t4300 + t956*t4306 + t4326*t627 + t766*t4329 + t1007*t4330 + t4331*t1109);
+  const double t4333 = t1318*t4300 - t4327 - t1182*t4306 - t407*t4326 - t1126*t4329 - t4330*t1145 - t1147*t4331
+      - t4332*t1173;
+  const double t4334 = (t1319*t4300 - t4313 - t4306*t1251 - t4326*t1243 - t1211*t4329 - t1214*t4330 - t4331*t1220
+                        - t1222*t4332 - t1239*t4333)*t1255;
+  const double t4335 = -t4334*t1239 + t1238*t4333;
+  const double t4336 = t4332*t1172 - t1222*t4334 - t4335*t1173;
+  const double t4337 = t4331*t1099 - t4334*t1220 - t1147*t4335 - t4336*t1109;
+  const double t4338 = t4330*t1006 - t1214*t4334 - t4335*t1145 - t4336*t1007 - t4337*t1059;
+  const double t4339 = t765*t4329 - t4334*t1211 - t1126*t4335 - t4336*t766 - t4337*t1053 - t4338*t995;
+  const double t4340 = t4326*t1311 - t4334*t1243 - t407*t4335 - t4336*t627 - t1081*t4337 - t4338*t1027 - t938*t4339;
+  const double t4341 = t1313*t4306 - t4334*t1251 - t1182*t4335 - t4336*t956 - t4337*t1082 - t4338*t1024 - t954*t4339
+      - t4340*t509;
+  dqdd_dqd[322] = t4340*t511 + (t4336*t1315 + (k143*t472 - t4334*t1319 - t1318*t4335) + t4337*t1317 - t4338*t1316
+                                - t1320*t4339) - t507*t4341;  // (17, 16)
+  dqdd_dqd[286] = t4340;  // (15, 16)
+  dqdd_dqd[304] = t4341;  // (16, 16)
+  dqdd_dqd[16] = t4334;  // (0, 16)
+  dqdd_dqd[34] = t4335;  // (1, 16)
+  dqdd_dqd[52] = t4336;  // (2, 16)
+  dqdd_dqd[70] = t4337;  // (3, 16)
+  dqdd_dqd[88] = t4338;  // (4, 16)
+  dqdd_dqd[106] = t4339;  // (5, 16)
+  const double t4342 = -s_HR_HFE*t4303 + c_HR_HFE*t4307;
+  const double t4343 = -s_HR_HFE*t4307 - c_HR_HFE*t4303;
+  const double t4344 = k79*t4303;
+  const double t4345 = c_HR_HFE*t4321;
+  const double t4346 = k63*t4343 - c_HR_HFE*t4322 - s_HR_HFE*t4321;
+  const double t4347 = s_HR_HFE*t4322;
+  const double t4348 = k63*t4342 - t4347 - t4344*t509 + t4345;
+  const double t4349 = c_HR_HAA*t4315 + t4342*s_HR_HAA;
+  const double t4350 = s_HR_HAA*t4315 - c_HR_HAA*t4342;
+  const double t4351 = -((s_HR_HAA*t4304 - t4343*k77 + t4349*k78 - c_HR_HAA*t4346) + t4344*t954 + t938*t4348);
+  const double t4352 = t4350*k78 - c_HR_HAA*t4304 - t4344*t1024 - t4346*s_HR_HAA - t4348*t1027 - t4351*t995;
+  const double t4353 = -((t4350*k77 - k63*t4342 + t4347 - t4345) + t4344*t1082 + t4348*t1081 + t1053*t4351
+                         + t4352*t1059);
+  const double t4354 = -(t4353*t1109 + (t4352*t1007 + (t766*t4351 + (t956*t4344 + t4350 + t4348*t627))));
+  const double t4355 = -(t4349 + t4344*t1182 + t407*t4348 + t1126*t4351 + t4352*t1145 + t1147*t4353 + t4354*t1173);
+  const double t4356 = -(t4348*t1243 + (t4344*t1251 + t4343) + t4351*t1211 + t1214*t4352 + t4353*t1220 + t4354*t1222
+                         + t4355*t1239)*t1255;
+  const double t4357 = -t4356*t1239 + t4355*t1238;
+  const double t4358 = t4354*t1172 - t4356*t1222 - t4357*t1173;
+  const double t4359 = t1099*t4353 - t4356*t1220 - t1147*t4357 - t4358*t1109;
+  const double t4360 = t4352*t1006 - t1214*t4356 - t4357*t1145 - t1007*t4358 - t4359*t1059;
+  const double t4361 = t4351*t765 - t4356*t1211 - t1126*t4357 - t766*t4358 - t4359*t1053 - t4360*t995;
+  const double t4362 = t4348*t1311 - t4356*t1243 - t407*t4357 - t4358*t627 - t4359*t1081 - t4360*t1027 - t938*t4361;
+  const double t4363 = t4344*t1313 - t4356*t1251 - t1182*t4357 - t956*t4358 - t4359*t1082 - t4360*t1024 - t954*t4361
+      - t4362*t509;
+  dqdd_dqd[17] = t4356;  // (0, 17)
+  dqdd_dqd[35] = t4357;  // (1, 17)
+  dqdd_dqd[53] = t4358;  // (2, 17)
+  dqdd_dqd[71] = t4359;  // (3, 17)
+  dqdd_dqd[89] = t4360;  // (4, 17)
+  dqdd_dqd[107] = t4361;  // (5, 17)
+  dqdd_dqd[287] = t4362;  // (15, 17)
+  dqdd_dqd[323] = t4362*t511 + (t1315*t4358 - (t1318*t4357 + t4356*t1319) + t4359*t1317 - t4360*t1316 - t1320*t4361)
+      - t507*t4363;  // (17, 17)
+  dqdd_dqd[305] = t4363;  // (16, 17)
+  const double t4364 = -(t1174*t4058 + t60*t4057 + t4059*t1114 + t1076*t4060 + t4061*t1025 + t4062*t953);
+  dqdd_dqd[117] = t4364;  // (6, 9)
+  const double t4365 = -(t60*t4099 + t1174*t4100 + t4101*t1114 + t4102*t1076 + t1025*t4103 + t953*t4104);
+  dqdd_dqd[118] = t4365;  // (6, 10)
+  const double t4366 = -(t1076*t4125 + (t1174*t4123 + t60*t4122 + t4124*t1114) + t4126*t1025 + t953*t4127);
+  dqdd_dqd[119] = t4366;  // (6, 11)
+  const double t4367 = -(t953*t4184 + (t4183*t1025 + (t4181*t1114 + (t60*t4179 + t1174*t4180) + t1076*t4182)));
+  dqdd_dqd[120] = t4367;  // (6, 12)
+  const double t4368 = -(t4230*t1114 + (t60*t4228 + t4229*t1174) + t4231*t1076 + t4232*t1025 + t4233*t953);
+  dqdd_dqd[121] = t4368;  // (6, 13)
+  const double t4369 = -(t4259*t1025 + (t1114*t4257 + (t1174*t4256 + t60*t4255) + t4258*t1076) + t953*t4260);
+  dqdd_dqd[122] = t4369;  // (6, 14)
+  const double t4370 = -(t4294*t1114 + (t4292*t60 + t1174*t4293) + t4295*t1076 + t4296*t1025 + t953*t4297);
+  dqdd_dqd[123] = t4370;  // (6, 15)
+  const double t4371 = -(t4336*t1114 + (t1174*t4335 + t60*t4334) + t4337*t1076 + t4338*t1025 + t953*t4339);
+  const double t4372 = -(t1174*t4357 + t60*t4356 + t4358*t1114 + t4359*t1076 + t4360*t1025 + t953*t4361);
+  dqdd_dqd[124] = t4371;  // (6, 16)
+  dqdd_dqd[125] = t4372;  // (6, 17)
+  const double t4373 = -(t4059*t527 + (t1180*t4058 + t1240*t4057) + t4060*t1077 + t4061*t1023 + t4062*t768
+                         + t4364*t188);
+  dqdd_dqd[153] = t1249*t4057 - t4058*t1178 + t4059*t1110 + t4060*t1080 - t4061*t1020 - t4062*t939 + t4364*t252
+      - t4373*t174;  // (8, 9)
+  dqdd_dqd[135] = t4373;  // (7, 9)
+  const double t4374 = -(t4365*t188 + (t1023*t4103 + (t1180*t4100 + t1240*t4099 + t4101*t527 + t4102*t1077)
+                                       + t4104*t768));
+  dqdd_dqd[154] = t4099*t1249 - t4100*t1178 + t4101*t1110 + t4102*t1080 - t4103*t1020 - t4104*t939 + t4365*t252
+      - t4374*t174;  // (8, 10)
+  dqdd_dqd[136] = t4374;  // (7, 10)
+  const double t4375 = -(t1180*t4123 + t1240*t4122 + t4124*t527 + t4125*t1077 + t1023*t4126 + t768*t4127 + t188*t4366);
+  dqdd_dqd[155] = t4124*t1110 + (t4122*t1249 - t4123*t1178) + t4125*t1080 - t4126*t1020 - t939*t4127 + t4366*t252
+      - t4375*t174;  // (8, 11)
+  dqdd_dqd[137] = t4375;  // (7, 11)
+  const double t4376 = -(t1180*t4180 + t4179*t1240 + t4181*t527 + t4182*t1077 + t4183*t1023 + t768*t4184 + t4367*t188);
+  dqdd_dqd[156] = t4367*t252 + (t4182*t1080 + (t4181*t1110 + (t4179*t1249 - t1178*t4180)) - t4183*t1020 - t939*t4184)
+      - t4376*t174;  // (8, 12)
+  dqdd_dqd[138] = t4376;  // (7, 12)
+  const double t4377 = -(t4233*t768 + (t4229*t1180 + t1240*t4228 + t4230*t527 + t4231*t1077 + t1023*t4232)
+                         + t4368*t188);
+  dqdd_dqd[157] = t4230*t1110 + (t4228*t1249 - t4229*t1178) + t4231*t1080 - t4232*t1020 - t4233*t939 + t4368*t252
+      - t4377*t174;  // (8, 13)
+  dqdd_dqd[139] = t4377;  // (7, 13)
+  const double t4378 = -(t188*t4369 + (t1180*t4256 + t4255*t1240 + t4257*t527 + t4258*t1077 + t4259*t1023
+                                       + t768*t4260));
+  dqdd_dqd[158] = t252*t4369 + (t1110*t4257 + (t4255*t1249 - t4256*t1178) + t4258*t1080 - t4259*t1020 - t939*t4260)
+      - t4378*t174;  // (8, 14)
+  dqdd_dqd[140] = t4378;  // (7, 14)
+  const double t4379 = -(t4296*t1023 + (t4295*t1077 + (t1180*t4293 + t4292*t1240 + t4294*t527)) + t768*t4297
+                         + t188*t4370);
+  dqdd_dqd[159] = t4292*t1249 - t4293*t1178 + t4294*t1110 + t4295*t1080 - t4296*t1020 - t4297*t939 + t4370*t252
+      - t4379*t174;  // (8, 15)
+  dqdd_dqd[141] = t4379;  // (7, 15)
+  const double t4380 = -(t1240*t4334 + t1180*t4335 + t4336*t527 + t4337*t1077 + t1023*t4338 + t768*t4339 + t4371*t188);
+  const double t4381 = -(t4356*t1240 + t1180*t4357 + t4358*t527 + t4359*t1077 + t1023*t4360 + t768*t4361 + t4372*t188);
+  dqdd_dqd[160] = t4337*t1080 + (t4336*t1110 + (t4334*t1249 - t4335*t1178)) - t4338*t1020 - t939*t4339 + t4371*t252
+      - t174*t4380;  // (8, 16)
+  dqdd_dqd[161] = t1110*t4358 + (t4356*t1249 - t4357*t1178) + t4359*t1080 - t4360*t1020 - t939*t4361 + t4372*t252
+      - t4381*t174;  // (8, 17)
+  dqdd_dqd[142] = t4380;  // (7, 16)
+  dqdd_dqd[143] = t4381;  // (7, 17)
+  const double t4382 = -(t3963*t1075 + (t1177*t3961 + t1247*t3960 + t662*t3962) + t1022*t3964 + t3965*t952);
+  dqdd_dqd[168] = t4382;  // (9, 6)
+  const double t4383 = -(t662*t4003 + (t1247*t4001 + t1177*t4002) + t1075*t4004 + t4005*t1022 + t4006*t952);
+  dqdd_dqd[169] = t4383;  // (9, 7)
+  const double t4384 = -(t1022*t4026 + (t1177*t4023 + t4022*t1247 + t662*t4024 + t1075*t4025) + t952*t4027);
+  dqdd_dqd[170] = t4384;  // (9, 8)
+  const double t4385 = -(t662*t4181 + (t1177*t4180 + t4179*t1247) + t1075*t4182 + t4183*t1022 + t952*t4184);
+  dqdd_dqd[174] = t4385;  // (9, 12)
+  const double t4386 = -(t4233*t952 + (t4229*t1177 + t4228*t1247 + t4230*t662 + t4231*t1075 + t1022*t4232));
+  dqdd_dqd[175] = t4386;  // (9, 13)
+  const double t4387 = -(t952*t4260 + (t4255*t1247 + t1177*t4256 + t662*t4257 + t4258*t1075 + t4259*t1022));
+  dqdd_dqd[176] = t4387;  // (9, 14)
+  const double t4388 = -(t4292*t1247 + t4293*t1177 + t662*t4294 + t4295*t1075 + t4296*t1022 + t4297*t952);
+  dqdd_dqd[177] = t4388;  // (9, 15)
+  const double t4389 = -(t1022*t4338 + (t662*t4336 + (t4334*t1247 + t1177*t4335) + t4337*t1075) + t952*t4339);
+  const double t4390 = -(t4356*t1247 + t1177*t4357 + t662*t4358 + t4359*t1075 + t1022*t4360 + t952*t4361);
+  dqdd_dqd[178] = t4389;  // (9, 16)
+  dqdd_dqd[179] = t4390;  // (9, 17)
+  const double t4391 = -(t656*t4382 + (t3961*t265 + t1242*t3960 + t3962*t621 + t3963*t1074 + t1026*t3964 + t3965*t941));
+  dqdd_dqd[204] = t1250*t3960 - t3961*t1179 + t3962*t1029 - t3963*t1083 - t1019*t3964 - t3965*t940 - t628*t4382
+      - t344*t4391;  // (11, 6)
+  dqdd_dqd[186] = t4391;  // (10, 6)
+  const double t4392 = -(t656*t4383 + (t4002*t265 + t1242*t4001 + t4003*t621 + t1074*t4004 + t1026*t4005 + t4006*t941));
+  dqdd_dqd[205] = t4003*t1029 + (t1250*t4001 - t4002*t1179) - t1083*t4004 - t4005*t1019 - t4006*t940 - t628*t4383
+      - t4392*t344;  // (11, 7)
+  dqdd_dqd[187] = t4392;  // (10, 7)
+  const double t4393 = -(t1242*t4022 + t4023*t265 + t621*t4024 + t4025*t1074 + t1026*t4026 + t941*t4027 + t656*t4384);
+  dqdd_dqd[206] = t1029*t4024 + (t1250*t4022 - t4023*t1179) - t1083*t4025 - t1019*t4026 - t940*t4027 - t4384*t628
+      - t4393*t344;  // (11, 8)
+  dqdd_dqd[188] = t4393;  // (10, 8)
+  const double t4394 = -(t656*t4385 + (t1242*t4179 + t265*t4180 + t4181*t621 + t4182*t1074 + t4183*t1026 + t941*t4184));
+  dqdd_dqd[210] = t4181*t1029 + (t4179*t1250 - t1179*t4180) - t1083*t4182 - t4183*t1019 - t940*t4184 - t628*t4385
+      - t4394*t344;  // (11, 12)
+  dqdd_dqd[192] = t4394;  // (10, 12)
+  const double t4395 = -(t4231*t1074 + (t4230*t621 + (t4229*t265 + t1242*t4228)) + t1026*t4232 + t4233*t941
+                         + t656*t4386);
+  dqdd_dqd[211] = t1250*t4228 - t4229*t1179 + t4230*t1029 - t4231*t1083 - t4232*t1019 - t4233*t940 - t4386*t628
+      - t344*t4395;  // (11, 13)
+  dqdd_dqd[193] = t4395;  // (10, 13)
+  const double t4396 = -(t941*t4260 + (t1026*t4259 + (t1242*t4255 + t265*t4256 + t621*t4257 + t4258*t1074))
+                         + t656*t4387);
+  dqdd_dqd[212] = t4255*t1250 - t4256*t1179 + t1029*t4257 - t1083*t4258 - t4259*t1019 - t940*t4260 - t628*t4387
+      - t4396*t344;  // (11, 14)
+  dqdd_dqd[194] = t4396;  // (10, 14)
+  const double t4397 = -(t4294*t621 + (t4292*t1242 + t4293*t265) + t4295*t1074 + t1026*t4296 + t941*t4297 + t656*t4388);
+  dqdd_dqd[213] = t4294*t1029 + (t4292*t1250 - t4293*t1179) - t4295*t1083 - t4296*t1019 - t4297*t940 - t628*t4388
+      - t4397*t344;  // (11, 15)
+  dqdd_dqd[195] = t4397;  // (10, 15)
+  const double t4398 = -(t656*t4389 + (t4336*t621 + (t1242*t4334 + t4335*t265) + t4337*t1074 + t1026*t4338
+                                       + t941*t4339));
+  const double t4399 = -(t4357*t265 + t1242*t4356 + t621*t4358 + t4359*t1074 + t1026*t4360 + t941*t4361 + t656*t4390);
+  dqdd_dqd[214] = t1250*t4334 - t4335*t1179 + t4336*t1029 - t1083*t4337 - t4338*t1019 - t940*t4339 - t628*t4389
+      - t4398*t344;  // (11, 16)
+  dqdd_dqd[215] = t4358*t1029 + (t1250*t4356 - t4357*t1179) - t1083*t4359 - t4360*t1019 - t940*t4361 - t628*t4390
+      - t344*t4399;  // (11, 17)
+  dqdd_dqd[196] = t4398;  // (10, 16)
+  dqdd_dqd[197] = t4399;  // (10, 17)
+  const double t4400 = -(t3962*t1113 + (t3961*t1176 + t1248*t3960) + t3963*t1084 + t1021*t3964 + t942*t3965);
+  dqdd_dqd[222] = t4400;  // (12, 6)
+  const double t4401 = -(t1084*t4004 + (t4002*t1176 + t1248*t4001 + t4003*t1113) + t4005*t1021 + t942*t4006);
+  dqdd_dqd[223] = t4401;  // (12, 7)
+  const double t4402 = -(t1113*t4024 + (t4023*t1176 + t4022*t1248) + t4025*t1084 + t1021*t4026 + t942*t4027);
+  dqdd_dqd[224] = t4402;  // (12, 8)
+  const double t4403 = -(t4059*t1113 + (t1248*t4057 + t4058*t1176) + t1084*t4060 + t4061*t1021 + t4062*t942);
+  dqdd_dqd[225] = t4403;  // (12, 9)
+  const double t4404 = -(t4099*t1248 + t4100*t1176 + t4101*t1113 + t4102*t1084 + t1021*t4103 + t942*t4104);
+  dqdd_dqd[226] = t4404;  // (12, 10)
+  const double t4405 = -(t1176*t4123 + t4122*t1248 + t4124*t1113 + t4125*t1084 + t1021*t4126 + t942*t4127);
+  dqdd_dqd[227] = t4405;  // (12, 11)
+  const double t4406 = -(t4296*t1021 + (t4295*t1084 + (t4292*t1248 + t4293*t1176 + t4294*t1113)) + t942*t4297);
+  dqdd_dqd[231] = t4406;  // (12, 15)
+  const double t4407 = -(t4335*t1176 + t1248*t4334 + t4336*t1113 + t4337*t1084 + t1021*t4338 + t942*t4339);
+  const double t4408 = -(t4357*t1176 + t4356*t1248 + t4358*t1113 + t4359*t1084 + t1021*t4360 + t942*t4361);
+  dqdd_dqd[232] = t4407;  // (12, 16)
+  dqdd_dqd[233] = t4408;  // (12, 17)
+  const double t4409 = -(t3965*t767 + (t1018*t3964 + (t1181*t3961 + t1241*t3960 + t3962*t663 + t3963*t1078))
+                         + t4400*t948);
+  dqdd_dqd[258] = t3962*t1305 + (t1308*t3960 - t3961*t1303) + t3963*t1307 - t1306*t3964 - t1304*t3965 + t947*t4400
+      - t4409*t673;  // (14, 6)
+  dqdd_dqd[240] = t4409;  // (13, 6)
+  const double t4410 = -(t1078*t4004 + (t1241*t4001 + t1181*t4002 + t4003*t663) + t4005*t1018 + t4006*t767
+                         + t948*t4401);
+  dqdd_dqd[259] = t947*t4401 + (t4003*t1305 + (t1308*t4001 - t1303*t4002) + t1307*t4004 - t4005*t1306 - t1304*t4006)
+      - t673*t4410;  // (14, 7)
+  dqdd_dqd[241] = t4410;  // (13, 7)
+  const double t4411 = -(t948*t4402 + (t1018*t4026 + (t1181*t4023 + t4022*t1241 + t663*t4024 + t1078*t4025)
+                                       + t767*t4027));
+  dqdd_dqd[260] = t947*t4402 + (t1307*t4025 + (t4022*t1308 - t4023*t1303 + t1305*t4024) - t1306*t4026 - t1304*t4027)
+      - t4411*t673;  // (14, 8)
+  dqdd_dqd[242] = t4411;  // (13, 8)
+  const double t4412 = -(t4403*t948 + (t1181*t4058 + t1241*t4057 + t4059*t663 + t1078*t4060 + t4061*t1018
+                                       + t4062*t767));
+  dqdd_dqd[261] = t1308*t4057 - t4058*t1303 + t4059*t1305 + t1307*t4060 - t4061*t1306 - t4062*t1304 + t947*t4403
+      - t673*t4412;  // (14, 9)
+  dqdd_dqd[243] = t4412;  // (13, 9)
+  const double t4413 = -(t1018*t4103 + (t4099*t1241 + t4100*t1181 + t663*t4101 + t1078*t4102) + t4104*t767
+                         + t4404*t948);
+  dqdd_dqd[262] = t4099*t1308 - t4100*t1303 + t4101*t1305 + t1307*t4102 - t1306*t4103 - t1304*t4104 + t947*t4404
+      - t673*t4413;  // (14, 10)
+  dqdd_dqd[244] = t4413;  // (13, 10)
+  const double t4414 = -(t767*t4127 + (t1181*t4123 + t4122*t1241 + t663*t4124 + t1078*t4125 + t4126*t1018)
+                         + t4405*t948);
+  dqdd_dqd[263] = t4124*t1305 + (t4122*t1308 - t1303*t4123) + t1307*t4125 - t1306*t4126 - t1304*t4127 + t947*t4405
+      - t4414*t673;  // (14, 11)
+  dqdd_dqd[245] = t4414;  // (13, 11)
+  const double t4415 = -(t4295*t1078 + (t4293*t1181 + t4292*t1241 + t4294*t663) + t4296*t1018 + t4297*t767
+                         + t948*t4406);
+  dqdd_dqd[267] = t4292*t1308 - t4293*t1303 + t4294*t1305 + t4295*t1307 - t4296*t1306 - t1304*t4297 + t947*t4406
+      - t4415*t673;  // (14, 15)
+  dqdd_dqd[249] = t4415;  // (13, 15)
+  const double t4416 = -(t4339*t767 + (t4338*t1018 + (t4336*t663 + (t4334*t1241 + t1181*t4335) + t1078*t4337))
+                         + t4407*t948);
+  dqdd_dqd[268] = t1307*t4337 + (t1308*t4334 - t1303*t4335 + t4336*t1305) - t1306*t4338 - t1304*t4339 + t4407*t947
+      - t4416*t673;  // (14, 16)
+  const double t4417 = -(t1078*t4359 + (t1181*t4357 + t4356*t1241 + t663*t4358) + t4360*t1018 + t4361*t767
+                         + t4408*t948);
+  dqdd_dqd[269] = t1307*t4359 + (t4356*t1308 - t4357*t1303 + t4358*t1305) - t1306*t4360 - t1304*t4361 + t947*t4408
+      - t4417*t673;  // (14, 17)
+  dqdd_dqd[250] = t4416;  // (13, 16)
+  dqdd_dqd[251] = t4417;  // (13, 17)
+  const double t4418 = -(t407*t3961 + t1243*t3960 + t3962*t627 + t3963*t1081 + t1027*t3964 + t3965*t938);
+  dqdd_dqd[276] = t4418;  // (15, 6)
+  const double t4419 = -(t4003*t627 + (t1243*t4001 + t407*t4002) + t1081*t4004 + t4005*t1027 + t938*t4006);
+  dqdd_dqd[277] = t4419;  // (15, 7)
+  const double t4420 = -(t938*t4027 + (t627*t4024 + (t4022*t1243 + t407*t4023) + t1081*t4025 + t1027*t4026));
+  dqdd_dqd[278] = t4420;  // (15, 8)
+  const double t4421 = -(t4059*t627 + (t407*t4058 + t4057*t1243) + t1081*t4060 + t4061*t1027 + t4062*t938);
+  dqdd_dqd[279] = t4421;  // (15, 9)
+  const double t4422 = -(t4102*t1081 + (t4099*t1243 + t407*t4100 + t4101*t627) + t1027*t4103 + t938*t4104);
+  dqdd_dqd[280] = t4422;  // (15, 10)
+  const double t4423 = -(t4124*t627 + (t4122*t1243 + t407*t4123) + t1081*t4125 + t4126*t1027 + t938*t4127);
+  dqdd_dqd[281] = t4423;  // (15, 11)
+  const double t4424 = -(t4181*t627 + (t407*t4180 + t4179*t1243) + t1081*t4182 + t4183*t1027 + t938*t4184);
+  dqdd_dqd[282] = t4424;  // (15, 12)
+  const double t4425 = -(t4233*t938 + (t4228*t1243 + t407*t4229 + t4230*t627 + t4231*t1081 + t4232*t1027));
+  const double t4426 = -(t1081*t4258 + (t627*t4257 + (t407*t4256 + t4255*t1243)) + t4259*t1027 + t938*t4260);
+  dqdd_dqd[283] = t4425;  // (15, 13)
+  dqdd_dqd[284] = t4426;  // (15, 14)
+  const double t4427 = -(t3962*t956 + (t3960*t1251 + t1182*t3961) + t3963*t1082 + t1024*t3964 + t3965*t954
+                         + t509*t4418);
+  dqdd_dqd[312] = t3962*t1315 - (t1318*t3961 + t1319*t3960) + t3963*t1317 - t3964*t1316 - t3965*t1320 + t4418*t511
+      - t507*t4427;  // (17, 6)
+  dqdd_dqd[294] = t4427;  // (16, 6)
+  const double t4428 = -(t4006*t954 + (t4005*t1024 + (t4001*t1251 + t1182*t4002 + t4003*t956 + t1082*t4004))
+                         + t4419*t509);
+  dqdd_dqd[313] = t4003*t1315 - (t1319*t4001 + t1318*t4002) + t1317*t4004 - t4005*t1316 - t1320*t4006 + t4419*t511
+      - t507*t4428;  // (17, 7)
+  dqdd_dqd[295] = t4428;  // (16, 7)
+  const double t4429 = -(t1024*t4026 + (t1082*t4025 + (t956*t4024 + (t1182*t4023 + t4022*t1251))) + t954*t4027
+                         + t509*t4420);
+  dqdd_dqd[314] = t4420*t511 + (t1315*t4024 - (t1318*t4023 + t4022*t1319) + t4025*t1317 - t4026*t1316 - t1320*t4027)
+      - t4429*t507;  // (17, 8)
+  dqdd_dqd[296] = t4429;  // (16, 8)
+  const double t4430 = -(t4421*t509 + (t4059*t956 + (t1182*t4058 + t4057*t1251) + t1082*t4060 + t4061*t1024
+                                       + t4062*t954));
+  dqdd_dqd[315] = t4059*t1315 - (t1319*t4057 + t1318*t4058) + t1317*t4060 - t4061*t1316 - t4062*t1320 + t4421*t511
+      - t4430*t507;  // (17, 9)
+  dqdd_dqd[297] = t4430;  // (16, 9)
+  const double t4431 = -(t4422*t509 + (t4099*t1251 + t4100*t1182 + t956*t4101 + t4102*t1082 + t1024*t4103
+                                       + t4104*t954));
+  dqdd_dqd[316] = t4101*t1315 - (t4099*t1319 + t1318*t4100) + t4102*t1317 - t4103*t1316 - t4104*t1320 + t4422*t511
+      - t507*t4431;  // (17, 10)
+  dqdd_dqd[298] = t4431;  // (16, 10)
+  const double t4432 = -(t4122*t1251 + t1182*t4123 + t956*t4124 + t4125*t1082 + t4126*t1024 + t954*t4127 + t509*t4423);
+  dqdd_dqd[317] = t4124*t1315 - (t1318*t4123 + t4122*t1319) + t4125*t1317 - t4126*t1316 - t1320*t4127 + t4423*t511
+      - t4432*t507;  // (17, 11)
+  dqdd_dqd[299] = t4432;  // (16, 11)
+  const double t4433 = -(t1082*t4182 + (t4181*t956 + (t4179*t1251 + t1182*t4180)) + t4183*t1024 + t954*t4184
+                         + t509*t4424);
+  dqdd_dqd[318] = t4182*t1317 + (t4181*t1315 - (t1318*t4180 + t4179*t1319)) - t4183*t1316 - t1320*t4184 + t511*t4424
+      - t507*t4433;  // (17, 12)
+  dqdd_dqd[300] = t4433;  // (16, 12)
+  const double t4434 = -(t4231*t1082 + (t4230*t956 + (t4228*t1251 + t4229*t1182)) + t4232*t1024 + t4233*t954
+                         + t4425*t509);
+  dqdd_dqd[319] = t4230*t1315 - (t4229*t1318 + t4228*t1319) + t4231*t1317 - t4232*t1316 - t4233*t1320 + t4425*t511
+      - t4434*t507;  // (17, 13)
+  const double t4435 = -(t4255*t1251 + t1182*t4256 + t956*t4257 + t4258*t1082 + t4259*t1024 + t954*t4260 + t509*t4426);
+  dqdd_dqd[320] = t1315*t4257 - (t4255*t1319 + t1318*t4256) + t4258*t1317 - t4259*t1316 - t1320*t4260 + t4426*t511
+      - t4435*t507;  // (17, 14)
+  dqdd_dqd[301] = t4434;  // (16, 13)
+  dqdd_dqd[302] = t4435;  // (16, 14)
+  const double t4436 = t1239*t1255;
+  const double t4437 = -t4436;
+  Minv[1] = t4437;  // (0, 1)
+  Minv[18] = t4437;  // (1, 0)
+  const double t4438 = -t1222 + t1239*t1173;
+  const double t4439 = t4438*t1255;
+  Minv[2] = t4439;  // (0, 2)
+  const double t4440 = -t1147 + t1109*t1173;
+  const double t4441 = t1222*t1109 - t1220 - t1239*t4440;
+  const double t4442 = t4441*t1255;
+  const double t4443 = t1238*t4440 - t4442*t1239;
+  Minv[3] = t4442;  // (0, 3)
+  Minv[21] = t4443;  // (1, 3)
+  const double t4444 = -t1007 + t1109*t1059;
+  const double t4445 = t1147*t1059 - t1145 - t4444*t1173;
+  const double t4446 = (t1220*t1059 - t1214 - t1222*t4444 - t4445*t1239)*t1255;
+  const double t4447 = -t4446*t1239 + t1238*t4445;
+  const double t4448 = t4444*t1172 - t4446*t1222 - t4447*t1173;
+  Minv[4] = t4446;  // (0, 4)
+  Minv[22] = t4447;  // (1, 4)
+  Minv[40] = t4448;  // (2, 4)
+  const double t4449 = t995*t1059 - t1053;
+  const double t4450 = t1007*t995 - t766 - t4449*t1109;
+  const double t4451 = t995*t1145 - t1126 - t1147*t4449 - t4450*t1173;
+  const double t4452 = (t1214*t995 - t1211 - t4449*t1220 - t1222*t4450 - t4451*t1239)*t1255;
+  const double t4453 = -t1239*t4452 + t4451*t1238;
+  const double t4454 = t4450*t1172 - t1222*t4452 - t4453*t1173;
+  const double t4455 = t4449*t1099 - t1220*t4452 - t4453*t1147 - t4454*t1109;
+  Minv[5] = t4452;  // (0, 5)
+  Minv[23] = t4453;  // (1, 5)
+  Minv[41] = t4454;  // (2, 5)
+  Minv[59] = t4455;  // (3, 5)
+  const Pair t4456 = -t961 + t742*t995;
+  const Pair t4457 = t742*t1053 - t1040 - t4456*t1059;
+  const Pair t4458 = t766*t742 - t661 - t4456*t1007 - t4457*t1109;
+  const Pair t4459 = t742*t1126 - t986 - t4456*t1145 - t1147*t4457 - t4458*t1173;
+  const Pair t4460 = t742*t1211 - t59 - t1214*t4456 - t4457*t1220 - t4458*t1222 - t1239*t4459;
+  const Pair t4461 = t4460*t1255;
+  const Pair t4462 = t1238*t4459 - t4461*t1239;
+  const Pair t4463 = t4458*t1172 - t1222*t4461 - t4462*t1173;
+  const Pair t4464 = t1099*t4457 - t4461*t1220 - t1147*t4462 - t4463*t1109;
+  const Pair t4465 = t4456*t1006 - t1214*t4461 - t4462*t1145 - t4463*t1007 - t4464*t1059;
+  Minv[6] = t4461[0];  // (0, 6)
+  Minv[9] = t4461[1];  // (0, 9)
+  Minv[24] = t4462[0];  // (1, 6)
+  Minv[27] = t4462[1];  // (1, 9)
+  Minv[42] = t4463[0];  // (2, 6)
+  Minv[45] = t4463[1];  // (2, 9)
+  Minv[60] = t4464[0];  // (3, 6)
+  Minv[63] = t4464[1];  // (3, 9)
+  Minv[78] = t4465[0];  // (4, 6)
+  Minv[81] = t4465[1];  // (4, 9)
+  const Pair t4466 = t742*t40 - t696;
+  const Pair t4467 = t961*t40 - t958 - t4466*t995;
+  const Pair t4468 = t1040*t40 - t988 - t1053*t4466 - t4467*t1059;
+  const Pair t4469 = t661*t40 - t526 - t766*t4466 - t4467*t1007 - t4468*t1109;
+  const Pair t4470 = t986*t40 - t264 - t4466*t1126 - t4467*t1145 - t1147*t4468 - t4469*t1173;
+  const Pair t4471 = (t59*t40 - t29 - t4466*t1211 - t1214*t4467 - t4468*t1220 - t4469*t1222 - t1239*t4470)*t1255;
+  const Pair t4472 = -t4471*t1239 + t1238*t4470;
+  const Pair t4473 = t4469*t1172 - t4471*t1222 - t4472*t1173;
+  const Pair t4474 = t1099*t4468 - t4471*t1220 - t1147*t4472 - t4473*t1109;
+  const Pair t4475 = t4467*t1006 - t1214*t4471 - t4472*t1145 - t1007*t4473 - t4474*t1059;
+  const Pair t4476 = t4466*t765 - t4471*t1211 - t4472*t1126 - t766*t4473 - t4474*t1053 - t4475*t995;
+  Minv[7] = t4471[0];  // (0, 7)
+  Minv[10] = t4471[1];  // (0, 10)
+  Minv[25] = t4472[0];  // (1, 7)
+  Minv[28] = t4472[1];  // (1, 10)
+  Minv[43] = t4473[0];  // (2, 7)
+  Minv[46] = t4473[1];  // (2, 10)
+  Minv[61] = t4474[0];  // (3, 7)
+  Minv[64] = t4474[1];  // (3, 10)
+  Minv[79] = t4475[0];  // (4, 7)
+  Minv[82] = t4475[1];  // (4, 10)
+  Minv[97] = t4476[0];  // (5, 7)
+  Minv[100] = t4476[1];  // (5, 10)
+  const Pair t4477 = Pair{-k0, -k1};
+  const Pair t4478 = t22*t4477;
+  const Pair t4479 = Pair{k0, -k1};
+  const Pair t4480 = t4479*t14 - t4478*t40;
+  const Pair t4481 = t4477*t687 - t4478*t696 - t742*t4480;
+  const Pair t4482 = t688*t4477 - t4478*t958 - t4480*t961 - t4481*t995;
+  const Pair t4483 = t4479*t521 - t988*t4478 - t4480*t1040 - t1053*t4481 - t4482*t1059;
+  const Pair t4484 = t524 - t4478*t526 - t4480*t661 - t766*t4481 - t4482*t1007 - t4483*t1109;
+  const Pair t4485 = t4477*t262 - t4478*t264 - t986*t4480 - t4481*t1126 - t4482*t1145 - t1147*t4483 - t4484*t1173;
+  const Pair t4486 = t24 - t29*t4478 - t4480*t59 - t4481*t1211 - t1214*t4482 - t4483*t1220 - t1222*t4484 - t4485*t1239;
+  const Pair t4487 = t4486*t1255;
+  const Pair t4488 = t1238*t4485 - t4487*t1239;
+  const Pair t4489 = t4484*t1172 - t4487*t1222 - t4488*t1173;
+  const Pair t4490 = t4483*t1099 - t4487*t1220 - t1147*t4488 - t4489*t1109;
+  const Pair t4491 = t4482*t1006 - t1214*t4487 - t4488*t1145 - t4489*t1007 - t4490*t1059;
+  const Pair t4492 = t4481*t765 - t4487*t1211 - t4488*t1126 - t766*t4489 - t1053*t4490 - t4491*t995;
+  const Pair t4493 = t4480*t58 - t4487*t59 - t986*t4488 - t4489*t661 - t1040*t4490 - t4491*t961 - t742*t4492;
+  const Pair t4494 = t28*t4478 - t4487*t29 - t4488*t264 - t526*t4489 - t988*t4490 - t4491*t958 - t696*t4492 - t4493*t40;
+  const Pair t4495 = t4487*t24 + t23 - t263*t4488 + t524*t4489 + t987*t4490 - t4491*t957 - t691*t4492 + t39*t4493
+      - t4494*t25;
+  Minv[8] = t4487[0];  // (0, 8)
+  Minv[11] = t4487[1];  // (0, 11)
+  Minv[26] = t4488[0];  // (1, 8)
+  Minv[29] = t4488[1];  // (1, 11)
+  Minv[44] = t4489[0];  // (2, 8)
+  Minv[47] = t4489[1];  // (2, 11)
+  Minv[62] = t4490[0];  // (3, 8)
+  Minv[65] = t4490[1];  // (3, 11)
+  Minv[80] = t4491[0];  // (4, 8)
+  Minv[83] = t4491[1];  // (4, 11)
+  Minv[98] = t4492[0];  // (5, 8)
+  Minv[101] = t4492[1];  // (5, 11)
+  Minv[116] = t4493[0];  // (6, 8)
+  Minv[173] = t4493[1];  // (9, 11)
+  Minv[134] = t4494[0];  // (7, 8)
+  Minv[191] = t4494[1];  // (10, 11)
+  Minv[152] = t4495[0];  // (8, 8)
+  Minv[209] = t4495[1];  // (11, 11)
+  const Pair t4496 = -t971 + t995*t727;
+  const Pair t4497 = t1053*t727 - t1035 - t4496*t1059;
+  const Pair t4498 = t766*t727 - t626 - t4496*t1007 - t4497*t1109;
+  const Pair t4499 = t1126*t727 - t406 - t4496*t1145 - t1147*t4497 - t1173*t4498;
+  const Pair t4500 = t727*t1211 - t1195 - t1214*t4496 - t4497*t1220 - t1222*t4498 - t4499*t1239;
+  const Pair t4501 = t4500*t1255;
+  const Pair t4502 = t4499*t1238 - t4501*t1239;
+  const Pair t4503 = t4498*t1172 - t4501*t1222 - t4502*t1173;
+  const Pair t4504 = t1099*t4497 - t4501*t1220 - t1147*t4502 - t4503*t1109;
+  const Pair t4505 = t4496*t1006 - t1214*t4501 - t4502*t1145 - t4503*t1007 - t4504*t1059;
+  Minv[12] = t4501[0];  // (0, 12)
+  Minv[15] = t4501[1];  // (0, 15)
+  Minv[30] = t4502[0];  // (1, 12)
+  Minv[33] = t4502[1];  // (1, 15)
+  Minv[48] = t4503[0];  // (2, 12)
+  Minv[51] = t4503[1];  // (2, 15)
+  Minv[66] = t4504[0];  // (3, 12)
+  Minv[69] = t4504[1];  // (3, 15)
+  Minv[84] = t4505[0];  // (4, 12)
+  Minv[87] = t4505[1];  // (4, 15)
+  const Pair t4506 = -t714 + t727*t383;
+  const Pair t4507 = t971*t383 - t965 - t4506*t995;
+  const Pair t4508 = t1035*t383 - t1034 - t4506*t1053 - t4507*t1059;
+  const Pair t4509 = t626*t383 - t625 - t766*t4506 - t4507*t1007 - t4508*t1109;
+  const Pair t4510 = t406*t383 - t401 - t4506*t1126 - t4507*t1145 - t1147*t4508 - t4509*t1173;
+  const Pair t4511 = (t1195*t383 - t1186 - t4506*t1211 - t1214*t4507 - t4508*t1220 - t1222*t4509 - t1239*t4510)*t1255;
+  const Pair t4512 = -t4511*t1239 + t1238*t4510;
+  const Pair t4513 = t4509*t1172 - t1222*t4511 - t4512*t1173;
+  const Pair t4514 = t1099*t4508 - t4511*t1220 - t1147*t4512 - t4513*t1109;
+  const Pair t4515 = t4507*t1006 - t1214*t4511 - t4512*t1145 - t1007*t4513 - t4514*t1059;
+  const Pair t4516 = t4506*t765 - t4511*t1211 - t4512*t1126 - t766*t4513 - t1053*t4514 - t4515*t995;
+  Minv[13] = t4511[0];  // (0, 13)
+  Minv[16] = t4511[1];  // (0, 16)
+  Minv[31] = t4512[0];  // (1, 13)
+  Minv[34] = t4512[1];  // (1, 16)
+  Minv[49] = t4513[0];  // (2, 13)
+  Minv[52] = t4513[1];  // (2, 16)
+  Minv[67] = t4514[0];  // (3, 13)
+  Minv[70] = t4514[1];  // (3, 16)
+  Minv[85] = t4515[0];  // (4, 13)
+  Minv[88] = t4515[1];  // (4, 16)
+  Minv[103] = t4516[0];  // (5, 13)
+  Minv[106] = t4516[1];  // (5, 16)
+  const Pair t4517 = Pair{-k60, -k61};
+  const Pair t4518 = t350*t4517;
+  const Pair t4519 = t382 - t4518*t383;
+  const Pair t4520 = t706*t4517 - t714*t4518 - t4519*t727;
+  const Pair t4521 = t707*t4517 - t965*t4518 - t971*t4519 - t4520*t995;
+  const Pair t4522 = t1033 - t4518*t1034 - t1035*t4519 - t1053*t4520 - t4521*t1059;
+  const Pair t4523 = t619 - t625*t4518 - t626*t4519 - t766*t4520 - t4521*t1007 - t4522*t1109;
+  const Pair t4524 = t399*t4517 - t401*t4518 - t4519*t406 - t1126*t4520 - t4521*t1145 - t1147*t4522 - t4523*t1173;
+  const Pair t4525 = (Pair{k60, -k61}*t702 - t1186*t4518 - t4519*t1195 - t4520*t1211 - t4521*t1214 - t4522*t1220
+                      - t4523*t1222 - t4524*t1239)*t1255;
+  const Pair t4526 = -t4525*t1239 + t1238*t4524;
+  const Pair t4527 = t4523*t1172 - t1222*t4525 - t4526*t1173;
+  const Pair t4528 = t4522*t1099 - t4525*t1220 - t1147*t4526 - t4527*t1109;
+  const Pair t4529 = t4521*t1006 - t1214*t4525 - t4526*t1145 - t1007*t4527 - t4528*t1059;
+  const Pair t4530 = t765*t4520 - t4525*t1211 - t4526*t1126 - t766*t4527 - t1053*t4528 - t4529*t995;
+  const Pair t4531 = t397*t4519 - t4525*t1195 - t4526*t406 - t626*t4527 - t1035*t4528 - t971*t4529 - t4530*t727;
+  const Pair t4532 = t354*t4518 - t1186*t4525 - t401*t4526 - t625*t4527 - t4528*t1034 - t965*t4529 - t714*t4530
+      - t4531*t383;
+  const Pair t4533 = t4525*t1185 + t351 - t400*t4526 + t619*t4527 + t4528*t1033 - t964*t4529 - t4530*t708 + t4531*t382
+      - t352*t4532;
+  Minv[14] = t4525[0];  // (0, 14)
+  Minv[17] = t4525[1];  // (0, 17)
+  Minv[32] = t4526[0];  // (1, 14)
+  Minv[35] = t4526[1];  // (1, 17)
+  Minv[50] = t4527[0];  // (2, 14)
+  Minv[53] = t4527[1];  // (2, 17)
+  Minv[68] = t4528[0];  // (3, 14)
+  Minv[71] = t4528[1];  // (3, 17)
+  Minv[86] = t4529[0];  // (4, 14)
+  Minv[89] = t4529[1];  // (4, 17)
+  Minv[104] = t4530[0];  // (5, 14)
+  Minv[107] = t4530[1];  // (5, 17)
+  Minv[230] = t4531[0];  // (12, 14)
+  Minv[287] = t4531[1];  // (15, 17)
+  Minv[248] = t4532[0];  // (13, 14)
+  Minv[305] = t4532[1];  // (16, 17)
+  Minv[266] = t4533[0];  // (14, 14)
+  Minv[323] = t4533[1];  // (17, 17)
+  const double t4534 = t4436*t1239 + t1238;
+  Minv[19] = t4534;  // (1, 1)
+  const double t4535 = -t4439*t1239 - t1238*t1173;
+  Minv[20] = t4535;  // (1, 2)
+  const double t4536 = t4436*t1173 - t1222*t1255;
+  Minv[36] = t4536;  // (2, 0)
+  const double t4537 = -t4534*t1173 + t1222*t4436;
+  Minv[37] = t4537;  // (2, 1)
+  const double t4538 = t1172 - t4439*t1222 - t4535*t1173;
+  Minv[38] = t4538;  // (2, 2)
+  const double t4539 = -(t1222*t4442 + t1109*t1172 + t4443*t1173);
+  Minv[39] = t4539;  // (2, 3)
+  const double t4540 = t1147*t4436 - t1220*t1255 - t4536*t1109;
+  Minv[54] = t4540;  // (3, 0)
+  const double t4541 = t4436*t1220 - t1147*t4534 - t4537*t1109;
+  Minv[55] = t4541;  // (3, 1)
+  const double t4542 = -(t1147*t4535 + t4439*t1220 + t4538*t1109);
+  Minv[56] = t4542;  // (3, 2)
+  const double t4543 = t1099 - t4442*t1220 - t1147*t4443 - t4539*t1109;
+  Minv[57] = t4543;  // (3, 3)
+  const double t4544 = -(t1099*t1059 + t4446*t1220 + t1147*t4447 + t4448*t1109);
+  Minv[58] = t4544;  // (3, 4)
+  const double t4545 = t4436*t1145 - t1214*t1255 - t4536*t1007 - t4540*t1059;
+  Minv[72] = t4545;  // (4, 0)
+  const double t4546 = t1214*t4436 - t4534*t1145 - t4537*t1007 - t4541*t1059;
+  Minv[73] = t4546;  // (4, 1)
+  const double t4547 = -(t1059*t4542 + (t4535*t1145 + t4439*t1214 + t1007*t4538));
+  Minv[74] = t4547;  // (4, 2)
+  const double t4548 = -(t4543*t1059 + (t4443*t1145 + t1214*t4442 + t4539*t1007));
+  Minv[75] = t4548;  // (4, 3)
+  const double t4549 = t1006 - t1214*t4446 - t4447*t1145 - t1007*t4448 - t4544*t1059;
+  Minv[76] = t4549;  // (4, 4)
+  const double t4550 = -(t4454*t1007 + (t4453*t1145 + (t1214*t4452 + t995*t1006)) + t4455*t1059);
+  Minv[77] = t4550;  // (4, 5)
+  const double t4551 = t1126*t4436 - t1211*t1255 - t766*t4536 - t1053*t4540 - t4545*t995;
+  Minv[90] = t4551;  // (5, 0)
+  const double t4552 = t4436*t1211 - t4534*t1126 - t766*t4537 - t4541*t1053 - t4546*t995;
+  Minv[91] = t4552;  // (5, 1)
+  const double t4553 = -(t766*t4538 + (t1126*t4535 + t4439*t1211) + t1053*t4542 + t4547*t995);
+  Minv[92] = t4553;  // (5, 2)
+  const double t4554 = -(t4442*t1211 + t1126*t4443 + t4539*t766 + t4543*t1053 + t4548*t995);
+  Minv[93] = t4554;  // (5, 3)
+  const double t4555 = -(t4446*t1211 + t1126*t4447 + t766*t4448 + t1053*t4544 + t4549*t995);
+  Minv[94] = t4555;  // (5, 4)
+  const double t4556 = t765 - t1211*t4452 - t4453*t1126 - t766*t4454 - t1053*t4455 - t4550*t995;
+  Minv[95] = t4556;  // (5, 5)
+  const Pair t4557 = -(t742*t765 + t4461*t1211 + t4462*t1126 + t766*t4463 + t1053*t4464 + t4465*t995);
+  Minv[96] = t4557[0];  // (5, 6)
+  Minv[99] = t4557[1];  // (5, 9)
+  const Pair t4558 = -(t766*t4503 + (t765*t727 + t4501*t1211 + t4502*t1126) + t1053*t4504 + t4505*t995);
+  Minv[102] = t4558[0];  // (5, 12)
+  Minv[105] = t4558[1];  // (5, 15)
+  const Pair t4559 = t986*t4436 - t59*t1255 - t4536*t661 - t4540*t1040 - t961*t4545 - t742*t4551;
+  Minv[108] = t4559[0];  // (6, 0)
+  Minv[162] = t4559[1];  // (9, 0)
+  const Pair t4560 = t59*t4436 - t4534*t986 - t4537*t661 - t4541*t1040 - t4546*t961 - t742*t4552;
+  Minv[109] = t4560[0];  // (6, 1)
+  Minv[163] = t4560[1];  // (9, 1)
+  const Pair t4561 = -(t661*t4538 + (t4439*t59 + t986*t4535) + t1040*t4542 + t4547*t961 + t742*t4553);
+  Minv[110] = t4561[0];  // (6, 2)
+  Minv[164] = t4561[1];  // (9, 2)
+  const Pair t4562 = -(t4543*t1040 + (t4539*t661 + (t986*t4443 + t59*t4442)) + t4548*t961 + t742*t4554);
+  Minv[111] = t4562[0];  // (6, 3)
+  Minv[165] = t4562[1];  // (9, 3)
+  const Pair t4563 = -(t4544*t1040 + (t4446*t59 + t986*t4447 + t661*t4448) + t961*t4549 + t742*t4555);
+  Minv[112] = t4563[0];  // (6, 4)
+  Minv[166] = t4563[1];  // (9, 4)
+  const Pair t4564 = -(t4453*t986 + t59*t4452 + t4454*t661 + t1040*t4455 + t4550*t961 + t742*t4556);
+  Minv[113] = t4564[0];  // (6, 5)
+  Minv[167] = t4564[1];  // (9, 5)
+  const Pair t4565 = t58 - t59*t4461 - t4462*t986 - t4463*t661 - t4464*t1040 - t4465*t961 - t742*t4557;
+  const Pair t4566 = -(t58*t40 + t4471*t59 + t986*t4472 + t661*t4473 + t4474*t1040 + t4475*t961 + t742*t4476);
+  const Pair t4567 = t28 - t4471*t29 - t4472*t264 - t526*t4473 - t988*t4474 - t4475*t958 - t696*t4476 - t4566*t40;
+  Minv[114] = t4565[0];  // (6, 6)
+  Minv[115] = t4566[0];  // (6, 7)
+  Minv[133] = t4567[0];  // (7, 7)
+  Minv[171] = t4565[1];  // (9, 9)
+  Minv[172] = t4566[1];  // (9, 10)
+  const Pair t4568 = t524*t4473 + (t4471*t24 - t263*t4472) + t4474*t987 - t4475*t957 - t691*t4476 + t39*t4566
+      - t4567*t25;
+  Minv[190] = t4567[1];  // (10, 10)
+  Minv[151] = t4568[0];  // (8, 7)
+  Minv[208] = t4568[1];  // (11, 10)
+  const Pair t4569 = Pair{s_FR_KFE, s_FL_KFE};
+  const Pair t4570 = t4569*k4;
+  const Pair t4571 = Pair{c_FR_HFE, c_FL_HFE};
+  const Pair t4572 = t4570*t4571;
+  const Pair t4573 = Pair{s_FR_HFE, s_FL_HFE};
+  const Pair t4574 = Pair{c_FR_KFE, c_FL_KFE};
+  const Pair t4575 = Pair{k3, k2};
+  const Pair t4576 = (t4573*t4574 + t4569*t4571)*t4575;
+  const Pair t4577 = t4574*k4;
+  const Pair t4578 = t4576*Pair{-k6, k5} + t4577*t4573;
+  const Pair t4579 = t4572 + t4578;
+  const Pair t4580 = t42*t4579;
+  const Pair t4581 = Pair{k1, k0};
+  const Pair t4582 = Pair{s_FR_HAA, s_FL_HAA};
+  const Pair t4583 = Pair{k13, k12};
+  const Pair t4584 = Pair{k11, k10} + t4574*t4583;
+  const Pair t4585 = Pair{k46, k32};
+  const Pair t4586 = t4584 + t4576*t4585;
+  const Pair t4587 = Pair{k45, k31};
+  const Pair t4588 = Pair{-k3, -k2}*t4574*t4571 + t4573*t4575*t4569;
+  const Pair t4589 = Pair{k6, k5};
+  const Pair t4590 = Pair{c_FR_HFE, -c_FL_HFE};
+  const Pair t4591 = Pair{s_FR_HFE, -s_FL_HFE};
+  const Pair t4592 = t4588*t4589 + (t4577*t4590 - t4570*t4591);
+  const Pair t4593 = Pair{c_FR_HAA, c_FL_HAA};
+  const Pair t4594 = t4582*t4586 + t4587*t4588 + t4592*t4593;
+  const Pair t4595 = -t4592*t4582 + t4586*t4593;
+  const Pair t4596 = t4581*t4594;
+  const Pair t4597 = t4569*t4575 + Pair{k9, k8};
+  const Pair t4598 = k7 + t4574*t4575;
+  const Pair t4599 = -t4597*t4573 + t4598*t4571;
+  const Pair t4600 = t4598*t4573 + t4597*t4571;
+  const Pair t4601 = Pair{k75, k74};
+  const Pair t4602 = t4599*t4593 + t4582*t4601;
+  const Pair t4603 = t4569*t4569;
+  const Pair t4604 = Pair{k26, k29};
+  const Pair t4605 = (t4574*t4604 + t4583)*t4569 + Pair{k28, k27};
+  const Pair t4606 = t4605*t4573;
+  const Pair t4607 = Pair{k26, k25};
+  const Pair t4608 = t4607*(t4574*t4574) + (Pair{k24, k23} + t4574*Pair{k16, -k22});
+  const Pair t4609 = (-t4605*t4590 + t4607*t4573*t4603)*t4591 + (-(-t4590*t4608 + t4606)*t4571 + k30);
+  const Pair t4610 = -t4573*(t4603*(t4604*t4571) + t4606) + (t4608*t4591 + t4605*t4571)*t4571;
+  const Pair t4611 = Pair{k17, k4};
+  const Pair t4612 = t4611*t4569 + Pair{k21, k20};
+  const Pair t4613 = Pair{k19, k18};
+  const Pair t4614 = t4611*t4574 + t4613;
+  const Pair t4615 = k14 + Pair{k16, k15}*t4574;
+  const Pair t4616 = (t4600*t4589 + t4571*t4612) + t4573*t4614;
+  const Pair t4617 = t4599*t4589 + (t4614*t4571 - t4573*t4612);
+  const Pair t4618 = t4616 + Pair{k89, k49};
+  const Pair t4619 = -t4584*(t4584*t4581) + t4615;
+  const Pair t4620 = t4615 + t4600*t4585;
+  const Pair t4621 = 1.0/t4619;
+  const Pair t4622 = Pair{k1, -k0};
+  const Pair t4623 = t4621*(-t4584*(t4579*t4622) - t4616);
+  const Pair t4624 = t4619*t4623;
+  const Pair t4625 = (t4599*Pair{-k45, -k31} - t4617*t4593 + t4582*t4620 - t4584*t4596)*t4621;
+  const Pair t4626 = 1.0/(t4609 - t4581*t4579*t4579 - t4624*t4623);
+  const Pair t4627 = -(t4580*t4596 + (t4602*t4585 + t4610*t4593 + t4582*t4618) + t4624*t4625)*t4626;
+  const Pair t4628 = t4581*t4588;
+  const Pair t4629 = (t4599 + t4584*t4628)*t4621;
+  const Pair t4630 = (t4579*(t4588*t4622) - t4624*t4629)*t4626;
+  const Pair t4631 = -t4582*t4599 + t4601*t4593;
+  const Pair t4632 = t4595*t4581;
+  const Pair t4633 = (t4620*t4593 + t4617*t4582 - t4584*t4632)*t4621;
+  const Pair t4634 = -((t4631*t4585 + t4618*t4593 - t4610*t4582) + t4580*t4632 + t4624*t4633)*t4626;
+  const Pair t4635 = -t4634 + t4627*t995;
+  const Pair t4636 = t4576*t4593;
+  const Pair t4637 = t4572 + t4578 + Pair{-k45, k31}*t4636;
+  const Pair t4638 = (-t4584*(t4622*t4637) - (t4616 + t4587*t4593*t4600))*t4621;
+  const Pair t4639 = t4626*(t4587*t4631 - t4581*t4637*t4579 + t4609 - t4624*t4638);
+  const Pair t4640 = t4582*t4576;
+  const Pair t4641 = (-t4584*(t4640*t4581) + t4582*t4600)*t4621;
+  const Pair t4642 = t4636*t4581;
+  const Pair t4643 = t4621*(t4584*t4642 - t4600*t4593);
+  const Pair t4644 = (t4636*t4622*t4579 + t4631 - t4624*t4643)*t4626;
+  const Pair t4645 = -(t4602 + t4640*t4622*t4579 + t4624*t4641)*t4626;
+  const Pair t4646 = t1053*t4627 - t4639 - t4635*t1059;
+  const Pair t4647 = t766*t4627 - t4644 - t1007*t4635 - t4646*t1109;
+  const Pair t4648 = t1126*t4627 - t4645 - t4635*t1145 - t1147*t4646 - t4647*t1173;
+  const Pair t4649 = t4627*t1211 - t4630 - t1214*t4635 - t4646*t1220 - t4647*t1222 - t1239*t4648;
+  const Pair t4650 = t4649*t1255;
+  const Pair t4651 = -t4650*t1239 + t1238*t4648;
+  const Pair t4652 = t4647*t1172 - t4650*t1222 - t1173*t4651;
+  const Pair t4653 = t1099*t4646 - t4650*t1220 - t1147*t4651 - t1109*t4652;
+  const Pair t4654 = t4635*t1006 - t4650*t1214 - t4651*t1145 - t1007*t4652 - t1059*t4653;
+  const Pair t4655 = -(t1126*t4651 + (t4650*t1211 + t4627*t765) + t766*t4652 + t1053*t4653 + t4654*t995);
+  const Pair t4656 = -(t986*t4651 + t4650*t59 + t661*t4652 + t1040*t4653 + t961*t4654 + t742*t4655);
+  Minv[117] = t4656[0];  // (6, 9)
+  Minv[168] = t4656[1];  // (9, 6)
+  const Pair t4657 = -t4625 + t4627*t4623;
+  const Pair t4658 = t4623*t4634 - t4633 - t4657*t995;
+  const Pair t4659 = t4639*t4623 - t4638 - t4657*t1053 - t4658*t1059;
+  const Pair t4660 = t4644*t4623 - t4643 - t4657*t766 - t1007*t4658 - t4659*t1109;
+  const Pair t4661 = t4645*t4623 - t4641 - t4657*t1126 - t4658*t1145 - t1147*t4659 - t4660*t1173;
+  const Pair t4662 = t4623*t4630 - t4629 - t4657*t1211 - t1214*t4658 - t4659*t1220 - t1222*t4660 - t4661*t1239;
+  const Pair t4663 = t4662*t1255;
+  const Pair t4664 = -t4663*t1239 + t4661*t1238;
+  const Pair t4665 = t4660*t1172 - t1222*t4663 - t4664*t1173;
+  const Pair t4666 = t4659*t1099 - t4663*t1220 - t1147*t4664 - t4665*t1109;
+  const Pair t4667 = t4658*t1006 - t1214*t4663 - t4664*t1145 - t4665*t1007 - t4666*t1059;
+  const Pair t4668 = t4657*t765 - t4663*t1211 - t1126*t4664 - t766*t4665 - t4666*t1053 - t4667*t995;
+  const Pair t4669 = -(t742*t4668 + (t59*t4663 + t986*t4664 + t4665*t661 + t4666*t1040 + t961*t4667));
+  Minv[118] = t4669[0];  // (6, 10)
+  Minv[169] = t4669[1];  // (9, 7)
+  const Pair t4670 = Pair{-k1, -k0};
+  const Pair t4671 = t4584*t4670;
+  const Pair t4672 = Pair{-k1, k0};
+  const Pair t4673 = -t4671*t4623 + t4672*t4579;
+  const Pair t4674 = t4670*t4594 - t4671*t4625 - t4627*t4673;
+  const Pair t4675 = t4595*t4670 - t4671*t4633 - t4673*t4634 - t4674*t995;
+  const Pair t4676 = t4672*t4637 - t4638*t4671 - t4639*t4673 - t1053*t4674 - t1059*t4675;
+  const Pair t4677 = t4642 - t4671*t4643 - t4644*t4673 - t766*t4674 - t1007*t4675 - t4676*t1109;
+  const Pair t4678 = t4640*t4670 - t4641*t4671 - t4645*t4673 - t4674*t1126 - t1145*t4675 - t1147*t4676 - t4677*t1173;
+  const Pair t4679 = (t4628 - t4629*t4671 - t4630*t4673 - t4674*t1211 - t1214*t4675 - t4676*t1220 - t1222*t4677
+                      - t1239*t4678)*t1255;
+  const Pair t4680 = -t4679*t1239 + t1238*t4678;
+  const Pair t4681 = t4677*t1172 - t1222*t4679 - t4680*t1173;
+  const Pair t4682 = t1099*t4676 - t4679*t1220 - t1147*t4680 - t4681*t1109;
+  const Pair t4683 = t1006*t4675 - t1214*t4679 - t4680*t1145 - t4681*t1007 - t4682*t1059;
+  const Pair t4684 = t4674*t765 - t4679*t1211 - t1126*t4680 - t766*t4681 - t1053*t4682 - t4683*t995;
+  const Pair t4685 = -(t661*t4681 + (t59*t4679 + t986*t4680) + t1040*t4682 + t961*t4683 + t742*t4684);
+  Minv[119] = t4685[0];  // (6, 11)
+  Minv[170] = t4685[1];  // (9, 8)
+  const Pair t4686 = -(t4502*t986 + t59*t4501 + t4503*t661 + t4504*t1040 + t961*t4505 + t742*t4558);
+  Minv[120] = t4686[0];  // (6, 12)
+  Minv[177] = t4686[1];  // (9, 15)
+  const Pair t4687 = -(t986*t4512 + t59*t4511 + t661*t4513 + t4514*t1040 + t961*t4515 + t742*t4516);
+  Minv[121] = t4687[0];  // (6, 13)
+  Minv[178] = t4687[1];  // (9, 16)
+  const Pair t4688 = -(t4528*t1040 + (t661*t4527 + (t4526*t986 + t59*t4525)) + t4529*t961 + t742*t4530);
+  Minv[122] = t4688[0];  // (6, 14)
+  Minv[179] = t4688[1];  // (9, 17)
+  const Pair t4689 = Pair{c_HR_HFE, c_HL_HFE};
+  const Pair t4690 = Pair{s_HR_KFE, s_HL_KFE};
+  const Pair t4691 = Pair{c_HR_KFE, c_HL_KFE};
+  const Pair t4692 = t4691*t4611 + t4613;
+  const Pair t4693 = Pair{k69, k68} + t4690*t4611;
+  const Pair t4694 = Pair{k59, k58};
+  const Pair t4695 = t4690*(t4691*k29 + t4694) + Pair{k71, k70};
+  const Pair t4696 = Pair{k57, k56} + t4691*t4694;
+  const Pair t4697 = Pair{s_HR_HFE, s_HL_HFE};
+  const Pair t4698 = k25*(t4691*t4691) + (k23 + Pair{-k73, -k72}*t4691);
+  const Pair t4699 = t4690*t4690;
+  const Pair t4700 = -t4689*(t4695*t4697 + t4689*t4698) + (k30 - (t4699*(k25*t4697) + t4695*t4689)*t4697);
+  const Pair t4701 = Pair{k67, k66};
+  const Pair t4702 = Pair{k65, k64} + t4690*t4701;
+  const Pair t4703 = k7 + t4691*t4701;
+  const Pair t4704 = t4701*(t4691*t4697 + t4690*t4689);
+  const Pair t4705 = t4702*t4689 + t4703*t4697;
+  const Pair t4706 = Pair{k63, k62};
+  const Pair t4707 = (t4705*t4706 + t4693*t4689) + t4692*t4697;
+  const Pair t4708 = Pair{k61, k60};
+  const Pair t4709 = t4690*k4;
+  const Pair t4710 = t4690*Pair{-k67, k66}*t4697 + t4691*Pair{k67, -k66}*t4689;
+  const Pair t4711 = Pair{c_HR_HFE, -c_HL_HFE};
+  const Pair t4712 = -t4709*t4711 + t4704*t4706;
+  const Pair t4713 = (t4706*t4710 + (t4689*(t4691*k17) + t4709*t4697))*t42;
+  const Pair t4714 = t4691*Pair{k17, -k17}*t4697;
+  const Pair t4715 = t4691*Pair{k55, k54} + k14;
+  const Pair t4716 = t4712 + t4714;
+  const Pair t4717 = t4708*t4716;
+  const Pair t4718 = t4715 - t4696*(t4708*t4696);
+  const Pair t4719 = 1.0/t4718;
+  const Pair t4720 = (-t4707 + t4696*t4717)*t4719;
+  const Pair t4721 = t4720*t4718;
+  const Pair t4722 = 1.0/(t4700 - t4716*t4717 - t4721*t4720);
+  const Pair t4723 = Pair{s_HR_HFE, -s_HL_HFE};
+  const Pair t4724 = (t4695*t4723 + t4699*(t4689*Pair{k29, k25}))*t4697 - (-t4723*t4698 + t4695*t4711)*t4689;
+  const Pair t4725 = t4703*t4711 - t4702*t4723;
+  const Pair t4726 = t42*(t4692*t4711 - t4693*t4723 + t4725*t4706);
+  const Pair t4727 = Pair{c_HR_HAA, c_HL_HAA};
+  const Pair t4728 = Pair{-k77, k85};
+  const Pair t4729 = Pair{k78, k86};
+  const Pair t4730 = t4705*t4729 + t4715;
+  const Pair t4731 = t4696 + t4729*t4704;
+  const Pair t4732 = Pair{s_HR_HAA, s_HL_HAA};
+  const Pair t4733 = t4728*t4710 + t4731*t4732 - t4727*t4713;
+  const Pair t4734 = t4731*t4727 + t4732*t4713;
+  const Pair t4735 = t4708*t4733;
+  const Pair t4736 = (t4730*t4732 + t4728*t4725 - t4726*t4727 - t4696*t4735)*t4719;
+  const Pair t4737 = Pair{k82, k92} + t4707;
+  const Pair t4738 = Pair{c_HR_HAA, -c_HL_HAA};
+  const Pair t4739 = t4738*t4725 + t4601*t4732;
+  const Pair t4740 = t4722*(t4735*t4716 - (t4737*t4732 + t4729*t4739 - t4724*t4738) - t4721*t4736);
+  const Pair t4741 = t42*t4725;
+  const Pair t4742 = t4601*t4727 - t4741*t4732;
+  const Pair t4743 = t4708*t4734;
+  const Pair t4744 = (t4726*t4732 + t4730*t4727 - t4696*t4743)*t4719;
+  const Pair t4745 = (t4743*t4716 - (t4742*t4729 + t4737*t4727 + t4724*t42*t4732) - t4721*t4744)*t4722;
+  const Pair t4746 = t4740*t995 - t4745;
+  const Pair t4747 = t4708*t4710;
+  const Pair t4748 = (-t42*t4696*t4747 + t4741)*t4719;
+  const Pair t4749 = (-t4721*t4748 + t42*t4716*t4747)*t4722;
+  const Pair t4750 = Pair{k77, k85};
+  const Pair t4751 = t4750*t4727;
+  const Pair t4752 = t4708*(t4712 + (t4751*t4704 + t4714));
+  const Pair t4753 = (-(t4705*t4751 + t4707) + t4696*t4752)*t4719;
+  const Pair t4754 = (t4700 + (t4742*t4750 - t4752*t4716) - t4721*t4753)*t4722;
+  const Pair t4755 = t4708*t4704;
+  const Pair t4756 = t4740*t1053 - t4754 - t4746*t1059;
+  const Pair t4757 = t4755*t4732;
+  const Pair t4758 = t4755*t4727;
+  const Pair t4759 = (-t4705*t4727 + t4758*t4696)*t4719;
+  const Pair t4760 = (t4705*t4732 - t4696*t4757)*t4719;
+  const Pair t4761 = t4722*(t4757*t4716 - t4739 - t4721*t4760);
+  const Pair t4762 = (t4742 - t4758*t4716 - t4721*t4759)*t4722;
+  const Pair t4763 = t4740*t766 - t4762 - t1007*t4746 - t4756*t1109;
+  const Pair t4764 = t4740*t1126 - t4761 - t4746*t1145 - t1147*t4756 - t4763*t1173;
+  const Pair t4765 = t4740*t1211 - t4749 - t1214*t4746 - t4756*t1220 - t4763*t1222 - t4764*t1239;
+  const Pair t4766 = t4765*t1255;
+  const Pair t4767 = -t4766*t1239 + t1238*t4764;
+  const Pair t4768 = t4763*t1172 - t4766*t1222 - t4767*t1173;
+  const Pair t4769 = t1099*t4756 - t4766*t1220 - t1147*t4767 - t4768*t1109;
+  const Pair t4770 = t4746*t1006 - t1214*t4766 - t4767*t1145 - t4768*t1007 - t4769*t1059;
+  const Pair t4771 = -(t1126*t4767 + (t4766*t1211 + t4740*t765) + t766*t4768 + t4769*t1053 + t4770*t995);
+  const Pair t4772 = -(t4766*t59 + t986*t4767 + t4768*t661 + t4769*t1040 + t4770*t961 + t742*t4771);
+  Minv[123] = t4772[0];  // (6, 15)
+  Minv[174] = t4772[1];  // (9, 12)
+  const Pair t4773 = -t4736 + t4720*t4740;
+  const Pair t4774 = t4720*t4745 - t4744 - t4773*t995;
+  const Pair t4775 = t4720*t4754 - t4753 - t1053*t4773 - t4774*t1059;
+  const Pair t4776 = t4720*t4762 - t4759 - t766*t4773 - t4774*t1007 - t4775*t1109;
+  const Pair t4777 = t4720*t4761 - t4760 - t1126*t4773 - t4774*t1145 - t1147*t4775 - t4776*t1173;
+  const Pair t4778 = (t4720*t4749 - t4748 - t4773*t1211 - t1214*t4774 - t4775*t1220 - t4776*t1222 - t4777*t1239)*t1255;
+  const Pair t4779 = -t4778*t1239 + t1238*t4777;
+  const Pair t4780 = t4776*t1172 - t1222*t4778 - t4779*t1173;
+  const Pair t4781 = t1099*t4775 - t4778*t1220 - t4779*t1147 - t1109*t4780;
+  const Pair t4782 = t4774*t1006 - t1214*t4778 - t4779*t1145 - t1007*t4780 - t4781*t1059;
+  const Pair t4783 = t765*t4773 - t4778*t1211 - t4779*t1126 - t766*t4780 - t1053*t4781 - t995*t4782;
+  const Pair t4784 = -(t742*t4783 + (t961*t4782 + (t661*t4780 + (t59*t4778 + t4779*t986) + t4781*t1040)));
+  Minv[124] = t4784[0];  // (6, 16)
+  Minv[175] = t4784[1];  // (9, 13)
+  const Pair t4785 = Pair{-k61, -k60};
+  const Pair t4786 = t4696*t4785;
+  const Pair t4787 = -t4720*t4786 + t4717;
+  const Pair t4788 = t4785*t4733 - t4736*t4786 - t4740*t4787;
+  const Pair t4789 = t4785*t4734 - t4786*t4744 - t4787*t4745 - t995*t4788;
+  const Pair t4790 = t4752 - t4786*t4753 - t4787*t4754 - t1053*t4788 - t4789*t1059;
+  const Pair t4791 = t4758 - t4786*t4759 - t4787*t4762 - t766*t4788 - t4789*t1007 - t4790*t1109;
+  const Pair t4792 = t4704*(t4785*t4732) - t4760*t4786 - t4761*t4787 - t1126*t4788 - t4789*t1145 - t1147*t4790
+      - t4791*t1173;
+  const Pair t4793 = t4710*Pair{-k61, k60} - t4786*t4748 - t4749*t4787 - t4788*t1211 - t1214*t4789 - t4790*t1220
+      - t1222*t4791 - t4792*t1239;
+  const Pair t4794 = t4793*t1255;
+  const Pair t4795 = t4792*t1238 - t1239*t4794;
+  const Pair t4796 = t4791*t1172 - t1222*t4794 - t4795*t1173;
+  const Pair t4797 = t1099*t4790 - t4794*t1220 - t1147*t4795 - t4796*t1109;
+  const Pair t4798 = t4789*t1006 - t1214*t4794 - t4795*t1145 - t4796*t1007 - t1059*t4797;
+  const Pair t4799 = t765*t4788 - t1211*t4794 - t1126*t4795 - t766*t4796 - t1053*t4797 - t4798*t995;
+  const Pair t4800 = -(t986*t4795 + t59*t4794 + t4796*t661 + t1040*t4797 + t961*t4798 + t742*t4799);
+  Minv[125] = t4800[0];  // (6, 17)
+  Minv[176] = t4800[1];  // (9, 14)
+  const Pair t4801 = t264*t4436 - t29*t1255 - t4536*t526 - t988*t4540 - t4545*t958 - t696*t4551 - t4559*t40;
+  const Pair t4802 = t4559*t39 + (t24*t1255 + t263*t4436 + t4536*t524 + t987*t4540 - t957*t4545 - t4551*t691)
+      - t4801*t25;
+  Minv[126] = t4801[0];  // (7, 0)
+  Minv[180] = t4801[1];  // (10, 0)
+  Minv[144] = t4802[0];  // (8, 0)
+  Minv[198] = t4802[1];  // (11, 0)
+  const Pair t4803 = t29*t4436 - t4534*t264 - t526*t4537 - t988*t4541 - t4546*t958 - t696*t4552 - t4560*t40;
+  const Pair t4804 = t4541*t987 + (t524*t4537 - (t24*t4436 + t263*t4534)) - t4546*t957 - t691*t4552 + t39*t4560
+      - t25*t4803;
+  Minv[127] = t4803[0];  // (7, 1)
+  Minv[181] = t4803[1];  // (10, 1)
+  Minv[145] = t4804[0];  // (8, 1)
+  Minv[199] = t4804[1];  // (11, 1)
+  const Pair t4805 = -(t696*t4553 + (t4547*t958 + (t4535*t264 + t4439*t29 + t526*t4538 + t988*t4542)) + t4561*t40);
+  const Pair t4806 = t4439*t24 - t263*t4535 + t524*t4538 + t987*t4542 - t4547*t957 - t691*t4553 + t39*t4561 - t25*t4805;
+  Minv[128] = t4805[0];  // (7, 2)
+  Minv[182] = t4805[1];  // (10, 2)
+  Minv[146] = t4806[0];  // (8, 2)
+  Minv[200] = t4806[1];  // (11, 2)
+  const Pair t4807 = -(t4539*t526 + (t4443*t264 + t29*t4442) + t988*t4543 + t4548*t958 + t696*t4554 + t4562*t40);
+  const Pair t4808 = t39*t4562 + (t24*t4442 - t263*t4443 + t4539*t524 + t4543*t987 - t4548*t957 - t691*t4554)
+      - t25*t4807;
+  Minv[129] = t4807[0];  // (7, 3)
+  Minv[183] = t4807[1];  // (10, 3)
+  Minv[147] = t4808[0];  // (8, 3)
+  Minv[201] = t4808[1];  // (11, 3)
+  const Pair t4809 = -(t526*t4448 + (t29*t4446 + t264*t4447) + t988*t4544 + t4549*t958 + t696*t4555 + t4563*t40);
+  const Pair t4810 = t4446*t24 - t263*t4447 + t524*t4448 + t987*t4544 - t957*t4549 - t691*t4555 + t39*t4563 - t25*t4809;
+  Minv[130] = t4809[0];  // (7, 4)
+  Minv[184] = t4809[1];  // (10, 4)
+  Minv[148] = t4810[0];  // (8, 4)
+  Minv[202] = t4810[1];  // (11, 4)
+  const Pair t4811 = -(t4564*t40 + (t696*t4556 + (t29*t4452 + t4453*t264 + t526*t4454 + t988*t4455 + t4550*t958)));
+  const Pair t4812 = t4454*t524 + (t24*t4452 - t263*t4453) + t42*t4455*t1039 - t4550*t957 - t691*t4556 + t39*t4564
+      - t25*t4811;
+  Minv[131] = t4811[0];  // (7, 5)
+  Minv[185] = t4811[1];  // (10, 5)
+  Minv[149] = t4812[0];  // (8, 5)
+  Minv[203] = t4812[1];  // (11, 5)
+  const Pair t4813 = -(t29*t4461 + t4462*t264 + t4463*t526 + t988*t4464 + t4465*t958 + t696*t4557 + t4565*t40);
+  const Pair t4814 = t24*t4461 - t263*t4462 + t4463*t524 + t4464*t987 - t4465*t957 - t691*t4557 + t39*t4565 - t25*t4813;
+  Minv[132] = t4813[0];  // (7, 6)
+  Minv[189] = t4813[1];  // (10, 9)
+  Minv[150] = t4814[0];  // (8, 6)
+  Minv[207] = t4814[1];  // (11, 9)
+  const Pair t4815 = -(t4654*t958 + (t4650*t29 + t264*t4651 + t526*t4652 + t988*t4653) + t4655*t696 + t4656*t40);
+  const Pair t4816 = t4650*t24 - t263*t4651 + t524*t4652 + t987*t4653 - t957*t4654 - t4655*t691 + t39*t4656 - t25*t4815;
+  Minv[135] = t4815[0];  // (7, 9)
+  Minv[186] = t4815[1];  // (10, 6)
+  Minv[153] = t4816[0];  // (8, 9)
+  Minv[204] = t4816[1];  // (11, 6)
+  const Pair t4817 = -(t4668*t696 + (t4664*t264 + t29*t4663 + t4665*t526 + t988*t4666 + t4667*t958) + t4669*t40);
+  const Pair t4818 = t24*t4663 - t263*t4664 + t4665*t524 + t4666*t987 - t957*t4667 - t4668*t691 + t42*t4669*t56
+      - t4817*t25;
+  Minv[136] = t4817[0];  // (7, 10)
+  Minv[187] = t4817[1];  // (10, 7)
+  Minv[154] = t4818[0];  // (8, 10)
+  Minv[205] = t4818[1];  // (11, 7)
+  const Pair t4819 = -(t526*t4681 + (t4680*t264 + t29*t4679) + t988*t4682 + t4683*t958 + t696*t4684 + t4685*t40);
+  const Pair t4820 = t987*t4682 + (t24*t4679 - t263*t4680 + t524*t4681) - t957*t4683 - t4684*t691 + t39*t4685
+      - t4819*t25;
+  Minv[137] = t4819[0];  // (7, 11)
+  Minv[188] = t4819[1];  // (10, 8)
+  Minv[155] = t4820[0];  // (8, 11)
+  Minv[206] = t4820[1];  // (11, 8)
+  const Pair t4821 = -(t4505*t958 + (t4502*t264 + t29*t4501 + t526*t4503 + t988*t4504) + t696*t4558 + t4686*t40);
+  const Pair t4822 = t524*t4503 + (t24*t4501 - t263*t4502) + t4504*t987 - t957*t4505 - t691*t4558 + t39*t4686
+      - t4821*t25;
+  Minv[138] = t4821[0];  // (7, 12)
+  Minv[195] = t4821[1];  // (10, 15)
+  Minv[156] = t4822[0];  // (8, 12)
+  Minv[213] = t4822[1];  // (11, 15)
+  const Pair t4823 = -(t988*t4514 + (t4512*t264 + t29*t4511 + t526*t4513) + t4515*t958 + t696*t4516 + t4687*t40);
+  const Pair t4824 = t524*t4513 + (t24*t4511 - t263*t4512) + t42*t4514*t1039 - t957*t4515 - t691*t4516 + t42*t4687*t56
+      - t25*t4823;
+  Minv[139] = t4823[0];  // (7, 13)
+  Minv[196] = t4823[1];  // (10, 16)
+  Minv[157] = t4824[0];  // (8, 13)
+  Minv[214] = t4824[1];  // (11, 16)
+  const Pair t4825 = -(t4526*t264 + t29*t4525 + t526*t4527 + t988*t4528 + t4529*t958 + t696*t4530 + t4688*t40);
+  const Pair t4826 = t987*t4528 + (t524*t4527 + (t24*t4525 - t263*t4526)) - t4529*t957 - t691*t4530 + t39*t4688
+      - t4825*t25;
+  Minv[140] = t4825[0];  // (7, 14)
+  Minv[197] = t4825[1];  // (10, 17)
+  Minv[158] = t4826[0];  // (8, 14)
+  Minv[215] = t4826[1];  // (11, 17)
+  const Pair t4827 = -(t29*t4766 + t4767*t264 + t526*t4768 + t988*t4769 + t4770*t958 + t696*t4771 + t4772*t40);
+  const Pair t4828 = t4766*t24 - t263*t4767 + t4768*t524 + t4769*t987 - t4770*t957 - t691*t4771 + t56*(t42*t4772)
+      - t25*t4827;
+  Minv[141] = t4827[0];  // (7, 15)
+  Minv[192] = t4827[1];  // (10, 12)
+  Minv[159] = t4828[0];  // (8, 15)
+  Minv[210] = t4828[1];  // (11, 12)
+  const Pair t4829 = -(t4784*t40 + (t4779*t264 + t29*t4778 + t526*t4780 + t988*t4781 + t958*t4782 + t696*t4783));
+  const Pair t4830 = -(t526*t4796 + (t29*t4794 + t264*t4795) + t988*t4797 + t4798*t958 + t696*t4799 + t4800*t40);
+  const Pair t4831 = t24*t4778 - t4779*t263 + t524*t4780 + t987*t4781 - t957*t4782 - t691*t4783 + t39*t4784 - t25*t4829;
+  const Pair t4832 = t987*t4797 + (t524*t4796 + (t24*t4794 - t263*t4795)) - t957*t4798 - t691*t4799 + t39*t4800
+      - t25*t4830;
+  Minv[142] = t4829[0];  // (7, 16)
+  Minv[193] = t4829[1];  // (10, 13)
+  Minv[143] = t4830[0];  // (7, 17)
+  Minv[194] = t4830[1];  // (10, 14)
+  Minv[160] = t4831[0];  // (8, 16)
+  Minv[211] = t4831[1];  // (11, 13)
+  Minv[161] = t4832[0];  // (8, 17)
+  Minv[212] = t4832[1];  // (11, 14)
+  const Pair t4833 = t4436*t406 - t1195*t1255 - t626*t4536 - t1035*t4540 - t971*t4545 - t4551*t727;
+  Minv[216] = t4833[0];  // (12, 0)
+  Minv[270] = t4833[1];  // (15, 0)
+  const Pair t4834 = t1195*t4436 - t4534*t406 - t626*t4537 - t4541*t1035 - t4546*t971 - t4552*t727;
+  Minv[217] = t4834[0];  // (12, 1)
+  Minv[271] = t4834[1];  // (15, 1)
+  const Pair t4835 = -(t4535*t406 + t4439*t1195 + t626*t4538 + t1035*t4542 + t4547*t971 + t4553*t727);
+  const Pair t4836 = -(t625*t4538 + (t4439*t1186 + t401*t4535) + t1034*t4542 + t965*t4547 + t714*t4553 + t4835*t383);
+  const Pair t4837 = t1194*(t42*t4438*t1255) - t400*t4535 + t619*t4538 + t1033*t4542 - t964*t4547 - t4553*t708
+      + t4835*t382 - t352*t4836;
+  Minv[218] = t4835[0];  // (12, 2)
+  Minv[272] = t4835[1];  // (15, 2)
+  Minv[236] = t4836[0];  // (13, 2)
+  Minv[290] = t4836[1];  // (16, 2)
+  Minv[254] = t4837[0];  // (14, 2)
+  Minv[308] = t4837[1];  // (17, 2)
+  const Pair t4838 = -(t4554*t727 + (t4543*t1035 + (t4443*t406 + t4442*t1195 + t4539*t626) + t4548*t971));
+  const Pair t4839 = -(t965*t4548 + (t4543*t1034 + (t4539*t625 + (t1186*t4442 + t401*t4443))) + t714*t4554
+                       + t4838*t383);
+  const Pair t4840 = t1194*(t4441*t1277) - t400*t4443 + t4539*t619 + t4543*t1033 - t964*t4548 - t4554*t708 + t4838*t382
+      - t352*t4839;
+  Minv[219] = t4838[0];  // (12, 3)
+  Minv[273] = t4838[1];  // (15, 3)
+  Minv[237] = t4839[0];  // (13, 3)
+  Minv[291] = t4839[1];  // (16, 3)
+  Minv[255] = t4840[0];  // (14, 3)
+  Minv[309] = t4840[1];  // (17, 3)
+  const Pair t4841 = -(t1035*t4544 + (t4446*t1195 + t406*t4447 + t626*t4448) + t971*t4549 + t4555*t727);
+  Minv[220] = t4841[0];  // (12, 4)
+  Minv[274] = t4841[1];  // (15, 4)
+  const Pair t4842 = -(t4453*t406 + t1195*t4452 + t626*t4454 + t1035*t4455 + t4550*t971 + t4556*t727);
+  Minv[221] = t4842[0];  // (12, 5)
+  Minv[275] = t4842[1];  // (15, 5)
+  const Pair t4843 = -(t4465*t971 + (t4462*t406 + t4461*t1195 + t626*t4463 + t4464*t1035) + t4557*t727);
+  const Pair t4844 = -(t4464*t1034 + (t401*t4462 + t1186*t4461 + t4463*t625) + t4465*t965 + t714*t4557 + t4843*t383);
+  const Pair t4845 = t4463*t619 + (t1194*(t4460*t1277) - t400*t4462) + t4464*t1033 - t4465*t964 - t4557*t708
+      + t382*t4843 - t352*t4844;
+  Minv[222] = t4843[0];  // (12, 6)
+  Minv[279] = t4843[1];  // (15, 9)
+  Minv[240] = t4844[0];  // (13, 6)
+  Minv[297] = t4844[1];  // (16, 9)
+  Minv[258] = t4845[0];  // (14, 6)
+  Minv[315] = t4845[1];  // (17, 9)
+  const Pair t4846 = -(t4471*t1195 + t4472*t406 + t626*t4473 + t4474*t1035 + t4475*t971 + t727*t4476);
+  Minv[223] = t4846[0];  // (12, 7)
+  Minv[280] = t4846[1];  // (15, 10)
+  const Pair t4847 = -(t1035*t4490 + (t4488*t406 + t4487*t1195 + t626*t4489) + t971*t4491 + t4492*t727);
+  const Pair t4848 = -(t714*t4492 + (t401*t4488 + t1186*t4487 + t625*t4489 + t4490*t1034 + t965*t4491) + t4847*t383);
+  const Pair t4849 = t1194*(t4486*t1277) - t400*t4488 + t4489*t619 + t1033*t4490 - t964*t4491 - t708*t4492 + t382*t4847
+      - t352*t4848;
+  Minv[224] = t4847[0];  // (12, 8)
+  Minv[281] = t4847[1];  // (15, 11)
+  Minv[242] = t4848[0];  // (13, 8)
+  Minv[299] = t4848[1];  // (16, 11)
+  Minv[260] = t4849[0];  // (14, 8)
+  Minv[317] = t4849[1];  // (17, 11)
+  const Pair t4850 = -(t406*t4651 + t4650*t1195 + t626*t4652 + t1035*t4653 + t971*t4654 + t4655*t727);
+  const Pair t4851 = -(t965*t4654 + (t625*t4652 + (t401*t4651 + t4650*t1186) + t1034*t4653) + t4655*t714 + t4850*t383);
+  const Pair t4852 = t1033*t4653 + (t1194*(t42*t4649*t1255) - t400*t4651 + t619*t4652) - t964*t4654 - t4655*t708
+      + t382*t4850 - t352*t4851;
+  Minv[225] = t4850[0];  // (12, 9)
+  Minv[276] = t4850[1];  // (15, 6)
+  Minv[243] = t4851[0];  // (13, 9)
+  Minv[294] = t4851[1];  // (16, 6)
+  Minv[261] = t4852[0];  // (14, 9)
+  Minv[312] = t4852[1];  // (17, 6)
+  const Pair t4853 = -(t971*t4667 + (t4664*t406 + t1195*t4663 + t4665*t626 + t4666*t1035) + t4668*t727);
+  const Pair t4854 = -(t965*t4667 + (t4666*t1034 + (t4665*t625 + (t1186*t4663 + t401*t4664))) + t4668*t714
+                       + t4853*t383);
+  const Pair t4855 = t4666*t1033 + (t4665*t619 + (t1194*(t42*t4662*t1255) - t400*t4664)) - t964*t4667 - t4668*t708
+      + t382*t4853 - t352*t4854;
+  Minv[226] = t4853[0];  // (12, 10)
+  Minv[277] = t4853[1];  // (15, 7)
+  Minv[244] = t4854[0];  // (13, 10)
+  Minv[295] = t4854[1];  // (16, 7)
+  Minv[262] = t4855[0];  // (14, 10)
+  Minv[313] = t4855[1];  // (17, 7)
+  const Pair t4856 = -(t4680*t406 + t4679*t1195 + t626*t4681 + t1035*t4682 + t971*t4683 + t4684*t727);
+  Minv[227] = t4856[0];  // (12, 11)
+  Minv[278] = t4856[1];  // (15, 8)
+  const Pair t4857 = t397 - t4501*t1195 - t4502*t406 - t626*t4503 - t4504*t1035 - t971*t4505 - t727*t4558;
+  const Pair t4858 = -(t1035*t4514 + (t626*t4513 + (t4512*t406 + (t1195*t4511 + t397*t383))) + t971*t4515 + t727*t4516);
+  const Pair t4859 = -(t401*t4502 + t1186*t4501 + t625*t4503 + t4504*t1034 + t965*t4505 + t714*t4558 + t4857*t383);
+  const Pair t4860 = t1194*(t42*t4500*t1255) - t400*t4502 + t4503*t619 + t4504*t1033 - t964*t4505 - t708*t4558
+      + t4857*t382 - t352*t4859;
+  const Pair t4861 = t354 - t1186*t4511 - t401*t4512 - t625*t4513 - t4514*t1034 - t965*t4515 - t714*t4516 - t4858*t383;
+  const Pair t4862 = t4511*t1185 - t400*t4512 + t619*t4513 + t4514*t1033 - t964*t4515 - t708*t4516 + t382*t4858
+      - t352*t4861;
+  Minv[228] = t4857[0];  // (12, 12)
+  Minv[285] = t4857[1];  // (15, 15)
+  Minv[229] = t4858[0];  // (12, 13)
+  Minv[286] = t4858[1];  // (15, 16)
+  Minv[246] = t4859[0];  // (13, 12)
+  Minv[303] = t4859[1];  // (16, 15)
+  Minv[247] = t4861[0];  // (13, 13)
+  Minv[304] = t4861[1];  // (16, 16)
+  Minv[264] = t4860[0];  // (14, 12)
+  Minv[321] = t4860[1];  // (17, 15)
+  Minv[265] = t4862[0];  // (14, 13)
+  Minv[322] = t4862[1];  // (17, 16)
+  const Pair t4863 = -(t971*t4770 + (t4767*t406 + t4766*t1195 + t626*t4768 + t4769*t1035) + t727*t4771);
+  const Pair t4864 = -(t625*t4768 + (t1186*t4766 + t401*t4767) + t4769*t1034 + t965*t4770 + t714*t4771 + t4863*t383);
+  const Pair t4865 = t1194*(t42*t4765*t1255) - t400*t4767 + t4768*t619 + t4769*t1033 - t964*t4770 - t708*t4771
+      + t4863*t382 - t352*t4864;
+  Minv[231] = t4863[0];  // (12, 15)
+  Minv[282] = t4863[1];  // (15, 12)
+  Minv[249] = t4864[0];  // (13, 15)
+  Minv[300] = t4864[1];  // (16, 12)
+  Minv[267] = t4865[0];  // (14, 15)
+  Minv[318] = t4865[1];  // (17, 12)
+  const Pair t4866 = -(t971*t4782 + (t4779*t406 + t1195*t4778 + t626*t4780 + t1035*t4781) + t4783*t727);
+  const Pair t4867 = -(t406*t4795 + t1195*t4794 + t626*t4796 + t1035*t4797 + t971*t4798 + t727*t4799);
+  const Pair t4868 = -(t965*t4798 + (t401*t4795 + t1186*t4794 + t625*t4796 + t1034*t4797) + t714*t4799 + t4867*t383);
+  const Pair t4869 = t4867*t382 + (t4796*t619 + (t1194*(t42*t4793*t1255) - t400*t4795) + t1033*t4797 - t964*t4798
+                                   - t708*t4799) - t352*t4868;
+  const Pair t4870 = t401*t4436 - t1186*t1255 - t4536*t625 - t4540*t1034 - t965*t4545 - t714*t4551 - t4833*t383;
+  const Pair t4871 = t382*t4833 + (t4536*t619 + (t400*t4436 + t1194*t1277) + t4540*t1033 - t964*t4545 - t4551*t708)
+      - t352*t4870;
+  Minv[232] = t4866[0];  // (12, 16)
+  Minv[233] = t4867[0];  // (12, 17)
+  Minv[284] = t4867[1];  // (15, 14)
+  Minv[234] = t4870[0];  // (13, 0)
+  Minv[288] = t4870[1];  // (16, 0)
+  Minv[251] = t4868[0];  // (13, 17)
+  Minv[302] = t4868[1];  // (16, 14)
+  Minv[252] = t4871[0];  // (14, 0)
+  Minv[306] = t4871[1];  // (17, 0)
+  Minv[269] = t4869[0];  // (14, 17)
+  Minv[320] = t4869[1];  // (17, 14)
+  Minv[283] = t4866[1];  // (15, 13)
+  const Pair t4872 = t1186*t4436 - t401*t4534 - t625*t4537 - t4541*t1034 - t4546*t965 - t714*t4552 - t4834*t383;
+  const Pair t4873 = t4537*t619 - (t400*t4534 + t4436*t1185) + t4541*t1033 - t964*t4546 - t708*t4552 + t382*t4834
+      - t352*t4872;
+  Minv[235] = t4872[0];  // (13, 1)
+  Minv[289] = t4872[1];  // (16, 1)
+  Minv[253] = t4873[0];  // (14, 1)
+  Minv[307] = t4873[1];  // (17, 1)
+  const Pair t4874 = -(t4544*t1034 + (t401*t4447 + t1186*t4446 + t625*t4448) + t965*t4549 + t714*t4555 + t4841*t383);
+  const Pair t4875 = t4544*t1033 + (t4446*t1185 - t400*t4447 + t619*t4448) - t964*t4549 - t708*t4555 + t4841*t382
+      - t352*t4874;
+  Minv[238] = t4874[0];  // (13, 4)
+  Minv[292] = t4874[1];  // (16, 4)
+  Minv[256] = t4875[0];  // (14, 4)
+  Minv[310] = t4875[1];  // (17, 4)
+  const Pair t4876 = -(t714*t4556 + (t1034*t4455 + (t401*t4453 + t1186*t4452 + t625*t4454) + t965*t4550) + t4842*t383);
+  const Pair t4877 = t1185*t4452 - t4453*t400 + t4454*t619 + t1033*t4455 - t964*t4550 - t4556*t708 + t382*t4842
+      - t352*t4876;
+  Minv[239] = t4876[0];  // (13, 5)
+  Minv[293] = t4876[1];  // (16, 5)
+  Minv[257] = t4877[0];  // (14, 5)
+  Minv[311] = t4877[1];  // (17, 5)
+  const Pair t4878 = -(t401*t4472 + t1186*t4471 + t625*t4473 + t4474*t1034 + t965*t4475 + t714*t4476 + t4846*t383);
+  const Pair t4879 = t4471*t1185 - t400*t4472 + t619*t4473 + t4474*t1033 - t964*t4475 - t708*t4476 + t382*t4846
+      - t352*t4878;
+  Minv[241] = t4878[0];  // (13, 7)
+  Minv[298] = t4878[1];  // (16, 10)
+  Minv[259] = t4879[0];  // (14, 7)
+  Minv[316] = t4879[1];  // (17, 10)
+  const Pair t4880 = -(t625*t4681 + (t1186*t4679 + t401*t4680) + t1034*t4682 + t965*t4683 + t714*t4684 + t4856*t383);
+  const Pair t4881 = -(t965*t4782 + (t1186*t4778 + t4779*t401 + t625*t4780 + t4781*t1034) + t714*t4783 + t4866*t383);
+  const Pair t4882 = t4679*t1185 - t400*t4680 + t4681*t619 + t1033*t4682 - t964*t4683 - t4684*t708 + t382*t4856
+      - t352*t4880;
+  const Pair t4883 = t4778*t1185 - t4779*t400 + t619*t4780 + t4781*t1033 - t964*t4782 - t4783*t708 + t4866*t382
+      - t352*t4881;
+  Minv[245] = t4880[0];  // (13, 11)
+  Minv[296] = t4880[1];  // (16, 8)
+  Minv[250] = t4881[0];  // (13, 16)
+  Minv[301] = t4881[1];  // (16, 13)
+  Minv[263] = t4882[0];  // (14, 11)
+  Minv[314] = t4882[1];  // (17, 8)
+  Minv[268] = t4883[0];  // (14, 16)
+  Minv[319] = t4883[1];  // (17, 13)
   dqdd_dq[0] = 0.0;  // (0, 0)
   dqdd_dq[1] = 0.0;  // (0, 1)
   dqdd_dq[2] = 0.0;  // (0, 2)
-  dqdd_dq[3] = t1358;  // (0, 3)
-  dqdd_dq[4] = t1467;  // (0, 4)
-  dqdd_dq[5] = t1566;  // (0, 5)
-  dqdd_dq[6] = t1717;  // (0, 6)
-  dqdd_dq[7] = t1771;  // (0, 7)
-  dqdd_dq[8] = t1804;  // (0, 8)
-  dqdd_dq[9] = t1958;  // (0, 9)
-  dqdd_dq[10] = t2019;  // (0, 10)
-  dqdd_dq[11] = t2057;  // (0, 11)
-  dqdd_dq[12] = t2217;  // (0, 12)
-  dqdd_dq[13] = t2276;  // (0, 13)
-  dqdd_dq[14] = t2318;  // (0, 14)
-  dqdd_dq[15] = t2458;  // (0, 15)
-  dqdd_dq[16] = t2510;  // (0, 16)
-  dqdd_dq[17] = t2544;  // (0, 17)
   dqdd_dq[18] = 0.0;  // (1, 0)
   dqdd_dq[19] = 0.0;  // (1, 1)
   dqdd_dq[20] = 0.0;  // (1, 2)
-  dqdd_dq[21] = t2545;  // (1, 3)
-  dqdd_dq[22] = t2546;  // (1, 4)
-  dqdd_dq[23] = t2547;  // (1, 5)
-  dqdd_dq[24] = t2548;  // (1, 6)
-  dqdd_dq[25] = t2549;  // (1, 7)
-  dqdd_dq[26] = t2550;  // (1, 8)
-  dqdd_dq[27] = t2551;  // (1, 9)
-  dqdd_dq[28] = t2552;  // (1, 10)
-  dqdd_dq[29] = t2553;  // (1, 11)
-  dqdd_dq[30] = t2554;  // (1, 12)
-  dqdd_dq[31] = t2555;  // (1, 13)
-  dqdd_dq[32] = t2556;  // (1, 14)
-  dqdd_dq[33] = t2557;  // (1, 15)
-  dqdd_dq[34] = t2558;  // (1, 16)
-  dqdd_dq[35] = t2559;  // (1, 17)
   dqdd_dq[36] = 0.0;  // (2, 0)
   dqdd_dq[37] = 0.0;  // (2, 1)
   dqdd_dq[38] = 0.0;  // (2, 2)
-  dqdd_dq[39] = t2560;  // (2, 3)
-  dqdd_dq[40] = t2561;  // (2, 4)
-  dqdd_dq[41] = t2562;  // (2, 5)
-  dqdd_dq[42] = t2563;  // (2, 6)
-  dqdd_dq[43] = t2564;  // (2, 7)
-  dqdd_dq[44] = t2565;  // (2, 8)
-  dqdd_dq[45] = t2566;  // (2, 9)
-  dqdd_dq[46] = t2567;  // (2, 10)
-  dqdd_dq[47] = t2568;  // (2, 11)
-  dqdd_dq[48] = t2569;  // (2, 12)
-  dqdd_dq[49] = t2570;  // (2, 13)
-  dqdd_dq[50] = t2571;  // (2, 14)
-  dqdd_dq[51] = t2572;  // (2, 15)
-  dqdd_dq[52] = t2573;  // (2, 16)
-  dqdd_dq[53] = t2574;  // (2, 17)
   dqdd_dq[54] = 0.0;  // (3, 0)
   dqdd_dq[55] = 0.0;  // (3, 1)
   dqdd_dq[56] = 0.0;  // (3, 2)
-  dqdd_dq[57] = t2575;  // (3, 3)
-  dqdd_dq[58] = t2576;  // (3, 4)
-  dqdd_dq[59] = t2577;  // (3, 5)
-  dqdd_dq[60] = t2578;  // (3, 6)
-  dqdd_dq[61] = t2579;  // (3, 7)
-  dqdd_dq[62] = t2580;  // (3, 8)
-  dqdd_dq[63] = t2581;  // (3, 9)
-  dqdd_dq[64] = t2582;  // (3, 10)
-  dqdd_dq[65] = t2583;  // (3, 11)
-  dqdd_dq[66] = t2584;  // (3, 12)
-  dqdd_dq[67] = t2585;  // (3, 13)
-  dqdd_dq[68] = t2586;  // (3, 14)
-  dqdd_dq[69] = t2587;  // (3, 15)
-  dqdd_dq[70] = t2588;  // (3, 16)
-  dqdd_dq[71] = t2589;  // (3, 17)
   dqdd_dq[72] = 0.0;  // (4, 0)
   dqdd_dq[73] = 0.0;  // (4, 1)
   dqdd_dq[74] = 0.0;  // (4, 2)
-  dqdd_dq[75] = t2590;  // (4, 3)
-  dqdd_dq[76] = t2591;  // (4, 4)
-  dqdd_dq[77] = t2592;  // (4, 5)
-  dqdd_dq[78] = t2593;  // (4, 6)
-  dqdd_dq[79] = t2594;  // (4, 7)
-  dqdd_dq[80] = t2595;  // (4, 8)
-  dqdd_dq[81] = t2596;  // (4, 9)
-  dqdd_dq[82] = t2597;  // (4, 10)
-  dqdd_dq[83] = t2598;  // (4, 11)
-  dqdd_dq[84] = t2599;  // (4, 12)
-  dqdd_dq[85] = t2600;  // (4, 13)
-  dqdd_dq[86] = t2601;  // (4, 14)
-  dqdd_dq[87] = t2602;  // (4, 15)
-  dqdd_dq[88] = t2603;  // (4, 16)
-  dqdd_dq[89] = t2604;  // (4, 17)
   dqdd_dq[90] = 0.0;  // (5, 0)
   dqdd_dq[91] = 0.0;  // (5, 1)
   dqdd_dq[92] = 0.0;  // (5, 2)
-  dqdd_dq[93] = t2605;  // (5, 3)
-  dqdd_dq[94] = t2606;  // (5, 4)
-  dqdd_dq[95] = t2607;  // (5, 5)
-  dqdd_dq[96] = t2608;  // (5, 6)
-  dqdd_dq[97] = t2609;  // (5, 7)
-  dqdd_dq[98] = t2610;  // (5, 8)
-  dqdd_dq[99] = t2611;  // (5, 9)
-  dqdd_dq[100] = t2612;  // (5, 10)
-  dqdd_dq[101] = t2613;  // (5, 11)
-  dqdd_dq[102] = t2614;  // (5, 12)
-  dqdd_dq[103] = t2615;  // (5, 13)
-  dqdd_dq[104] = t2616;  // (5, 14)
-  dqdd_dq[105] = t2617;  // (5, 15)
-  dqdd_dq[106] = t2618;  // (5, 16)
-  dqdd_dq[107] = t2619;  // (5, 17)
   dqdd_dq[108] = 0.0;  // (6, 0)
   dqdd_dq[109] = 0.0;  // (6, 1)
   dqdd_dq[110] = 0.0;  // (6, 2)
-  dqdd_dq[111] = t2620;  // (6, 3)
-  dqdd_dq[112] = t2621;  // (6, 4)
-  dqdd_dq[113] = t2622;  // (6, 5)
-  dqdd_dq[114] = t2623;  // (6, 6)
-  dqdd_dq[115] = t2624;  // (6, 7)
-  dqdd_dq[116] = t2625;  // (6, 8)
-  dqdd_dq[117] = t2626;  // (6, 9)
-  dqdd_dq[118] = t2627;  // (6, 10)
-  dqdd_dq[119] = t2628;  // (6, 11)
-  dqdd_dq[120] = t2629;  // (6, 12)
-  dqdd_dq[121] = t2630;  // (6, 13)
-  dqdd_dq[122] = t2631;  // (6, 14)
-  dqdd_dq[123] = t2632;  // (6, 15)
-  dqdd_dq[124] = t2633;  // (6, 16)
-  dqdd_dq[125] = t2634;  // (6, 17)
   dqdd_dq[126] = 0.0;  // (7, 0)
   dqdd_dq[127] = 0.0;  // (7, 1)
   dqdd_dq[128] = 0.0;  // (7, 2)
-  dqdd_dq[129] = t2635;  // (7, 3)
-  dqdd_dq[130] = t2636;  // (7, 4)
-  dqdd_dq[131] = t2637;  // (7, 5)
-  dqdd_dq[132] = t2638;  // (7, 6)
-  dqdd_dq[133] = t2639;  // (7, 7)
-  dqdd_dq[134] = t2640;  // (7, 8)
-  dqdd_dq[135] = t2641;  // (7, 9)
-  dqdd_dq[136] = t2642;  // (7, 10)
-  dqdd_dq[137] = t2643;  // (7, 11)
-  dqdd_dq[138] = t2644;  // (7, 12)
-  dqdd_dq[139] = t2645;  // (7, 13)
-  dqdd_dq[140] = t2646;  // (7, 14)
-  dqdd_dq[141] = t2647;  // (7, 15)
-  dqdd_dq[142] = t2648;  // (7, 16)
-  dqdd_dq[143] = t2649;  // (7, 17)
   dqdd_dq[144] = 0.0;  // (8, 0)
   dqdd_dq[145] = 0.0;  // (8, 1)
   dqdd_dq[146] = 0.0;  // (8, 2)
-  dqdd_dq[147] = t2575*t1017 + (t1258*k142 + t1189*t1358 - t2545*t1111 + t2560*t1048) - t941*t2590 - t2605*t853
-      + t2620*t227 - t2635*t158;  // (8, 3)
-  dqdd_dq[148] = t2561*t1048 + (t1467*t1189 + k142*t1372[0] - t2546*t1111) + t2576*t1017 - t2591*t941 - t853*t2606
-      + t2621*t227 - t158*t2636;  // (8, 4)
-  dqdd_dq[149] = t1519[0]*k142 + t1189*t1566 - t2547*t1111 + t1048*t2562 + t1017*t2577 - t2592*t941 - t2607*t853
-      + t2622*t227 - t2637*t158;  // (8, 5)
-  dqdd_dq[150] = k0*t1609 + t1717*t1189 - t2548*t1111 + t2563*t1048 + t2578*t1017 - t2593*t941 - t2608*t853 + t2623*t227
-      - t2638*t158;  // (8, 6)
-  dqdd_dq[151] = t2579*t1017 + (t1189*t1771 + t1760*k0 - t2549*t1111 + t2564*t1048) - t941*t2594 - t2609*t853
-      + t2624*t227 - t158*t2639;  // (8, 7)
-  dqdd_dq[152] = t2565*t1048 + (t1189*t1804 + t1781*k0 - t2550*t1111) + t2580*t1017 - t941*t2595 - t2610*t853
-      + t2625*t227 - t2640*t158;  // (8, 8)
-  dqdd_dq[153] = t1958*t1189 - t2551*t1111 + t2566*t1048 + t2581*t1017 - t2596*t941 - t853*t2611 + t2626*t227
-      - t158*t2641;  // (8, 9)
-  dqdd_dq[154] = t1048*t2567 + (t2019*t1189 - t2552*t1111) + t2582*t1017 - t2597*t941 - t2612*t853 + t2627*t227
-      - t2642*t158;  // (8, 10)
-  dqdd_dq[155] = t2057*t1189 - t2553*t1111 + t2568*t1048 + t2583*t1017 - t941*t2598 - t853*t2613 + t2628*t227
-      - t2643*t158;  // (8, 11)
-  dqdd_dq[156] = t1048*t2569 + (t2217*t1189 - t2554*t1111) + t2584*t1017 - t2599*t941 - t853*t2614 + t2629*t227
-      - t2644*t158;  // (8, 12)
-  dqdd_dq[157] = t1048*t2570 + (t2276*t1189 - t1111*t2555) + t2585*t1017 - t2600*t941 - t2615*t853 + t2630*t227
-      - t2645*t158;  // (8, 13)
-  dqdd_dq[158] = t2586*t1017 + (t1048*t2571 + (t1189*t2318 - t2556*t1111)) - t2601*t941 - t2616*t853 + t2631*t227
-      - t2646*t158;  // (8, 14)
-  dqdd_dq[159] = t2587*t1017 + (t2458*t1189 - t2557*t1111 + t1048*t2572) - t2602*t941 - t2617*t853 + t2632*t227
-      - t158*t2647;  // (8, 15)
-  dqdd_dq[160] = t1189*t2510 - t1111*t2558 + t2573*t1048 + t1017*t2588 - t2603*t941 - t2618*t853 + t2633*t227
-      - t158*t2648;  // (8, 16)
-  dqdd_dq[161] = t2544*t1189 - t2559*t1111 + t1048*t2574 + t2589*t1017 - t2604*t941 - t853*t2619 + t2634*t227
-      - t2649*t158;  // (8, 17)
   dqdd_dq[162] = 0.0;  // (9, 0)
   dqdd_dq[163] = 0.0;  // (9, 1)
   dqdd_dq[164] = 0.0;  // (9, 2)
-  dqdd_dq[165] = t2650;  // (9, 3)
-  dqdd_dq[166] = t2651;  // (9, 4)
-  dqdd_dq[167] = t2652;  // (9, 5)
-  dqdd_dq[168] = t2653;  // (9, 6)
-  dqdd_dq[169] = t2654;  // (9, 7)
-  dqdd_dq[170] = t2655;  // (9, 8)
-  dqdd_dq[171] = t2656;  // (9, 9)
-  dqdd_dq[172] = t2657;  // (9, 10)
-  dqdd_dq[173] = t2658;  // (9, 11)
-  dqdd_dq[174] = t2659;  // (9, 12)
-  dqdd_dq[175] = t2660;  // (9, 13)
-  dqdd_dq[176] = t2661;  // (9, 14)
-  dqdd_dq[177] = t2662;  // (9, 15)
-  dqdd_dq[178] = t2663;  // (9, 16)
-  dqdd_dq[179] = t2664;  // (9, 17)
   dqdd_dq[180] = 0.0;  // (10, 0)
   dqdd_dq[181] = 0.0;  // (10, 1)
   dqdd_dq[182] = 0.0;  // (10, 2)
-  dqdd_dq[183] = t2665;  // (10, 3)
-  dqdd_dq[184] = t2666;  // (10, 4)
-  dqdd_dq[185] = t2667;  // (10, 5)
-  dqdd_dq[186] = t2668;  // (10, 6)
-  dqdd_dq[187] = t2669;  // (10, 7)
-  dqdd_dq[188] = t2670;  // (10, 8)
-  dqdd_dq[189] = t2671;  // (10, 9)
-  dqdd_dq[190] = t2672;  // (10, 10)
-  dqdd_dq[191] = t2673;  // (10, 11)
-  dqdd_dq[192] = t2674;  // (10, 12)
-  dqdd_dq[193] = t2675;  // (10, 13)
-  dqdd_dq[194] = t2676;  // (10, 14)
-  dqdd_dq[195] = t2677;  // (10, 15)
-  dqdd_dq[196] = t2678;  // (10, 16)
-  dqdd_dq[197] = t2679;  // (10, 17)
   dqdd_dq[198] = 0.0;  // (11, 0)
   dqdd_dq[199] = 0.0;  // (11, 1)
   dqdd_dq[200] = 0.0;  // (11, 2)
-  dqdd_dq[201] = t1299[1]*k143 + t1190*t1358 - t2545*t1112 + t2560*t952 - t1020*t2575 - t939*t2590 - t2605*t854
-      - t2650*t568 - t2665*t309;  // (11, 3)
-  dqdd_dq[202] = t1382*k143 + t1190*t1467 - t2546*t1112 + t2561*t952 - t1020*t2576 - t2591*t939 - t854*t2606
-      - t2651*t568 - t2666*t309;  // (11, 4)
-  dqdd_dq[203] = t2562*t952 + (t1500*k143 + t1190*t1566 - t2547*t1112) - t1020*t2577 - t939*t2592 - t2607*t854
-      - t2652*t568 - t2667*t309;  // (11, 5)
-  dqdd_dq[204] = t2563*t952 + (t1190*t1717 - t2548*t1112) - t1020*t2578 - t2593*t939 - t2608*t854 - t2653*t568
-      - t2668*t309;  // (11, 6)
-  dqdd_dq[205] = t2564*t952 + (t1190*t1771 - t2549*t1112) - t1020*t2579 - t939*t2594 - t2609*t854 - t2654*t568
-      - t2669*t309;  // (11, 7)
-  dqdd_dq[206] = t2565*t952 + (t1190*t1804 - t2550*t1112) - t2580*t1020 - t939*t2595 - t2610*t854 - t2655*t568
-      - t2670*t309;  // (11, 8)
-  dqdd_dq[207] = t2566*t952 + (t1190*t1958 - k1*t1838 - t2551*t1112) - t1020*t2581 - t2596*t939 - t854*t2611
-      - t568*t2656 - t2671*t309;  // (11, 9)
-  dqdd_dq[208] = t952*t2567 + (t1190*t2019 - k1*t1985 - t2552*t1112) - t1020*t2582 - t2597*t939 - t2612*t854
-      - t568*t2657 - t2672*t309;  // (11, 10)
-  dqdd_dq[209] = t1190*t2057 - t2031*k1 - t2553*t1112 + t2568*t952 - t1020*t2583 - t939*t2598 - t854*t2613 - t2658*t568
-      - t2673*t309;  // (11, 11)
-  dqdd_dq[210] = t2217*t1190 - t2554*t1112 + t2569*t952 - t1020*t2584 - t939*t2599 - t854*t2614 - t568*t2659
-      - t2674*t309;  // (11, 12)
-  dqdd_dq[211] = t952*t2570 + (t2276*t1190 - t1112*t2555) - t1020*t2585 - t2600*t939 - t2615*t854 - t568*t2660
-      - t2675*t309;  // (11, 13)
-  dqdd_dq[212] = t1190*t2318 - t2556*t1112 + t952*t2571 - t1020*t2586 - t939*t2601 - t2616*t854 - t568*t2661
-      - t2676*t309;  // (11, 14)
-  dqdd_dq[213] = t952*t2572 + (t2458*t1190 - t2557*t1112) - t1020*t2587 - t2602*t939 - t2617*t854 - t568*t2662
-      - t2677*t309;  // (11, 15)
-  dqdd_dq[214] = t1190*t2510 - t1112*t2558 + t2573*t952 - t1020*t2588 - t2603*t939 - t2618*t854 - t568*t2663
-      - t2678*t309;  // (11, 16)
-  dqdd_dq[215] = t952*t2574 + (t1190*t2544 - t2559*t1112) - t1020*t2589 - t939*t2604 - t854*t2619 - t568*t2664
-      - t2679*t309;  // (11, 17)
   dqdd_dq[216] = 0.0;  // (12, 0)
   dqdd_dq[217] = 0.0;  // (12, 1)
   dqdd_dq[218] = 0.0;  // (12, 2)
-  dqdd_dq[219] = t2680;  // (12, 3)
-  dqdd_dq[220] = t2681;  // (12, 4)
-  dqdd_dq[221] = t2682;  // (12, 5)
-  dqdd_dq[222] = t2683;  // (12, 6)
-  dqdd_dq[223] = t2684;  // (12, 7)
-  dqdd_dq[224] = t2685;  // (12, 8)
-  dqdd_dq[225] = t2686;  // (12, 9)
-  dqdd_dq[226] = t2687;  // (12, 10)
-  dqdd_dq[227] = t2688;  // (12, 11)
-  dqdd_dq[228] = t2689;  // (12, 12)
-  dqdd_dq[229] = t2690;  // (12, 13)
-  dqdd_dq[230] = t2691;  // (12, 14)
-  dqdd_dq[231] = t2692;  // (12, 15)
-  dqdd_dq[232] = t2693;  // (12, 16)
-  dqdd_dq[233] = t2694;  // (12, 17)
   dqdd_dq[234] = 0.0;  // (13, 0)
   dqdd_dq[235] = 0.0;  // (13, 1)
   dqdd_dq[236] = 0.0;  // (13, 2)
-  dqdd_dq[237] = t2695;  // (13, 3)
-  dqdd_dq[238] = t2696;  // (13, 4)
-  dqdd_dq[239] = t2697;  // (13, 5)
-  dqdd_dq[240] = t2698;  // (13, 6)
-  dqdd_dq[241] = t2699;  // (13, 7)
-  dqdd_dq[242] = t2700;  // (13, 8)
-  dqdd_dq[243] = t2701;  // (13, 9)
-  dqdd_dq[244] = t2702;  // (13, 10)
-  dqdd_dq[245] = t2703;  // (13, 11)
-  dqdd_dq[246] = t2704;  // (13, 12)
-  dqdd_dq[247] = t2705;  // (13, 13)
-  dqdd_dq[248] = t2706;  // (13, 14)
-  dqdd_dq[249] = t2707;  // (13, 15)
-  dqdd_dq[250] = t2708;  // (13, 16)
-  dqdd_dq[251] = t2709;  // (13, 17)
   dqdd_dq[252] = 0.0;  // (14, 0)
   dqdd_dq[253] = 0.0;  // (14, 1)
   dqdd_dq[254] = 0.0;  // (14, 2)
-  dqdd_dq[255] = t1269[0]*k142 + t1226*t1358 - t2545*t1221 + t2560*t1223 + t1225*t2575 - t1224*t2590 - t1222*t2605
-      + t861*t2680 - t615*t2695;  // (14, 3)
-  dqdd_dq[256] = t1225*t2576 + (t1467*t1226 + t1418*k142 - t2546*t1221 + t2561*t1223) - t1224*t2591 - t1222*t2606
-      + t2681*t861 - t615*t2696;  // (14, 4)
-  dqdd_dq[257] = t861*t2682 + (t2562*t1223 + (t1491*k142 + t1226*t1566 - t2547*t1221) + t1225*t2577 - t1224*t2592
-                               - t1222*t2607) - t2697*t615;  // (14, 5)
-  dqdd_dq[258] = t2683*t861 + (t1225*t2578 + (t1717*t1226 - t2548*t1221 + t2563*t1223) - t2593*t1224 - t1222*t2608)
-      - t615*t2698;  // (14, 6)
-  dqdd_dq[259] = t1226*t1771 - t1221*t2549 + t2564*t1223 + t1225*t2579 - t1224*t2594 - t1222*t2609 + t2684*t861
-      - t615*t2699;  // (14, 7)
-  dqdd_dq[260] = t2565*t1223 + (t1226*t1804 - t2550*t1221) + t2580*t1225 - t1224*t2595 - t1222*t2610 + t2685*t861
-      - t615*t2700;  // (14, 8)
-  dqdd_dq[261] = t2566*t1223 + (t1226*t1958 - t2551*t1221) + t1225*t2581 - t2596*t1224 - t1222*t2611 + t861*t2686
-      - t615*t2701;  // (14, 9)
-  dqdd_dq[262] = t1225*t2582 + (t1226*t2019 - t1221*t2552 + t2567*t1223) - t1224*t2597 - t1222*t2612 + t861*t2687
-      - t2702*t615;  // (14, 10)
-  dqdd_dq[263] = t861*t2688 + (t2057*t1226 - t2553*t1221 + t2568*t1223 + t2583*t1225 - t1224*t2598 - t1222*t2613)
-      - t615*t2703;  // (14, 11)
-  dqdd_dq[264] = t2217*t1226 - t2094*k60 - t2554*t1221 + t2569*t1223 + t1225*t2584 - t1224*t2599 - t1222*t2614
-      + t861*t2689 - t615*t2704;  // (14, 12)
-  dqdd_dq[265] = t1225*t2585 + (t2276*t1226 - t2253*k60 - t1221*t2555 + t2570*t1223) - t1224*t2600 - t1222*t2615
-      + t861*t2690 - t615*t2705;  // (14, 13)
-  dqdd_dq[266] = t1226*t2318 - k60*t2281 - t2556*t1221 + t1223*t2571 + t1225*t2586 - t1224*t2601 - t1222*t2616
-      + t861*t2691 - t615*t2706;  // (14, 14)
-  dqdd_dq[267] = t1225*t2587 + (t2458*t1226 - t2557*t1221 + t2572*t1223) - t1224*t2602 - t1222*t2617 + t861*t2692
-      - t615*t2707;  // (14, 15)
-  dqdd_dq[268] = t2573*t1223 + (t1226*t2510 - t1221*t2558) + t1225*t2588 - t1224*t2603 - t1222*t2618 + t861*t2693
-      - t2708*t615;  // (14, 16)
-  dqdd_dq[269] = t2544*t1226 - t2559*t1221 + t1223*t2574 + t1225*t2589 - t1224*t2604 - t1222*t2619 + t861*t2694
-      - t615*t2709;  // (14, 17)
   dqdd_dq[270] = 0.0;  // (15, 0)
   dqdd_dq[271] = 0.0;  // (15, 1)
   dqdd_dq[272] = 0.0;  // (15, 2)
-  dqdd_dq[273] = t2710;  // (15, 3)
-  dqdd_dq[274] = t2711;  // (15, 4)
-  dqdd_dq[275] = t2712;  // (15, 5)
-  dqdd_dq[276] = t2713;  // (15, 6)
-  dqdd_dq[277] = t2714;  // (15, 7)
-  dqdd_dq[278] = t2715;  // (15, 8)
-  dqdd_dq[279] = t2716;  // (15, 9)
-  dqdd_dq[280] = t2717;  // (15, 10)
-  dqdd_dq[281] = t2718;  // (15, 11)
-  dqdd_dq[282] = t2719;  // (15, 12)
-  dqdd_dq[283] = t2720;  // (15, 13)
-  dqdd_dq[284] = t2721;  // (15, 14)
-  dqdd_dq[285] = t2722;  // (15, 15)
-  dqdd_dq[286] = t2723;  // (15, 16)
-  dqdd_dq[287] = t2724;  // (15, 17)
   dqdd_dq[288] = 0.0;  // (16, 0)
   dqdd_dq[289] = 0.0;  // (16, 1)
   dqdd_dq[290] = 0.0;  // (16, 2)
-  dqdd_dq[291] = t2725;  // (16, 3)
-  dqdd_dq[292] = t2726;  // (16, 4)
-  dqdd_dq[293] = t2727;  // (16, 5)
-  dqdd_dq[294] = t2728;  // (16, 6)
-  dqdd_dq[295] = t2729;  // (16, 7)
-  dqdd_dq[296] = t2730;  // (16, 8)
-  dqdd_dq[297] = t2731;  // (16, 9)
-  dqdd_dq[298] = t2732;  // (16, 10)
-  dqdd_dq[299] = t2733;  // (16, 11)
-  dqdd_dq[300] = t2734;  // (16, 12)
-  dqdd_dq[301] = t2735;  // (16, 13)
-  dqdd_dq[302] = t2736;  // (16, 14)
-  dqdd_dq[303] = t2737;  // (16, 15)
-  dqdd_dq[304] = t2738;  // (16, 16)
-  dqdd_dq[305] = t2739;  // (16, 17)
   dqdd_dq[306] = 0.0;  // (17, 0)
   dqdd_dq[307] = 0.0;  // (17, 1)
   dqdd_dq[308] = 0.0;  // (17, 2)
-  dqdd_dq[309] = t2710*t463 + (t1278*k143 - t1236*t1358 - t1235*t2545 + t2560*t1232 + t2575*t1234 - t2590*t1233
-                               - t2605*t1237) - t458*t2725;  // (17, 3)
-  dqdd_dq[310] = k143*t1435 - t1467*t1236 - t1235*t2546 + t2561*t1232 + t2576*t1234 - t2591*t1233 - t1237*t2606
-      + t2711*t463 - t458*t2726;  // (17, 4)
-  dqdd_dq[311] = t1529[1]*k143 - t1236*t1566 - t1235*t2547 + t2562*t1232 + t1234*t2577 - t2592*t1233 - t2607*t1237
-      + t2712*t463 - t458*t2727;  // (17, 5)
-  dqdd_dq[312] = t2563*t1232 - (t2548*t1235 + t1717*t1236) + t2578*t1234 - t2593*t1233 - t1237*t2608 + t2713*t463
-      - t2728*t458;  // (17, 6)
-  dqdd_dq[313] = t2714*t463 + (t1234*t2579 + (t2564*t1232 - (t1235*t2549 + t1236*t1771)) - t2594*t1233 - t1237*t2609)
-      - t2729*t458;  // (17, 7)
-  dqdd_dq[314] = t2715*t463 + (t2565*t1232 - (t1235*t2550 + t1236*t1804) + t2580*t1234 - t1233*t2595 - t1237*t2610)
-      - t2730*t458;  // (17, 8)
-  dqdd_dq[315] = t2566*t1232 - (t2551*t1235 + t1958*t1236) + t1234*t2581 - t2596*t1233 - t1237*t2611 + t2716*t463
-      - t2731*t458;  // (17, 9)
-  dqdd_dq[316] = t1232*t2567 - (t1236*t2019 + t1235*t2552) + t1234*t2582 - t2597*t1233 - t2612*t1237 + t2717*t463
-      - t2732*t458;  // (17, 10)
-  dqdd_dq[317] = t2568*t1232 - (t2057*t1236 + t1235*t2553) + t2583*t1234 - t1233*t2598 - t1237*t2613 + t2718*t463
-      - t2733*t458;  // (17, 11)
-  dqdd_dq[318] = t2569*t1232 - (t2217*t1236 + t2554*t1235) + t2584*t1234 - t2599*t1233 - t1237*t2614 + t2719*t463
-      - t2734*t458;  // (17, 12)
-  dqdd_dq[319] = t1232*t2570 - (t2276*t1236 + t1235*t2555) + t2585*t1234 - t2600*t1233 - t1237*t2615 + t2720*t463
-      - t458*t2735;  // (17, 13)
-  dqdd_dq[320] = t1232*t2571 - (t1235*t2556 + t1236*t2318) + t1234*t2586 - t2601*t1233 - t1237*t2616 + t2721*t463
-      - t2736*t458;  // (17, 14)
-  dqdd_dq[321] = t1232*t2572 - (k61*t2350 + t2458*t1236 + t1235*t2557) + t2587*t1234 - t2602*t1233 - t1237*t2617
-      + t2722*t463 - t2737*t458;  // (17, 15)
-  dqdd_dq[322] = t2573*t1232 - (t1236*t2510 + k61*t2483 + t1235*t2558) + t1234*t2588 - t2603*t1233 - t2618*t1237
-      + t2723*t463 - t458*t2738;  // (17, 16)
-  dqdd_dq[323] = t2724*t463 + (t1232*t2574 - (t2544*t1236 + k61*t2522 + t1235*t2559) + t1234*t2589 - t2604*t1233
-                               - t1237*t2619) - t2739*t458;  // (17, 17)
-  dqdd_dqd[0] = t2800;  // (0, 0)
-  dqdd_dqd[1] = t2887;  // (0, 1)
-  dqdd_dqd[2] = t2963;  // (0, 2)
-  dqdd_dqd[3] = t3265;  // (0, 3)
-  dqdd_dqd[4] = t3585;  // (0, 4)
-  dqdd_dqd[5] = t3816;  // (0, 5)
-  dqdd_dqd[6] = t3853;  // (0, 6)
-  dqdd_dqd[7] = t3887;  // (0, 7)
-  dqdd_dqd[8] = t3904;  // (0, 8)
-  dqdd_dqd[9] = t3943;  // (0, 9)
-  dqdd_dqd[10] = t3978;  // (0, 10)
-  dqdd_dqd[11] = t3997;  // (0, 11)
-  dqdd_dqd[12] = t4042;  // (0, 12)
-  dqdd_dqd[13] = t4084;  // (0, 13)
-  dqdd_dqd[14] = t4107;  // (0, 14)
-  dqdd_dqd[15] = t4148;  // (0, 15)
-  dqdd_dqd[16] = t4182;  // (0, 16)
-  dqdd_dqd[17] = t4200;  // (0, 17)
-  dqdd_dqd[18] = t4201;  // (1, 0)
-  dqdd_dqd[19] = t4202;  // (1, 1)
-  dqdd_dqd[20] = t4203;  // (1, 2)
-  dqdd_dqd[21] = t4204;  // (1, 3)
-  dqdd_dqd[22] = t4205;  // (1, 4)
-  dqdd_dqd[23] = t4206;  // (1, 5)
-  dqdd_dqd[24] = t4207;  // (1, 6)
-  dqdd_dqd[25] = t4208;  // (1, 7)
-  dqdd_dqd[26] = t4209;  // (1, 8)
-  dqdd_dqd[27] = t4210;  // (1, 9)
-  dqdd_dqd[28] = t4211;  // (1, 10)
-  dqdd_dqd[29] = t4212;  // (1, 11)
-  dqdd_dqd[30] = t4213;  // (1, 12)
-  dqdd_dqd[31] = t4214;  // (1, 13)
-  dqdd_dqd[32] = t4215;  // (1, 14)
-  dqdd_dqd[33] = t4216;  // (1, 15)
-  dqdd_dqd[34] = t4217;  // (1, 16)
-  dqdd_dqd[35] = t4218;  // (1, 17)
-  dqdd_dqd[36] = t4219;  // (2, 0)
-  dqdd_dqd[37] = t4220;  // (2, 1)
-  dqdd_dqd[38] = t4221;  // (2, 2)
-  dqdd_dqd[39] = t4222;  // (2, 3)
-  dqdd_dqd[40] = t4223;  // (2, 4)
-  dqdd_dqd[41] = t4224;  // (2, 5)
-  dqdd_dqd[42] = t4225;  // (2, 6)
-  dqdd_dqd[43] = t4226;  // (2, 7)
-  dqdd_dqd[44] = t4227;  // (2, 8)
-  dqdd_dqd[45] = t4228;  // (2, 9)
-  dqdd_dqd[46] = t4229;  // (2, 10)
-  dqdd_dqd[47] = t4230;  // (2, 11)
-  dqdd_dqd[48] = t4231;  // (2, 12)
-  dqdd_dqd[49] = t4232;  // (2, 13)
-  dqdd_dqd[50] = t4233;  // (2, 14)
-  dqdd_dqd[51] = t4234;  // (2, 15)
-  dqdd_dqd[52] = t4235;  // (2, 16)
-  dqdd_dqd[53] = t4236;  // (2, 17)
-  dqdd_dqd[54] = t4237;  // (3, 0)
-  dqdd_dqd[55] = t4238;  // (3, 1)
-  dqdd_dqd[56] = t4239;  // (3, 2)
-  dqdd_dqd[57] = t4240;  // (3, 3)
-  dqdd_dqd[58] = t4241;  // (3, 4)
-  dqdd_dqd[59] = t4242;  // (3, 5)
-  dqdd_dqd[60] = t4243;  // (3, 6)
-  dqdd_dqd[61] = t4244;  // (3, 7)
-  dqdd_dqd[62] = t4245;  // (3, 8)
-  dqdd_dqd[63] = t4246;  // (3, 9)
-  dqdd_dqd[64] = t4247;  // (3, 10)
-  dqdd_dqd[65] = t4248;  // (3, 11)
-  dqdd_dqd[66] = t4249;  // (3, 12)
-  dqdd_dqd[67] = t4250;  // (3, 13)
-  dqdd_dqd[68] = t4251;  // (3, 14)
-  dqdd_dqd[69] = t4252;  // (3, 15)
-  dqdd_dqd[70] = t4253;  // (3, 16)
-  dqdd_dqd[71] = t4254;  // (3, 17)
-  dqdd_dqd[72] = t4255;  // (4, 0)
-  dqdd_dqd[73] = t4256;  // (4, 1)
-  dqdd_dqd[74] = t4257;  // (4, 2)
-  dqdd_dqd[75] = t4258;  // (4, 3)
-  dqdd_dqd[76] = t4259;  // (4, 4)
-  dqdd_dqd[77] = t4260;  // (4, 5)
-  dqdd_dqd[78] = t4261;  // (4, 6)
-  dqdd_dqd[79] = t4262;  // (4, 7)
-  dqdd_dqd[80] = t4263;  // (4, 8)
-  dqdd_dqd[81] = t4264;  // (4, 9)
-  dqdd_dqd[82] = t4265;  // (4, 10)
-  dqdd_dqd[83] = t4266;  // (4, 11)
-  dqdd_dqd[84] = t4267;  // (4, 12)
-  dqdd_dqd[85] = t4268;  // (4, 13)
-  dqdd_dqd[86] = t4269;  // (4, 14)
-  dqdd_dqd[87] = t4270;  // (4, 15)
-  dqdd_dqd[88] = t4271;  // (4, 16)
-  dqdd_dqd[89] = t4272;  // (4, 17)
-  dqdd_dqd[90] = t4273;  // (5, 0)
-  dqdd_dqd[91] = t4274;  // (5, 1)
-  dqdd_dqd[92] = t4275;  // (5, 2)
-  dqdd_dqd[93] = t4276;  // (5, 3)
-  dqdd_dqd[94] = t4277;  // (5, 4)
-  dqdd_dqd[95] = t4278;  // (5, 5)
-  dqdd_dqd[96] = t4279;  // (5, 6)
-  dqdd_dqd[97] = t4280;  // (5, 7)
-  dqdd_dqd[98] = t4281;  // (5, 8)
-  dqdd_dqd[99] = t4282;  // (5, 9)
-  dqdd_dqd[100] = t4283;  // (5, 10)
-  dqdd_dqd[101] = t4284;  // (5, 11)
-  dqdd_dqd[102] = t4285;  // (5, 12)
-  dqdd_dqd[103] = t4286;  // (5, 13)
-  dqdd_dqd[104] = t4287;  // (5, 14)
-  dqdd_dqd[105] = t4288;  // (5, 15)
-  dqdd_dqd[106] = t4289;  // (5, 16)
-  dqdd_dqd[107] = t4290;  // (5, 17)
-  dqdd_dqd[108] = t4291;  // (6, 0)
-  dqdd_dqd[109] = t4292;  // (6, 1)
-  dqdd_dqd[110] = t4293;  // (6, 2)
-  dqdd_dqd[111] = t4294;  // (6, 3)
-  dqdd_dqd[112] = t4295;  // (6, 4)
-  dqdd_dqd[113] = t4296;  // (6, 5)
-  dqdd_dqd[114] = t4297;  // (6, 6)
-  dqdd_dqd[115] = t4298;  // (6, 7)
-  dqdd_dqd[116] = t4299;  // (6, 8)
-  dqdd_dqd[117] = t4300;  // (6, 9)
-  dqdd_dqd[118] = t4301;  // (6, 10)
-  dqdd_dqd[119] = t4302;  // (6, 11)
-  dqdd_dqd[120] = t4303;  // (6, 12)
-  dqdd_dqd[121] = t4304;  // (6, 13)
-  dqdd_dqd[122] = t4305;  // (6, 14)
-  dqdd_dqd[123] = t4306;  // (6, 15)
-  dqdd_dqd[124] = t4307;  // (6, 16)
-  dqdd_dqd[125] = t4308;  // (6, 17)
-  dqdd_dqd[126] = t4309;  // (7, 0)
-  dqdd_dqd[127] = t4310;  // (7, 1)
-  dqdd_dqd[128] = t4311;  // (7, 2)
-  dqdd_dqd[129] = t4312;  // (7, 3)
-  dqdd_dqd[130] = t4313;  // (7, 4)
-  dqdd_dqd[131] = t4314;  // (7, 5)
-  dqdd_dqd[132] = t4315;  // (7, 6)
-  dqdd_dqd[133] = t4316;  // (7, 7)
-  dqdd_dqd[134] = t4317;  // (7, 8)
-  dqdd_dqd[135] = t4318;  // (7, 9)
-  dqdd_dqd[136] = t4319;  // (7, 10)
-  dqdd_dqd[137] = t4320;  // (7, 11)
-  dqdd_dqd[138] = t4321;  // (7, 12)
-  dqdd_dqd[139] = t4322;  // (7, 13)
-  dqdd_dqd[140] = t4323;  // (7, 14)
-  dqdd_dqd[141] = t4324;  // (7, 15)
-  dqdd_dqd[142] = t4325;  // (7, 16)
-  dqdd_dqd[143] = t4326;  // (7, 17)
-  dqdd_dqd[144] = t4291*t227 + (t1048*t4219 + (t1570*k142 + t2800*t1189 - t4201*t1111) + t4237*t1017 - t4255*t941
-                                - t4273*t853) - t4309*t158;  // (8, 0)
-  dqdd_dqd[145] = t2887*t1189 + t2833*k142 - t4202*t1111 + t1048*t4220 + t4238*t1017 - t4256*t941 - t853*t4274
-      + t4292*t227 - t4310*t158;  // (8, 1)
-  dqdd_dqd[146] = t2922[0]*k142 + t2963*t1189 - t1111*t4203 + t1048*t4221 + t1017*t4239 - t4257*t941 - t853*t4275
-      + t227*t4293 - t158*t4311;  // (8, 2)
-  dqdd_dqd[147] = t1048*t4222 + (t3265*t1189 + t3146*k0 - t4204*t1111) + t4240*t1017 - t4258*t941 - t4276*t853
-      + t4294*t227 - t4312*t158;  // (8, 3)
-  dqdd_dqd[148] = t3324*k0 + t3585*t1189 - t4205*t1111 + t1048*t4223 + t4241*t1017 - t4259*t941 - t4277*t853
-      + t4295*t227 - t4313*t158;  // (8, 4)
-  dqdd_dqd[149] = t4224*t1048 + (t3744*k0 + t3816*t1189 - t4206*t1111) + t4242*t1017 - t4260*t941 - t853*t4278
-      + t4296*t227 - t4314*t158;  // (8, 5)
-  dqdd_dqd[150] = t1189*t3853 + t3825*k0 - t4207*t1111 + t4225*t1048 + t4243*t1017 - t941*t4261 - t4279*t853
-      + t4297*t227 - t4315*t158;  // (8, 6)
-  dqdd_dqd[151] = t1017*t4244 + (t4226*t1048 + (t3859*k0 + t1189*t3887 - t4208*t1111)) - t4262*t941 - t4280*t853
-      + t4298*t227 - t4316*t158;  // (8, 7)
-  dqdd_dqd[152] = t1048*t4227 + (t3904*t1189 - t4209*t1111) + t4245*t1017 - t941*t4263 - t853*t4281 + t4299*t227
-      - t4317*t158;  // (8, 8)
-  dqdd_dqd[153] = t1189*t3943 - t4210*t1111 + t4228*t1048 + t4246*t1017 - t4264*t941 - t4282*t853 + t4300*t227
-      - t4318*t158;  // (8, 9)
-  dqdd_dqd[154] = t3978*t1189 - t4211*t1111 + t4229*t1048 + t4247*t1017 - t4265*t941 - t4283*t853 + t4301*t227
-      - t4319*t158;  // (8, 10)
-  dqdd_dqd[155] = t4230*t1048 + (t3997*t1189 - t4212*t1111) + t4248*t1017 - t4266*t941 - t853*t4284 + t4302*t227
-      - t4320*t158;  // (8, 11)
-  dqdd_dqd[156] = t4303*t227 + (t4249*t1017 + (t4231*t1048 + (t4042*t1189 - t1111*t4213)) - t4267*t941 - t853*t4285)
-      - t4321*t158;  // (8, 12)
-  dqdd_dqd[157] = t4232*t1048 + (t4084*t1189 - t4214*t1111) + t4250*t1017 - t4268*t941 - t4286*t853 + t4304*t227
-      - t4322*t158;  // (8, 13)
-  dqdd_dqd[158] = t227*t4305 + (t1048*t4233 + (t4107*t1189 - t4215*t1111) + t4251*t1017 - t4269*t941 - t853*t4287)
-      - t4323*t158;  // (8, 14)
-  dqdd_dqd[159] = t4148*t1189 - t4216*t1111 + t4234*t1048 + t4252*t1017 - t4270*t941 - t4288*t853 + t4306*t227
-      - t4324*t158;  // (8, 15)
-  dqdd_dqd[160] = t4253*t1017 + (t4235*t1048 + (t4182*t1189 - t4217*t1111)) - t4271*t941 - t853*t4289 + t4307*t227
-      - t158*t4325;  // (8, 16)
-  dqdd_dqd[161] = t1048*t4236 + (t4200*t1189 - t4218*t1111) + t4254*t1017 - t4272*t941 - t853*t4290 + t4308*t227
-      - t4326*t158;  // (8, 17)
-  dqdd_dqd[162] = t4327;  // (9, 0)
-  dqdd_dqd[163] = t4328;  // (9, 1)
-  dqdd_dqd[164] = t4329;  // (9, 2)
-  dqdd_dqd[165] = t4330;  // (9, 3)
-  dqdd_dqd[166] = t4331;  // (9, 4)
-  dqdd_dqd[167] = t4332;  // (9, 5)
-  dqdd_dqd[168] = t4333;  // (9, 6)
-  dqdd_dqd[169] = t4334;  // (9, 7)
-  dqdd_dqd[170] = t4335;  // (9, 8)
-  dqdd_dqd[171] = t4336;  // (9, 9)
-  dqdd_dqd[172] = t4337;  // (9, 10)
-  dqdd_dqd[173] = t4338;  // (9, 11)
-  dqdd_dqd[174] = t4339;  // (9, 12)
-  dqdd_dqd[175] = t4340;  // (9, 13)
-  dqdd_dqd[176] = t4341;  // (9, 14)
-  dqdd_dqd[177] = t4342;  // (9, 15)
-  dqdd_dqd[178] = t4343;  // (9, 16)
-  dqdd_dqd[179] = t4344;  // (9, 17)
-  dqdd_dqd[180] = t4345;  // (10, 0)
-  dqdd_dqd[181] = t4346;  // (10, 1)
-  dqdd_dqd[182] = t4347;  // (10, 2)
-  dqdd_dqd[183] = t4348;  // (10, 3)
-  dqdd_dqd[184] = t4349;  // (10, 4)
-  dqdd_dqd[185] = t4350;  // (10, 5)
-  dqdd_dqd[186] = t4351;  // (10, 6)
-  dqdd_dqd[187] = t4352;  // (10, 7)
-  dqdd_dqd[188] = t4353;  // (10, 8)
-  dqdd_dqd[189] = t4354;  // (10, 9)
-  dqdd_dqd[190] = t4355;  // (10, 10)
-  dqdd_dqd[191] = t4356;  // (10, 11)
-  dqdd_dqd[192] = t4357;  // (10, 12)
-  dqdd_dqd[193] = t4358;  // (10, 13)
-  dqdd_dqd[194] = t4359;  // (10, 14)
-  dqdd_dqd[195] = t4360;  // (10, 15)
-  dqdd_dqd[196] = t4361;  // (10, 16)
-  dqdd_dqd[197] = t4362;  // (10, 17)
-  dqdd_dqd[198] = t1834*k143 + t1190*t2800 - t4201*t1112 + t4219*t952 - t4237*t1020 - t4255*t939 - t4273*t854
-      - t568*t4327 - t4345*t309;  // (11, 0)
-  dqdd_dqd[199] = t952*t4220 + (t2806[1]*k143 + t1190*t2887 - t4202*t1112) - t1020*t4238 - t4256*t939 - t854*t4274
-      - t568*t4328 - t4346*t309;  // (11, 1)
-  dqdd_dqd[200] = k143*t2922[1] + t1190*t2963 - t1112*t4203 + t4221*t952 - t1020*t4239 - t4257*t939 - t854*t4275
-      - t568*t4329 - t4347*t309;  // (11, 2)
-  dqdd_dqd[201] = t952*t4222 + (t1190*t3265 - k1*t3133 - t4204*t1112) - t4240*t1020 - t4258*t939 - t4276*t854
-      - t4330*t568 - t4348*t309;  // (11, 3)
-  dqdd_dqd[202] = t3585*t1190 - k1*t3375 - t4205*t1112 + t952*t4223 - t1020*t4241 - t939*t4259 - t4277*t854 - t4331*t568
-      - t4349*t309;  // (11, 4)
-  dqdd_dqd[203] = t1190*t3816 - t3636*k1 - t4206*t1112 + t4224*t952 - t4242*t1020 - t4260*t939 - t854*t4278 - t568*t4332
-      - t4350*t309;  // (11, 5)
-  dqdd_dqd[204] = t1190*t3853 - t4207*t1112 + t4225*t952 - t4243*t1020 - t939*t4261 - t4279*t854 - t568*t4333
-      - t309*t4351;  // (11, 6)
-  dqdd_dqd[205] = t4226*t952 + (t1190*t3887 - t4208*t1112) - t1020*t4244 - t4262*t939 - t4280*t854 - t568*t4334
-      - t4352*t309;  // (11, 7)
-  dqdd_dqd[206] = t952*t4227 + (t1190*t3904 - t4209*t1112) - t1020*t4245 - t939*t4263 - t854*t4281 - t4335*t568
-      - t4353*t309;  // (11, 8)
-  dqdd_dqd[207] = t1190*t3943 - k1*t3932 - t4210*t1112 + t4228*t952 - t1020*t4246 - t4264*t939 - t4282*t854 - t568*t4336
-      - t4354*t309;  // (11, 9)
-  dqdd_dqd[208] = t3959*k143 + t1190*t3978 - t4211*t1112 + t4229*t952 - t1020*t4247 - t939*t4265 - t4283*t854
-      - t568*t4337 - t4355*t309;  // (11, 10)
-  dqdd_dqd[209] = t1190*t3997 - t4212*t1112 + t4230*t952 - t1020*t4248 - t4266*t939 - t854*t4284 - t568*t4338
-      - t4356*t309;  // (11, 11)
-  dqdd_dqd[210] = t4231*t952 + (t4042*t1190 - t1112*t4213) - t1020*t4249 - t4267*t939 - t854*t4285 - t568*t4339
-      - t4357*t309;  // (11, 12)
-  dqdd_dqd[211] = t1190*t4084 - t4214*t1112 + t4232*t952 - t4250*t1020 - t4268*t939 - t4286*t854 - t4340*t568
-      - t309*t4358;  // (11, 13)
-  dqdd_dqd[212] = t4107*t1190 - t4215*t1112 + t952*t4233 - t1020*t4251 - t4269*t939 - t854*t4287 - t568*t4341
-      - t4359*t309;  // (11, 14)
-  dqdd_dqd[213] = t4234*t952 + (t4148*t1190 - t4216*t1112) - t4252*t1020 - t4270*t939 - t4288*t854 - t568*t4342
-      - t4360*t309;  // (11, 15)
-  dqdd_dqd[214] = t1190*t4182 - t4217*t1112 + t4235*t952 - t1020*t4253 - t4271*t939 - t854*t4289 - t568*t4343
-      - t4361*t309;  // (11, 16)
-  dqdd_dqd[215] = t4236*t952 + (t1190*t4200 - t4218*t1112) - t1020*t4254 - t4272*t939 - t854*t4290 - t568*t4344
-      - t309*t4362;  // (11, 17)
-  dqdd_dqd[216] = t4363;  // (12, 0)
-  dqdd_dqd[217] = t4364;  // (12, 1)
-  dqdd_dqd[218] = t4365;  // (12, 2)
-  dqdd_dqd[219] = t4366;  // (12, 3)
-  dqdd_dqd[220] = t4367;  // (12, 4)
-  dqdd_dqd[221] = t4368;  // (12, 5)
-  dqdd_dqd[222] = t4369;  // (12, 6)
-  dqdd_dqd[223] = t4370;  // (12, 7)
-  dqdd_dqd[224] = t4371;  // (12, 8)
-  dqdd_dqd[225] = t4372;  // (12, 9)
-  dqdd_dqd[226] = t4373;  // (12, 10)
-  dqdd_dqd[227] = t4374;  // (12, 11)
-  dqdd_dqd[228] = t4375;  // (12, 12)
-  dqdd_dqd[229] = t4376;  // (12, 13)
-  dqdd_dqd[230] = t4377;  // (12, 14)
-  dqdd_dqd[231] = t4378;  // (12, 15)
-  dqdd_dqd[232] = t4379;  // (12, 16)
-  dqdd_dqd[233] = t4380;  // (12, 17)
-  dqdd_dqd[234] = t4381;  // (13, 0)
-  dqdd_dqd[235] = t4382;  // (13, 1)
-  dqdd_dqd[236] = t4383;  // (13, 2)
-  dqdd_dqd[237] = t4384;  // (13, 3)
-  dqdd_dqd[238] = t4385;  // (13, 4)
-  dqdd_dqd[239] = t4386;  // (13, 5)
-  dqdd_dqd[240] = t4387;  // (13, 6)
-  dqdd_dqd[241] = t4388;  // (13, 7)
-  dqdd_dqd[242] = t4389;  // (13, 8)
-  dqdd_dqd[243] = t4390;  // (13, 9)
-  dqdd_dqd[244] = t4391;  // (13, 10)
-  dqdd_dqd[245] = t4392;  // (13, 11)
-  dqdd_dqd[246] = t4393;  // (13, 12)
-  dqdd_dqd[247] = t4394;  // (13, 13)
-  dqdd_dqd[248] = t4395;  // (13, 14)
-  dqdd_dqd[249] = t4396;  // (13, 15)
-  dqdd_dqd[250] = t4397;  // (13, 16)
-  dqdd_dqd[251] = t4398;  // (13, 17)
-  dqdd_dqd[252] = t4219*t1223 + (t2754*k142 + t2800*t1226 - t4201*t1221) + t4237*t1225 - t4255*t1224 - t1222*t4273
-      + t4363*t861 - t615*t4381;  // (14, 0)
-  dqdd_dqd[253] = t2887*t1226 + t2861*k142 - t1221*t4202 + t1223*t4220 + t1225*t4238 - t4256*t1224 - t1222*t4274
-      + t4364*t861 - t4382*t615;  // (14, 1)
-  dqdd_dqd[254] = t1225*t4239 + (t2963*t1226 + t2892*k142 - t1221*t4203 + t4221*t1223) - t1224*t4257 - t1222*t4275
-      + t4365*t861 - t4383*t615;  // (14, 2)
-  dqdd_dqd[255] = t4240*t1225 + (t4222*t1223 + (t3265*t1226 - t3157*k60 - t4204*t1221)) - t4258*t1224 - t1222*t4276
-      + t4366*t861 - t4384*t615;  // (14, 3)
-  dqdd_dqd[256] = t3585*t1226 - t3293*k60 - t1221*t4205 + t1223*t4223 + t1225*t4241 - t1224*t4259 - t1222*t4277
-      + t4367*t861 - t615*t4385;  // (14, 4)
-  dqdd_dqd[257] = t3816*t1226 - k60*t3606 - t4206*t1221 + t4224*t1223 + t4242*t1225 - t1224*t4260 - t1222*t4278
-      + t861*t4368 - t615*t4386;  // (14, 5)
-  dqdd_dqd[258] = t4225*t1223 + (t1226*t3853 - t4207*t1221) + t4243*t1225 - t1224*t4261 - t1222*t4279 + t861*t4369
-      - t4387*t615;  // (14, 6)
-  dqdd_dqd[259] = t861*t4370 + (t4226*t1223 + (t1226*t3887 - t1221*t4208) + t1225*t4244 - t4262*t1224 - t1222*t4280)
-      - t615*t4388;  // (14, 7)
-  dqdd_dqd[260] = t861*t4371 + (t1225*t4245 + (t3904*t1226 - t4209*t1221 + t1223*t4227) - t1224*t4263 - t1222*t4281)
-      - t4389*t615;  // (14, 8)
-  dqdd_dqd[261] = t1226*t3943 - t4210*t1221 + t4228*t1223 + t1225*t4246 - t4264*t1224 - t4282*t1222 + t861*t4372
-      - t615*t4390;  // (14, 9)
-  dqdd_dqd[262] = t3978*t1226 - t4211*t1221 + t4229*t1223 + t1225*t4247 - t1224*t4265 - t1222*t4283 + t861*t4373
-      - t615*t4391;  // (14, 10)
-  dqdd_dqd[263] = t4230*t1223 + (t3997*t1226 - t1221*t4212) + t1225*t4248 - t1224*t4266 - t1222*t4284 + t861*t4374
-      - t4392*t615;  // (14, 11)
-  dqdd_dqd[264] = t4042*t1226 - t4021*k60 - t1221*t4213 + t4231*t1223 + t1225*t4249 - t4267*t1224 - t1222*t4285
-      + t861*t4375 - t615*t4393;  // (14, 12)
-  dqdd_dqd[265] = t1226*t4084 - t4044*k60 - t4214*t1221 + t4232*t1223 + t4250*t1225 - t4268*t1224 - t4286*t1222
-      + t861*t4376 - t615*t4394;  // (14, 13)
-  dqdd_dqd[266] = t1225*t4251 + (t4107*t1226 - t1221*t4215 + t1223*t4233) - t4269*t1224 - t1222*t4287 + t861*t4377
-      - t4395*t615;  // (14, 14)
-  dqdd_dqd[267] = t4148*t1226 - t4216*t1221 + t4234*t1223 + t4252*t1225 - t4270*t1224 - t1222*t4288 + t861*t4378
-      - t4396*t615;  // (14, 15)
-  dqdd_dqd[268] = t1225*t4253 + (t1226*t4182 - t1221*t4217 + t4235*t1223) - t1224*t4271 - t1222*t4289 + t4379*t861
-      - t4397*t615;  // (14, 16)
-  dqdd_dqd[269] = t1225*t4254 + (t4200*t1226 - t4218*t1221 + t4236*t1223) - t1224*t4272 - t1222*t4290 + t861*t4380
-      - t4398*t615;  // (14, 17)
-  dqdd_dqd[270] = t4399;  // (15, 0)
-  dqdd_dqd[271] = t4400;  // (15, 1)
-  dqdd_dqd[272] = t4401;  // (15, 2)
-  dqdd_dqd[273] = t4402;  // (15, 3)
-  dqdd_dqd[274] = t4403;  // (15, 4)
-  dqdd_dqd[275] = t4404;  // (15, 5)
-  dqdd_dqd[276] = t4405;  // (15, 6)
-  dqdd_dqd[277] = t4406;  // (15, 7)
-  dqdd_dqd[278] = t4407;  // (15, 8)
-  dqdd_dqd[279] = t4408;  // (15, 9)
-  dqdd_dqd[280] = t4409;  // (15, 10)
-  dqdd_dqd[281] = t4410;  // (15, 11)
-  dqdd_dqd[282] = t4411;  // (15, 12)
-  dqdd_dqd[283] = t4412;  // (15, 13)
-  dqdd_dqd[284] = t4413;  // (15, 14)
-  dqdd_dqd[285] = t4414;  // (15, 15)
-  dqdd_dqd[286] = t4415;  // (15, 16)
-  dqdd_dqd[287] = t4416;  // (15, 17)
-  dqdd_dqd[288] = t4417;  // (16, 0)
-  dqdd_dqd[289] = t4418;  // (16, 1)
-  dqdd_dqd[290] = t4419;  // (16, 2)
-  dqdd_dqd[291] = t4420;  // (16, 3)
-  dqdd_dqd[292] = t4421;  // (16, 4)
-  dqdd_dqd[293] = t4422;  // (16, 5)
-  dqdd_dqd[294] = t4423;  // (16, 6)
-  dqdd_dqd[295] = t4424;  // (16, 7)
-  dqdd_dqd[296] = t4425;  // (16, 8)
-  dqdd_dqd[297] = t4426;  // (16, 9)
-  dqdd_dqd[298] = t4427;  // (16, 10)
-  dqdd_dqd[299] = t4428;  // (16, 11)
-  dqdd_dqd[300] = t4429;  // (16, 12)
-  dqdd_dqd[301] = t4430;  // (16, 13)
-  dqdd_dqd[302] = t4431;  // (16, 14)
-  dqdd_dqd[303] = t4432;  // (16, 15)
-  dqdd_dqd[304] = t4433;  // (16, 16)
-  dqdd_dqd[305] = t4434;  // (16, 17)
-  dqdd_dqd[306] = t2322*k143 - t2800*t1236 - t1235*t4201 + t4219*t1232 + t4237*t1234 - t4255*t1233 - t1237*t4273
-      + t4399*t463 - t458*t4417;  // (17, 0)
-  dqdd_dqd[307] = k143*t2850 - t2887*t1236 - t1235*t4202 + t1232*t4220 + t4238*t1234 - t4256*t1233 - t1237*t4274
-      + t4400*t463 - t4418*t458;  // (17, 1)
-  dqdd_dqd[308] = t4401*t463 + (t2903[1]*k143 - t2963*t1236 - t1235*t4203 + t1232*t4221 + t1234*t4239 - t4257*t1233
-                                - t1237*t4275) - t4419*t458;  // (17, 2)
-  dqdd_dqd[309] = t1232*t4222 - (k61*t3026 + t3265*t1236 + t1235*t4204) + t4240*t1234 - t4258*t1233 - t4276*t1237
-      + t4402*t463 - t4420*t458;  // (17, 3)
-  dqdd_dqd[310] = t4403*t463 + (t1232*t4223 - (t3585*t1236 + k61*t3445 + t1235*t4205) + t4241*t1234 - t4259*t1233
-                                - t1237*t4277) - t4421*t458;  // (17, 4)
-  dqdd_dqd[311] = t4224*t1232 - (t3816*t1236 + t3730*k61 + t1235*t4206) + t4242*t1234 - t4260*t1233 - t1237*t4278
-      + t4404*t463 - t458*t4422;  // (17, 5)
-  dqdd_dqd[312] = t4225*t1232 - (t1235*t4207 + t1236*t3853) + t4243*t1234 - t4261*t1233 - t4279*t1237 + t4405*t463
-      - t458*t4423;  // (17, 6)
-  dqdd_dqd[313] = t4226*t1232 - (t1236*t3887 + t1235*t4208) + t1234*t4244 - t4262*t1233 - t1237*t4280 + t4406*t463
-      - t458*t4424;  // (17, 7)
-  dqdd_dqd[314] = t4407*t463 + (t1232*t4227 - (t1235*t4209 + t3904*t1236) + t4245*t1234 - t4263*t1233 - t1237*t4281)
-      - t4425*t458;  // (17, 8)
-  dqdd_dqd[315] = t4228*t1232 - (t1236*t3943 + t1235*t4210) + t1234*t4246 - t4264*t1233 - t4282*t1237 + t4408*t463
-      - t4426*t458;  // (17, 9)
-  dqdd_dqd[316] = t4229*t1232 - (t3978*t1236 + t1235*t4211) + t4247*t1234 - t4265*t1233 - t4283*t1237 + t4409*t463
-      - t458*t4427;  // (17, 10)
-  dqdd_dqd[317] = t4230*t1232 - (t1235*t4212 + t3997*t1236) + t4248*t1234 - t4266*t1233 - t1237*t4284 + t4410*t463
-      - t4428*t458;  // (17, 11)
-  dqdd_dqd[318] = t4249*t1234 + (t4231*t1232 - (t1235*t4213 + t4042*t1236)) - t4267*t1233 - t1237*t4285 + t463*t4411
-      - t458*t4429;  // (17, 12)
-  dqdd_dqd[319] = t4232*t1232 - (t4214*t1235 + t4084*t1236) + t4250*t1234 - t4268*t1233 - t4286*t1237 + t4412*t463
-      - t4430*t458;  // (17, 13)
-  dqdd_dqd[320] = t1232*t4233 - (t4107*t1236 + t1235*t4215) + t4251*t1234 - t4269*t1233 - t1237*t4287 + t4413*t463
-      - t4431*t458;  // (17, 14)
-  dqdd_dqd[321] = t4252*t1234 + (t4234*t1232 - (t4148*t1236 + k61*t4137 + t1235*t4216)) - t4270*t1233 - t1237*t4288
-      + t4414*t463 - t4432*t458;  // (17, 15)
-  dqdd_dqd[322] = t4415*t463 + (t4235*t1232 + (k143*t4149 - t4182*t1236 - t1235*t4217) + t4253*t1234 - t4271*t1233
-                                - t1237*t4289) - t458*t4433;  // (17, 16)
-  dqdd_dqd[323] = t4416*t463 + (t1232*t4236 - (t1235*t4218 + t4200*t1236) + t4254*t1234 - t4272*t1233 - t1237*t4290)
-      - t458*t4434;  // (17, 17)
-  Minv[0] = t1200;  // (0, 0)
-  Minv[1] = t4436;  // (0, 1)
-  Minv[2] = t4438;  // (0, 2)
-  Minv[3] = t4441;  // (0, 3)
-  Minv[4] = t4444;  // (0, 4)
-  Minv[5] = t4448;  // (0, 5)
-  Minv[6] = t4454[0];  // (0, 6)
-  Minv[7] = t4460[0];  // (0, 7)
-  Minv[8] = t4471[0];  // (0, 8)
-  Minv[9] = t4454[1];  // (0, 9)
-  Minv[10] = t4460[1];  // (0, 10)
-  Minv[11] = t4471[1];  // (0, 11)
-  Minv[12] = t4477[0];  // (0, 12)
-  Minv[13] = t4483[0];  // (0, 13)
-  Minv[14] = t4492[0];  // (0, 14)
-  Minv[15] = t4477[1];  // (0, 15)
-  Minv[16] = t4483[1];  // (0, 16)
-  Minv[17] = t4492[1];  // (0, 17)
-  Minv[18] = t4436;  // (1, 0)
-  Minv[19] = t4493;  // (1, 1)
-  Minv[20] = t4494;  // (1, 2)
-  Minv[21] = t4495;  // (1, 3)
-  Minv[22] = t4496;  // (1, 4)
-  Minv[23] = t4497;  // (1, 5)
-  Minv[24] = t4498[0];  // (1, 6)
-  Minv[25] = t4499[0];  // (1, 7)
-  Minv[26] = t4500[0];  // (1, 8)
-  Minv[27] = t4498[1];  // (1, 9)
-  Minv[28] = t4499[1];  // (1, 10)
-  Minv[29] = t4500[1];  // (1, 11)
-  Minv[30] = t4501[0];  // (1, 12)
-  Minv[31] = t4502[0];  // (1, 13)
-  Minv[32] = t4503[0];  // (1, 14)
-  Minv[33] = t4501[1];  // (1, 15)
-  Minv[34] = t4502[1];  // (1, 16)
-  Minv[35] = t4503[1];  // (1, 17)
-  Minv[36] = t4504;  // (2, 0)
-  Minv[37] = t4505;  // (2, 1)
-  Minv[38] = t4506;  // (2, 2)
-  Minv[39] = t4507;  // (2, 3)
-  Minv[40] = t4508;  // (2, 4)
-  Minv[41] = t4509;  // (2, 5)
-  Minv[42] = t4510[0];  // (2, 6)
-  Minv[43] = t4511[0];  // (2, 7)
-  Minv[44] = t4512[0];  // (2, 8)
-  Minv[45] = t4510[1];  // (2, 9)
-  Minv[46] = t4511[1];  // (2, 10)
-  Minv[47] = t4512[1];  // (2, 11)
-  Minv[48] = t4513[0];  // (2, 12)
-  Minv[49] = t4514[0];  // (2, 13)
-  Minv[50] = t4515[0];  // (2, 14)
-  Minv[51] = t4513[1];  // (2, 15)
-  Minv[52] = t4514[1];  // (2, 16)
-  Minv[53] = t4515[1];  // (2, 17)
-  Minv[54] = t4516;  // (3, 0)
-  Minv[55] = t4517;  // (3, 1)
-  Minv[56] = t4518;  // (3, 2)
-  Minv[57] = t4519;  // (3, 3)
-  Minv[58] = t4520;  // (3, 4)
-  Minv[59] = t4521;  // (3, 5)
-  Minv[60] = t4522[0];  // (3, 6)
-  Minv[61] = t4523[0];  // (3, 7)
-  Minv[62] = t4524[0];  // (3, 8)
-  Minv[63] = t4522[1];  // (3, 9)
-  Minv[64] = t4523[1];  // (3, 10)
-  Minv[65] = t4524[1];  // (3, 11)
-  Minv[66] = t4525[0];  // (3, 12)
-  Minv[67] = t4526[0];  // (3, 13)
-  Minv[68] = t4527[0];  // (3, 14)
-  Minv[69] = t4525[1];  // (3, 15)
-  Minv[70] = t4526[1];  // (3, 16)
-  Minv[71] = t4527[1];  // (3, 17)
-  Minv[72] = t4528;  // (4, 0)
-  Minv[73] = t4529;  // (4, 1)
-  Minv[74] = t4530;  // (4, 2)
-  Minv[75] = t4531;  // (4, 3)
-  Minv[76] = t4532;  // (4, 4)
-  Minv[77] = t4533;  // (4, 5)
-  Minv[78] = t4534[0];  // (4, 6)
-  Minv[79] = t4535[0];  // (4, 7)
-  Minv[80] = t4536[0];  // (4, 8)
-  Minv[81] = t4534[1];  // (4, 9)
-  Minv[82] = t4535[1];  // (4, 10)
-  Minv[83] = t4536[1];  // (4, 11)
-  Minv[84] = t4537[0];  // (4, 12)
-  Minv[85] = t4538[0];  // (4, 13)
-  Minv[86] = t4539[0];  // (4, 14)
-  Minv[87] = t4537[1];  // (4, 15)
-  Minv[88] = t4538[1];  // (4, 16)
-  Minv[89] = t4539[1];  // (4, 17)
-  Minv[90] = t4540;  // (5, 0)
-  Minv[91] = t4541;  // (5, 1)
-  Minv[92] = t4542;  // (5, 2)
-  Minv[93] = t4543;  // (5, 3)
-  Minv[94] = t4544;  // (5, 4)
-  Minv[95] = t4545;  // (5, 5)
-  Minv[96] = t4546[0];  // (5, 6)
-  Minv[97] = t4547[0];  // (5, 7)
-  Minv[98] = t4548[0];  // (5, 8)
-  Minv[99] = t4546[1];  // (5, 9)
-  Minv[100] = t4547[1];  // (5, 10)
-  Minv[101] = t4548[1];  // (5, 11)
-  Minv[102] = t4549[0];  // (5, 12)
-  Minv[103] = t4550[0];  // (5, 13)
-  Minv[104] = t4551[0];  // (5, 14)
-  Minv[105] = t4549[1];  // (5, 15)
-  Minv[106] = t4550[1];  // (5, 16)
-  Minv[107] = t4551[1];  // (5, 17)
-  Minv[108] = t4552[0];  // (6, 0)
-  Minv[109] = t4553[0];  // (6, 1)
-  Minv[110] = t4554[0];  // (6, 2)
-  Minv[111] = t4555[0];  // (6, 3)
-  Minv[112] = t4556[0];  // (6, 4)
-  Minv[113] = t4557[0];  // (6, 5)
-  Minv[114] = t4558[0];  // (6, 6)
-  Minv[115] = t4559[0];  // (6, 7)
-  Minv[116] = t4560[0];  // (6, 8)
-  Minv[117] = t4648[0];  // (6, 9)
-  Minv[118] = t4661[0];  // (6, 10)
-  Minv[119] = t4677[0];  // (6, 11)
-  Minv[120] = t4678[0];  // (6, 12)
-  Minv[121] = t4679[0];  // (6, 13)
-  Minv[122] = t4680[0];  // (6, 14)
-  Minv[123] = t4764[0];  // (6, 15)
-  Minv[124] = t4776[0];  // (6, 16)
-  Minv[125] = t4792[0];  // (6, 17)
-  Minv[126] = t4793[0];  // (7, 0)
-  Minv[127] = t4794[0];  // (7, 1)
-  Minv[128] = t4795[0];  // (7, 2)
-  Minv[129] = t4796[0];  // (7, 3)
-  Minv[130] = t4797[0];  // (7, 4)
-  Minv[131] = t4798[0];  // (7, 5)
-  Minv[132] = t4799[0];  // (7, 6)
-  Minv[133] = t4800[0];  // (7, 7)
-  Minv[134] = t4801[0];  // (7, 8)
-  Minv[135] = t4802[0];  // (7, 9)
-  Minv[136] = t4803[0];  // (7, 10)
-  Minv[137] = t4804[0];  // (7, 11)
-  Minv[138] = t4805[0];  // (7, 12)
-  Minv[139] = t4806[0];  // (7, 13)
-  Minv[140] = t4807[0];  // (7, 14)
-  Minv[141] = t4808[0];  // (7, 15)
-  Minv[142] = t4809[0];  // (7, 16)
-  Minv[143] = t4810[0];  // (7, 17)
-  Minv[144] = t4811[0];  // (8, 0)
-  Minv[145] = t4812[0];  // (8, 1)
-  Minv[146] = t4813[0];  // (8, 2)
-  Minv[147] = t4814[0];  // (8, 3)
-  Minv[148] = t4815[0];  // (8, 4)
-  Minv[149] = t4816[0];  // (8, 5)
-  Minv[150] = t4817[0];  // (8, 6)
-  Minv[151] = t4818[0];  // (8, 7)
-  Minv[152] = t4819[0];  // (8, 8)
-  Minv[153] = t4820[0];  // (8, 9)
-  Minv[154] = t4821[0];  // (8, 10)
-  Minv[155] = t4822[0];  // (8, 11)
-  Minv[156] = t4823[0];  // (8, 12)
-  Minv[157] = t4824[0];  // (8, 13)
-  Minv[158] = t4825[0];  // (8, 14)
-  Minv[159] = t4826[0];  // (8, 15)
-  Minv[160] = t4827[0];  // (8, 16)
-  Minv[161] = t4828[0];  // (8, 17)
-  Minv[162] = t4552[1];  // (9, 0)
-  Minv[163] = t4553[1];  // (9, 1)
-  Minv[164] = t4554[1];  // (9, 2)
-  Minv[165] = t4555[1];  // (9, 3)
-  Minv[166] = t4556[1];  // (9, 4)
-  Minv[167] = t4557[1];  // (9, 5)
-  Minv[168] = t4648[1];  // (9, 6)
-  Minv[169] = t4661[1];  // (9, 7)
-  Minv[170] = t4677[1];  // (9, 8)
-  Minv[171] = t4558[1];  // (9, 9)
-  Minv[172] = t4559[1];  // (9, 10)
-  Minv[173] = t4560[1];  // (9, 11)
-  Minv[174] = t4764[1];  // (9, 12)
-  Minv[175] = t4776[1];  // (9, 13)
-  Minv[176] = t4792[1];  // (9, 14)
-  Minv[177] = t4678[1];  // (9, 15)
-  Minv[178] = t4679[1];  // (9, 16)
-  Minv[179] = t4680[1];  // (9, 17)
-  Minv[180] = t4793[1];  // (10, 0)
-  Minv[181] = t4794[1];  // (10, 1)
-  Minv[182] = t4795[1];  // (10, 2)
-  Minv[183] = t4796[1];  // (10, 3)
-  Minv[184] = t4797[1];  // (10, 4)
-  Minv[185] = t4798[1];  // (10, 5)
-  Minv[186] = t4802[1];  // (10, 6)
-  Minv[187] = t4803[1];  // (10, 7)
-  Minv[188] = t4804[1];  // (10, 8)
-  Minv[189] = t4799[1];  // (10, 9)
-  Minv[190] = t4800[1];  // (10, 10)
-  Minv[191] = t4801[1];  // (10, 11)
-  Minv[192] = t4808[1];  // (10, 12)
-  Minv[193] = t4809[1];  // (10, 13)
-  Minv[194] = t4810[1];  // (10, 14)
-  Minv[195] = t4805[1];  // (10, 15)
-  Minv[196] = t4806[1];  // (10, 16)
-  Minv[197] = t4807[1];  // (10, 17)
-  Minv[198] = t4811[1];  // (11, 0)
-  Minv[199] = t4812[1];  // (11, 1)
-  Minv[200] = t4813[1];  // (11, 2)
-  Minv[201] = t4814[1];  // (11, 3)
-  Minv[202] = t4815[1];  // (11, 4)
-  Minv[203] = t4816[1];  // (11, 5)
-  Minv[204] = t4820[1];  // (11, 6)
-  Minv[205] = t4821[1];  // (11, 7)
-  Minv[206] = t4822[1];  // (11, 8)
-  Minv[207] = t4817[1];  // (11, 9)
-  Minv[208] = t4818[1];  // (11, 10)
-  Minv[209] = t4819[1];  // (11, 11)
-  Minv[210] = t4826[1];  // (11, 12)
-  Minv[211] = t4827[1];  // (11, 13)
-  Minv[212] = t4828[1];  // (11, 14)
-  Minv[213] = t4823[1];  // (11, 15)
-  Minv[214] = t4824[1];  // (11, 16)
-  Minv[215] = t4825[1];  // (11, 17)
-  Minv[216] = t4829[0];  // (12, 0)
-  Minv[217] = t4830[0];  // (12, 1)
-  Minv[218] = t4831[0];  // (12, 2)
-  Minv[219] = t4832[0];  // (12, 3)
-  Minv[220] = t4833[0];  // (12, 4)
-  Minv[221] = t4834[0];  // (12, 5)
-  Minv[222] = t4835[0];  // (12, 6)
-  Minv[223] = t4836[0];  // (12, 7)
-  Minv[224] = t4837[0];  // (12, 8)
-  Minv[225] = t4838[0];  // (12, 9)
-  Minv[226] = t4839[0];  // (12, 10)
-  Minv[227] = t4840[0];  // (12, 11)
-  Minv[228] = t4841[0];  // (12, 12)
-  Minv[229] = t4842[0];  // (12, 13)
-  Minv[230] = t4843[0];  // (12, 14)
-  Minv[231] = t4844[0];  // (12, 15)
-  Minv[232] = t4845[0];  // (12, 16)
-  Minv[233] = t4846[0];  // (12, 17)
-  Minv[234] = t4847[0];  // (13, 0)
-  Minv[235] = t4848[0];  // (13, 1)
-  Minv[236] = t4849[0];  // (13, 2)
-  Minv[237] = t4850[0];  // (13, 3)
-  Minv[238] = t4851[0];  // (13, 4)
-  Minv[239] = t4852[0];  // (13, 5)
-  Minv[240] = t4853[0];  // (13, 6)
-  Minv[241] = t4854[0];  // (13, 7)
-  Minv[242] = t4855[0];  // (13, 8)
-  Minv[243] = t4856[0];  // (13, 9)
-  Minv[244] = t4857[0];  // (13, 10)
-  Minv[245] = t4858[0];  // (13, 11)
-  Minv[246] = t4859[0];  // (13, 12)
-  Minv[247] = t4860[0];  // (13, 13)
-  Minv[248] = t4861[0];  // (13, 14)
-  Minv[249] = t4862[0];  // (13, 15)
-  Minv[250] = t4863[0];  // (13, 16)
-  Minv[251] = t4864[0];  // (13, 17)
-  Minv[252] = t4866[0];  // (14, 0)
-  Minv[253] = t4867[0];  // (14, 1)
-  Minv[254] = t4868[0];  // (14, 2)
-  Minv[255] = t4869[0];  // (14, 3)
-  Minv[256] = t4870[0];  // (14, 4)
-  Minv[257] = t4871[0];  // (14, 5)
-  Minv[258] = t4872[0];  // (14, 6)
-  Minv[259] = t4873[0];  // (14, 7)
-  Minv[260] = t4874[0];  // (14, 8)
-  Minv[261] = t4875[0];  // (14, 9)
-  Minv[262] = t4876[0];  // (14, 10)
-  Minv[263] = t4877[0];  // (14, 11)
-  Minv[264] = t4878[0];  // (14, 12)
-  Minv[265] = t4879[0];  // (14, 13)
-  Minv[266] = t4880[0];  // (14, 14)
-  Minv[267] = t4881[0];  // (14, 15)
-  Minv[268] = t4882[0];  // (14, 16)
-  Minv[269] = t4883[0];  // (14, 17)
-  Minv[270] = t4829[1];  // (15, 0)
-  Minv[271] = t4830[1];  // (15, 1)
-  Minv[272] = t4831[1];  // (15, 2)
-  Minv[273] = t4832[1];  // (15, 3)
-  Minv[274] = t4833[1];  // (15, 4)
-  Minv[275] = t4834[1];  // (15, 5)
-  Minv[276] = t4838[1];  // (15, 6)
-  Minv[277] = t4839[1];  // (15, 7)
-  Minv[278] = t4840[1];  // (15, 8)
-  Minv[279] = t4835[1];  // (15, 9)
-  Minv[280] = t4836[1];  // (15, 10)
-  Minv[281] = t4837[1];  // (15, 11)
-  Minv[282] = t4844[1];  // (15, 12)
-  Minv[283] = t4845[1];  // (15, 13)
-  Minv[284] = t4846[1];  // (15, 14)
-  Minv[285] = t4841[1];  // (15, 15)
-  Minv[286] = t4842[1];  // (15, 16)
-  Minv[287] = t4843[1];  // (15, 17)
-  Minv[288] = t4847[1];  // (16, 0)
-  Minv[289] = t4848[1];  // (16, 1)
-  Minv[290] = t4849[1];  // (16, 2)
-  Minv[291] = t4850[1];  // (16, 3)
-  Minv[292] = t4851[1];  // (16, 4)
-  Minv[293] = t4852[1];  // (16, 5)
-  Minv[294] = t4856[1];  // (16, 6)
-  Minv[295] = t4857[1];  // (16, 7)
-  Minv[296] = t4858[1];  // (16, 8)
-  Minv[297] = t4853[1];  // (16, 9)
-  Minv[298] = t4854[1];  // (16, 10)
-  Minv[299] = t4855[1];  // (16, 11)
-  Minv[300] = t4862[1];  // (16, 12)
-  Minv[301] = t4863[1];  // (16, 13)
-  Minv[302] = t4864[1];  // (16, 14)
-  Minv[303] = t4859[1];  // (16, 15)
-  Minv[304] = t4860[1];  // (16, 16)
-  Minv[305] = t4861[1];  // (16, 17)
-  Minv[306] = t4866[1];  // (17, 0)
-  Minv[307] = t4867[1];  // (17, 1)
-  Minv[308] = t4868[1];  // (17, 2)
-  Minv[309] = t4869[1];  // (17, 3)
-  Minv[310] = t4870[1];  // (17, 4)
-  Minv[311] = t4871[1];  // (17, 5)
-  Minv[312] = t4875[1];  // (17, 6)
-  Minv[313] = t4876[1];  // (17, 7)
-  Minv[314] = t4877[1];  // (17, 8)
-  Minv[315] = t4872[1];  // (17, 9)
-  Minv[316] = t4873[1];  // (17, 10)
-  Minv[317] = t4874[1];  // (17, 11)
-  Minv[318] = t4881[1];  // (17, 12)
-  Minv[319] = t4882[1];  // (17, 13)
-  Minv[320] = t4883[1];  // (17, 14)
-  Minv[321] = t4878[1];  // (17, 15)
-  Minv[322] = t4879[1];  // (17, 16)
-  Minv[323] = t4880[1];  // (17, 17)
 }
 
 }  // namespace solo12

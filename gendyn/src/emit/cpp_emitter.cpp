@@ -1,5 +1,6 @@
 #include "gendyn/emit/cpp_emitter.hpp"
 #include "gendyn/emit/batch.hpp"
+#include "gendyn/emit/schedule.hpp"
 #include "gendyn/emit/trig.hpp"
 #include "gendyn/ir/lanes.hpp"
 #include "gendyn/emit/wrap.hpp"
@@ -169,7 +170,15 @@ class BodyEmitter {
         (void)fresh;
       }
     }
-    std::string consts, slots, trig, temps, outs;
+    std::string consts, slots, trig, outs;
+    // The temporaries and the outputs stored as soon as they are known, as statements to be
+    // ordered by schedule_for_pressure(): their text, the statements they read, and which define
+    // a value (a temporary t<k>, k its creation index until the order renames it).
+    std::vector<std::string> stmts;
+    std::vector<std::vector<std::size_t>> stmt_refs;
+    std::vector<char> stmt_defines;
+    std::vector<std::vector<std::size_t>> refs(g_.size());  // the statements a node's text reads
+    std::vector<std::size_t> temp_stmt;                      // statement of temporary k
     std::set<std::string> const_names;
     // One declaration per constant of this kernel: magnitude and origin (without its sign).
     struct Declared {
@@ -239,6 +248,9 @@ class BodyEmitter {
         trig += fmt::format("  const {} {} = std::{}({});\n", real_, name, n.op == Op::kSin ? "sin" : "cos", in.access);
         continue;
       }
+      for (NodeId a : n.args) refs[id].insert(refs[id].end(), refs[a].begin(), refs[a].end());
+      std::sort(refs[id].begin(), refs[id].end());
+      refs[id].erase(std::unique(refs[id].begin(), refs[id].end()), refs[id].end());
       Text t;
       if (associates(n)) {  // its text and ready time from one association
         Associated a = associated(n);
@@ -250,7 +262,11 @@ class BodyEmitter {
       }
       if (!tree_ && (uses[id] > 1 || force[id] || t.s.size() > kMaxInline)) {
         std::string name = "t" + std::to_string(temp++);
-        temps += fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : pair_[id] ? "Pair" : real_, name, t.s);
+        temp_stmt.push_back(stmts.size());
+        stmts.push_back(fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : pair_[id] ? "Pair" : real_, name, t.s));
+        stmt_refs.push_back(std::move(refs[id]));
+        stmt_defines.push_back(1);
+        refs[id] = {stmts.size() - 1};
         t = {name, kAtomP};
       }
       text_[id] = t;
@@ -270,8 +286,36 @@ class BodyEmitter {
     // Longer runs are split, as GCC writes a loop of 12 or more for baseline x86-64 as `rep stos`,
     // whose start-up costs more than the stores (the humanoid's mass matrix: 1405 ns, 1580 so).
     const auto zero = [&](const ir::Output& o) { return g_.node(o.node).op == Op::kConst && g_.node(o.node).value == 0; };
+    // An output that reads temporaries is stored as soon as they exist (not all at the end, which
+    // kept every output of the humanoid's mass matrix live to the last line). The batched block
+    // keeps the order of creation and its stores at the end.
+    std::vector<char> stored(k_.outputs.size(), 0);
+    for (std::size_t i = 0; i < k_.outputs.size() && !batch_; ++i) {
+      const ir::Output& o = k_.outputs[i];
+      if (refs[o.node].empty()) continue;
+      const std::string where = o_.describe ? o_.describe(o) : "";
+      stmts.push_back(fmt::format("  {}[{}] = {};{}\n", o.array, o.index, text_[o.node].s, where.empty() ? "" : "  // " + where));
+      stmt_refs.push_back(refs[o.node]);
+      stmt_defines.push_back(0);
+      stored[i] = 1;
+    }
+    std::vector<std::size_t> written(stmts.size());
+    for (std::size_t i = 0; i < written.size(); ++i) written[i] = i;
+    if (!batch_) written = schedule_for_pressure(stmt_refs, stmt_defines);
+    std::vector<std::size_t> position(stmts.size());  // of each statement, in the written order
+    for (std::size_t i = 0; i < written.size(); ++i) position[written[i]] = i;
+    std::vector<std::size_t> renamed(temp_stmt.size());  // temporaries numbered as written
+    {
+      std::vector<std::size_t> by_position(temp_stmt.size());
+      for (std::size_t k = 0; k < temp_stmt.size(); ++k) by_position[k] = k;
+      std::sort(by_position.begin(), by_position.end(), [&](std::size_t a, std::size_t b) { return position[temp_stmt[a]] < position[temp_stmt[b]]; });
+      for (std::size_t k = 0; k < by_position.size(); ++k) renamed[by_position[k]] = k;
+    }
+    std::string temps;
+    for (std::size_t i : written) temps += stmts[i];
     for (std::size_t i = 0; i < k_.outputs.size(); ++i) {
       const ir::Output& o = k_.outputs[i];
+      if (stored[i]) continue;
       std::size_t run = i;
       while (!batch_ && run < k_.outputs.size() && zero(k_.outputs[run]) && k_.outputs[run].array == o.array &&
              k_.outputs[run].index == o.index + static_cast<int>(run - i) && run - i < kZeroChunk)
@@ -293,7 +337,7 @@ class BodyEmitter {
     std::sort(loads.begin(), loads.end());
     std::string load_lines;
     for (const auto& l : loads) load_lines += l.second;
-    return consts + slots + load_lines + trig + temps + outs;
+    return consts + slots + load_lines + trig + renumbered(temps + outs, renamed);
   }
 
  private:
@@ -433,6 +477,30 @@ class BodyEmitter {
         line += fmt::format("{}{} = sc.{}[{}]", line.empty() ? "  const " + (batch_ ? std::string("Pack") : real_) + " " : ", ", text_[id].s, bound(id), k);
       }
       r += line + ";\n";
+    }
+    return r;
+  }
+
+  // s with each temporary t<k> (a whole word, outside comments) renamed t<renamed[k]>.
+  static std::string renumbered(const std::string& s, const std::vector<std::size_t>& renamed) {
+    std::string r;
+    r.reserve(s.size());
+    const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    for (std::size_t i = 0; i < s.size();) {
+      if (s.compare(i, 2, "//") == 0) {  // to the end of the line as it is
+        const std::size_t end = std::min(s.find('\n', i), s.size());
+        r.append(s, i, end - i);
+        i = end;
+        continue;
+      }
+      std::size_t j = i + 1;
+      while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
+      if (s[i] == 't' && j > i + 1 && (i == 0 || !word(s[i - 1])) && (j == s.size() || !word(s[j]))) {
+        r += "t" + std::to_string(renamed.at(std::stoul(s.substr(i + 1, j - i - 1))));
+        i = j;
+      } else {
+        r += s[i++];
+      }
     }
     return r;
   }
