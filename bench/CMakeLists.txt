@@ -202,6 +202,24 @@ if(KDL_LIBRARY AND KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
                              GENDYN_BENCH_HUMANOID_YAML="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.yaml")
   gendyn_bench_flags(bench_floating)
 
+  # The same kernels at eight addresses: one object of placement.cpp, linked after a filler of
+  # another size each time (bench/placement.sh runs them and gives medians).
+  add_library(bench_placement_main OBJECT placement.cpp)
+  target_link_libraries(bench_placement_main PRIVATE gendyn_bench_rne_tree bench_solo12_final bench_humanoid_final Eigen3::Eigen)
+  target_include_directories(bench_placement_main PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(bench_placement_main PRIVATE GENDYN_BENCH_SOLO12_YAML="${models_dir}/solo12.yaml"
+                             GENDYN_BENCH_HUMANOID_YAML="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.yaml")
+  gendyn_bench_flags(bench_placement_main)
+  set(placement_fillers 0 816 1632 2448 3264 4080 5712 7344)
+  list(LENGTH placement_fillers placement_count)
+  math(EXPR placement_last "${placement_count} - 1")
+  foreach(k RANGE ${placement_last})
+    list(GET placement_fillers ${k} bytes)
+    add_executable(bench_placement_${k} $<TARGET_OBJECTS:bench_placement_main> placement_filler.cpp)
+    target_compile_definitions(bench_placement_${k} PRIVATE GENDYN_PLACEMENT_FILLER=${bytes})
+    target_link_libraries(bench_placement_${k} PRIVATE gendyn_bench_rne_tree bench_solo12_final bench_humanoid_final Eigen3::Eigen)
+  endforeach()
+
   # The dual-arm torso (a fixed-base tree of 13 joints) against the numeric tree baseline, KDL's tree
   # solver and MuJoCo, on its URDF (read by urdfdom for KDL). The program includes KDL: baseline
   # x86-64, as the glue.

@@ -1,0 +1,103 @@
+// bench_placement_K (K = 0..7): Solo-12's and the humanoid's kernels and the numeric tree baseline,
+// the same object code in every K, linked after a filler function of a different size
+// (placement_filler.cpp) so that it lands at eight different addresses. A large flat kernel is
+// bound by the bytes of code the core fetches, and how fast they come depends on where they lie
+// (bench/README.md: the humanoid's mass matrix 327 ns in one layout, 503 in another), so one
+// program's figure is one layout's; bench/placement.sh runs the eight and gives each kernel's median,
+// fastest and slowest. Each figure: 256 random states (unit quaternions) in turn, the fastest of
+// 5 rounds of 15 x 2048 calls after 0.3 s of warm-up, ns per call; the numeric baseline likewise.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "gendyn/model/load.hpp"
+#include "humanoid_final.hpp"
+#include "rne_tree.hpp"
+#include "solo12_final.hpp"
+
+namespace {
+
+constexpr int kStates = 256;
+
+template <int Nq, int Nv>
+struct States {
+  std::vector<double> q = std::vector<double>(kStates * Nq), qd = std::vector<double>(kStates * Nv),
+                      qdd = std::vector<double>(kStates * Nv), out = std::vector<double>(Nv * Nv);
+  States() {
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int s = 0; s < kStates; ++s) {
+      double* x = &q[static_cast<std::size_t>(s * Nq)];
+      for (int i = 0; i < Nq; ++i) x[i] = u(rng);
+      const double n = std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
+      for (int i = 3; i < 7; ++i) x[i] /= n;
+      for (int i = 0; i < Nv; ++i) qd[static_cast<std::size_t>(s * Nv + i)] = u(rng), qdd[static_cast<std::size_t>(s * Nv + i)] = u(rng);
+    }
+  }
+};
+
+// The fastest of `rounds` rounds of 15 x 8 x kStates calls of call(state), ns per call.
+template <class F>
+double fastest(F call, int rounds = 5) {
+  double best = 1e300;
+  for (int r = 0; r < rounds * 15; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int it = 0; it < 8; ++it)
+      for (int s = 0; s < kStates; ++s) {
+        call(s);
+        asm volatile("" ::: "memory");
+      }
+    const auto t1 = std::chrono::steady_clock::now();
+    best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count() / (8 * kStates));
+  }
+  return best;
+}
+
+template <int Nq, int Nv, class Kernels>
+void run(const char* model, const char* yaml, Kernels) {
+  static States<Nq, Nv> st;
+  const auto num = std::make_unique<gendyn_bench::NumericTree>(gendyn::model::load_model(yaml));
+  auto q = [](int s) { return &st.q[static_cast<std::size_t>(s * Nq)]; };
+  auto qd = [](int s) { return &st.qd[static_cast<std::size_t>(s * Nv)]; };
+  auto qdd = [](int s) { return &st.qdd[static_cast<std::size_t>(s * Nv)]; };
+  double* out = st.out.data();
+  const auto w0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - w0 < std::chrono::milliseconds(300)) fastest([&](int s) { Kernels::forward_dynamics(q(s), qd(s), qdd(s), out); }, 1);
+  const double g[4] = {fastest([&](int s) { Kernels::inverse_dynamics(q(s), qd(s), qdd(s), out); }),
+                       fastest([&](int s) { Kernels::mass_matrix(q(s), out); }),
+                       fastest([&](int s) { Kernels::bias(q(s), qd(s), out); }),
+                       fastest([&](int s) { Kernels::forward_dynamics(q(s), qd(s), qdd(s), out); })};
+  const double n[4] = {fastest([&](int s) { num->inverse_dynamics(q(s), qd(s), qdd(s), out); }),
+                       fastest([&](int s) { num->mass_matrix(q(s), out); }),
+                       fastest([&](int s) { num->bias(q(s), qd(s), out); }),
+                       fastest([&](int s) { num->forward_dynamics(q(s), qd(s), qdd(s), out); })};
+  const char* ops[4] = {"inverse_dynamics", "mass_matrix", "bias", "forward_dynamics"};
+  for (int k = 0; k < 4; ++k) std::printf("%s %s %.1f %.1f\n", model, ops[k], g[k], n[k]);
+}
+
+#define GENDYN_PLACEMENT_KERNELS(TYPE, NS)                                                                     \
+  struct TYPE {                                                                                                \
+    static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* t) noexcept { \
+      NS::inverse_dynamics(q, qd, qdd, t);                                                                     \
+    }                                                                                                          \
+    static void mass_matrix(const double* q, double* M) noexcept { NS::mass_matrix(q, M); }                    \
+    static void bias(const double* q, const double* qd, double* h) noexcept { NS::bias(q, qd, h); }            \
+    static void forward_dynamics(const double* q, const double* qd, const double* t, double* a) noexcept {    \
+      NS::forward_dynamics(q, qd, t, a);                                                                       \
+    }                                                                                                          \
+  }
+GENDYN_PLACEMENT_KERNELS(Solo12, solo12_final);
+GENDYN_PLACEMENT_KERNELS(Humanoid, humanoid_final);
+#undef GENDYN_PLACEMENT_KERNELS
+
+}  // namespace
+
+int main() {
+  std::printf("# model operation gendyn_ns numeric_ns\n");
+  run<solo12_final::kNq, solo12_final::kDof>("solo12", GENDYN_BENCH_SOLO12_YAML, Solo12{});
+  run<humanoid_final::kNq, humanoid_final::kDof>("humanoid", GENDYN_BENCH_HUMANOID_YAML, Humanoid{});
+}
