@@ -202,22 +202,34 @@ if(KDL_LIBRARY AND KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
                              GENDYN_BENCH_HUMANOID_YAML="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.yaml")
   gendyn_bench_flags(bench_floating)
 
-  # The same kernels at eight addresses: one object of placement.cpp, linked after a filler of
-  # another size each time (bench/placement.sh runs them and gives medians).
+  # The same kernels at eight layouts: one object of placement.cpp, linked with fillers of other
+  # sizes before it and between the kernel libraries each time (bench/placement.sh runs them and
+  # gives medians). Filler sizes: multiples of 16 below 4 KiB, spread over the page.
   add_library(bench_placement_main OBJECT placement.cpp)
   target_link_libraries(bench_placement_main PRIVATE gendyn_bench_rne_tree bench_solo12_final bench_humanoid_final Eigen3::Eigen)
   target_include_directories(bench_placement_main PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(bench_placement_main PRIVATE GENDYN_BENCH_SOLO12_YAML="${models_dir}/solo12.yaml"
                              GENDYN_BENCH_HUMANOID_YAML="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.yaml")
   gendyn_bench_flags(bench_placement_main)
-  set(placement_fillers 0 816 1632 2448 3264 4080 5712 7344)
-  list(LENGTH placement_fillers placement_count)
-  math(EXPR placement_last "${placement_count} - 1")
-  foreach(k RANGE ${placement_last})
-    list(GET placement_fillers ${k} bytes)
-    add_executable(bench_placement_${k} $<TARGET_OBJECTS:bench_placement_main> placement_filler.cpp)
-    target_compile_definitions(bench_placement_${k} PRIVATE GENDYN_PLACEMENT_FILLER=${bytes})
-    target_link_libraries(bench_placement_${k} PRIVATE gendyn_bench_rne_tree bench_solo12_final bench_humanoid_final Eigen3::Eigen)
+  foreach(k RANGE 7)
+    foreach(slot a b c)
+      if(slot STREQUAL "a")
+        math(EXPR bytes "(${k} * 1328) % 4096")
+      elseif(slot STREQUAL "b")
+        math(EXPR bytes "(${k} * 2896 + 400) % 4096")
+      else()
+        math(EXPR bytes "(${k} * 656 + 1200) % 4096")
+      endif()
+      # A static library each: the linker places archive members in the order it takes them,
+      # and placement.cpp refers to every filler, so each is taken where it stands in the line.
+      add_library(bench_placement_filler_${k}${slot} STATIC placement_filler.cpp)
+      target_compile_definitions(bench_placement_filler_${k}${slot} PRIVATE GENDYN_PLACEMENT_FILLER=${bytes}
+                                 GENDYN_PLACEMENT_NAME=gendyn_placement_filler_${slot})
+    endforeach()
+    add_executable(bench_placement_${k} $<TARGET_OBJECTS:bench_placement_main>)
+    target_link_libraries(bench_placement_${k} PRIVATE bench_placement_filler_${k}a gendyn_bench_rne_tree
+                          bench_placement_filler_${k}b bench_solo12_final bench_placement_filler_${k}c bench_humanoid_final
+                          Eigen3::Eigen)
   endforeach()
 
   # The dual-arm torso (a fixed-base tree of 13 joints) against the numeric tree baseline, KDL's tree

@@ -1,6 +1,6 @@
 // bench_placement_K (K = 0..7): Solo-12's and the humanoid's kernels and the numeric tree baseline,
-// the same object code in every K, linked after a filler function of a different size
-// (placement_filler.cpp) so that it lands at eight different addresses. A large flat kernel is
+// the same object code in every K, linked with filler functions of other sizes before and between
+// the kernel libraries (placement_filler.cpp), so that it lands at eight different layouts. A large flat kernel is
 // bound by the bytes of code the core fetches, and how fast they come depends on where they lie
 // (bench/README.md: the humanoid's mass matrix 327 ns in one layout, 503 in another), so one
 // program's figure is one layout's; bench/placement.sh runs the eight and gives each kernel's median,
@@ -96,7 +96,14 @@ GENDYN_PLACEMENT_KERNELS(Humanoid, humanoid_final);
 
 }  // namespace
 
+// The fillers (placement_filler.cpp), referred to so that the linker takes each where it stands.
+extern "C" void gendyn_placement_filler_a() noexcept;
+extern "C" void gendyn_placement_filler_b() noexcept;
+extern "C" void gendyn_placement_filler_c() noexcept;
+
 int main() {
+  void (*volatile fillers[])() noexcept = {gendyn_placement_filler_a, gendyn_placement_filler_b, gendyn_placement_filler_c};
+  (void)fillers;
   std::printf("# model operation gendyn_ns numeric_ns\n");
   run<solo12_final::kNq, solo12_final::kDof>("solo12", GENDYN_BENCH_SOLO12_YAML, Solo12{});
   run<humanoid_final::kNq, humanoid_final::kDof>("humanoid", GENDYN_BENCH_HUMANOID_YAML, Humanoid{});
