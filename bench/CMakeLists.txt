@@ -19,6 +19,8 @@
 #                     baseline, KDL's TreeIdSolver_RNE and MuJoCo
 #   bench_floating    Solo-12 and a TALOS-class humanoid on a floating base against the numeric
 #                     tree baseline and MuJoCo's free joint
+#   bench_placement_K the floating-base kernels and the numeric tree baseline, one object linked at
+#                     eight layouts (K = 0..7); bench/placement.sh gives medians over them
 #   bench_batch       the batched kernels (gendyn --batch) of ur3, report_rrr and puma3_simplified
 #                     over 1024 states against their single-state kernels, ns per state, and how
 #                     close each comes to its operation-count bound
