@@ -215,16 +215,31 @@ __attribute__((always_inline)) inline typename Lanes<W>::U lanes(typename Lanes<
   return small;
 }
 
+// Lane L of sv and cv to angle At + L, if there is one.
+template <std::size_t At, std::size_t L, std::size_t N, class V>
+__attribute__((always_inline)) inline void put(SinCosN<N>& out, const V& sv, const V& cv) noexcept {
+  if constexpr (At + L < N) {
+    out.s[At + L] = sv[L];
+    out.c[At + L] = cv[L];
+  }
+}
+
 // sin_cos() of the angles At .. At + W - 1 on one vector; `wide` is set if one is for the library.
-template <std::size_t W, std::size_t At, std::size_t N>
-__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
+// Every result lane by a constant index, so that the kernel takes them from the registers: a loop
+// over the lanes sent the vectors through the stack, two store-to-load forwards on the kernel's
+// critical path (UR3's inverse dynamics with AVX-512: 46.6 ns so, 42.2 this way). The test of
+// `small` stays a loop: off the critical path, it costs fewer instructions than lane extracts.
+template <std::size_t W, std::size_t At, std::size_t N, std::size_t... L>
+__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide,
+                                                 std::index_sequence<L...>) noexcept {
   typename Lanes<W>::V sv, cv;
   const typename Lanes<W>::U small = lanes<W>(load<W, At>(x, std::make_index_sequence<W>{}), sv, cv);
   for (std::size_t l = 0; l < W; ++l) wide |= small[l] == 0;
-  for (std::size_t l = 0; l < W && At + l < N; ++l) {
-    out.s[At + l] = sv[l];
-    out.c[At + l] = cv[l];
-  }
+  (put<At, L>(out, sv, cv), ...);
+}
+template <std::size_t W, std::size_t At, std::size_t N>
+__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
+  block<W, At>(x, out, wide, std::make_index_sequence<W>{});
 }
 
 // The angles from At on: whole vectors of W lanes, then a padded one if the rest fills more than
@@ -247,6 +262,21 @@ __attribute__((always_inline)) inline void blocks(const double (&x)[N], SinCosN<
     blocks<W / 2, At>(x, out, wide);
   }
 }
+
+// When an angle is large or not finite: every angle again by sin_cos(double), which gives such an
+// angle to the standard library. Out of line and taking only x, so that the fast path neither
+// stores its results for it nor keeps them in memory (a loop writing into the fast path's results
+// did both: UR3's gravity with AVX-512 12.6 ns, 13.9 with the results passed in, 12.9 so).
+template <std::size_t N>
+__attribute__((noinline, cold)) SinCosN<N> library(const double (&x)[N]) noexcept {
+  SinCosN<N> out;
+  for (std::size_t i = 0; i < N; ++i) {
+    const SinCos r = sin_cos(x[i]);
+    out.s[i] = r.s;
+    out.c[i] = r.c;
+  }
+  return out;
+}
 }  // namespace trig_detail
 
 // Inlined, so that the kernel takes its sines and cosines out of the vector registers (a call would
@@ -256,12 +286,7 @@ __attribute__((always_inline)) inline SinCosN<N> sin_cos(const double (&x)[N]) n
   SinCosN<N> out;
   bool wide = false;
   trig_detail::blocks<kTrigLanes, 0>(x, out, wide);
-  if (wide)  // large or not finite: the standard library, as sin_cos(double) does
-    for (std::size_t i = 0; i < N; ++i)
-      if (!(std::fabs(x[i]) < 1e5)) {
-        out.s[i] = std::sin(x[i]);
-        out.c[i] = std::cos(x[i]);
-      }
+  if (__builtin_expect(wide, 0)) out = trig_detail::library(x);
   return out;
 }
 #else
