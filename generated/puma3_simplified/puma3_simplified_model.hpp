@@ -169,17 +169,28 @@ __attribute__((always_inline)) inline void put(SinCosN<N>& out, const V& sv, con
 }
 
 // sin_cos() of the angles At .. At + W - 1 on one vector; `wide` is set if one is for the library.
-// Every result lane by a constant index, so that the kernel takes them from the registers: a loop
-// over the lanes sent the vectors through the stack, two store-to-load forwards on the kernel's
-// critical path (UR3's inverse dynamics with AVX-512: 46.6 ns so, 42.2 this way). The test of
-// `small` stays a loop: off the critical path, it costs fewer instructions than lane extracts.
+// When one vector holds every angle, each result lane by a constant index, so that the kernel
+// takes them from the registers: a loop over the lanes sends the vectors through the stack, two
+// store-to-load forwards on a small kernel's critical path (UR3's inverse dynamics with AVX-512:
+// 46.6 ns so, 42.2 this way). With more angles the loop: a large kernel is bound by its code's
+// bytes, and the loads it then reads the angles by fold into its arithmetic where lane extracts
+// are instructions of their own (the humanoid's forward dynamics with AVX-512: 849 ns by the loop,
+// 899 by extracts). The test of `small` is a loop either way: off the critical path, it costs
+// fewer instructions than extracts.
 template <std::size_t W, std::size_t At, std::size_t N, std::size_t... L>
 __attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide,
                                                  std::index_sequence<L...>) noexcept {
   typename Lanes<W>::V sv, cv;
   const typename Lanes<W>::U small = lanes<W>(load<W, At>(x, std::make_index_sequence<W>{}), sv, cv);
   for (std::size_t l = 0; l < W; ++l) wide |= small[l] == 0;
-  (put<At, L>(out, sv, cv), ...);
+  if constexpr (N <= W) {
+    (put<At, L>(out, sv, cv), ...);
+  } else {
+    for (std::size_t l = 0; l < W && At + l < N; ++l) {
+      out.s[At + l] = sv[l];
+      out.c[At + l] = cv[l];
+    }
+  }
 }
 template <std::size_t W, std::size_t At, std::size_t N>
 __attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
@@ -207,10 +218,11 @@ __attribute__((always_inline)) inline void blocks(const double (&x)[N], SinCosN<
   }
 }
 
-// When an angle is large or not finite: every angle again by sin_cos(double), which gives such an
-// angle to the standard library. Out of line and taking only x, so that the fast path neither
-// stores its results for it nor keeps them in memory (a loop writing into the fast path's results
-// did both: UR3's gravity with AVX-512 12.6 ns, 13.9 with the results passed in, 12.9 so).
+// When an angle is large or not finite and one vector held them all: every angle again by
+// sin_cos(double), which gives such an angle to the standard library. Out of line and taking only
+// x, so that the fast path neither stores its results for it nor keeps them in memory (a loop
+// writing into the fast path's results did both: UR3's gravity with AVX-512 13.4 ns, 12.9 so; on
+// baseline x86-64, where the results are in memory anyway, the loop was 0.6 ns faster and stays).
 template <std::size_t N>
 __attribute__((noinline, cold)) SinCosN<N> library(const double (&x)[N]) noexcept {
   SinCosN<N> out;
@@ -230,7 +242,15 @@ __attribute__((always_inline)) inline SinCosN<N> sin_cos(const double (&x)[N]) n
   SinCosN<N> out;
   bool wide = false;
   trig_detail::blocks<kTrigLanes, 0>(x, out, wide);
-  if (__builtin_expect(wide, 0)) out = trig_detail::library(x);
+  if constexpr (N <= kTrigLanes) {
+    if (__builtin_expect(wide, 0)) out = trig_detail::library(x);
+  } else if (wide) {  // large or not finite: the standard library, as sin_cos(double) does
+    for (std::size_t i = 0; i < N; ++i)
+      if (!(std::fabs(x[i]) < 1e5)) {
+        out.s[i] = std::sin(x[i]);
+        out.c[i] = std::cos(x[i]);
+      }
+  }
   return out;
 }
 #else
