@@ -210,7 +210,9 @@ if(KDL_LIBRARY AND KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
   add_library(bench_placement_main OBJECT placement.cpp)
   target_link_libraries(bench_placement_main PRIVATE gendyn_bench_rne_tree bench_solo12_final bench_humanoid_final Eigen3::Eigen)
   target_include_directories(bench_placement_main PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(bench_placement_main PRIVATE GENDYN_BENCH_SOLO12_YAML="${models_dir}/solo12.yaml"
+  target_compile_definitions(bench_placement_main PRIVATE GENDYN_BENCH_SOLO12_URDF="${models_dir}/urdf/solo12.urdf"
+                             GENDYN_BENCH_HUMANOID_URDF="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.urdf"
+                             GENDYN_BENCH_SOLO12_YAML="${models_dir}/solo12.yaml"
                              GENDYN_BENCH_HUMANOID_YAML="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.yaml")
   gendyn_bench_flags(bench_placement_main)
   foreach(k RANGE 7)

@@ -15,9 +15,8 @@
 #include <vector>
 
 #include "gendyn/model/load.hpp"
-#include "humanoid_final.hpp"
+#include "floating_models.hpp"
 #include "rne_tree.hpp"
-#include "solo12_final.hpp"
 
 namespace {
 
@@ -57,10 +56,11 @@ double fastest(F call, int rounds = 5) {
   return best;
 }
 
-template <int Nq, int Nv, class Kernels>
-void run(const char* model, const char* yaml, Kernels) {
+template <class Kernels>
+void run() {
+  constexpr int Nq = Kernels::kNq, Nv = Kernels::kNv;
   static States<Nq, Nv> st;
-  const auto num = std::make_unique<gendyn_bench::NumericTree>(gendyn::model::load_model(yaml));
+  const auto num = std::make_unique<gendyn_bench::NumericTree>(gendyn::model::load_model(Kernels::kYaml));
   auto q = [](int s) { return &st.q[static_cast<std::size_t>(s * Nq)]; };
   auto qd = [](int s) { return &st.qd[static_cast<std::size_t>(s * Nv)]; };
   auto qdd = [](int s) { return &st.qdd[static_cast<std::size_t>(s * Nv)]; };
@@ -76,23 +76,9 @@ void run(const char* model, const char* yaml, Kernels) {
                        fastest([&](int s) { num->bias(q(s), qd(s), out); }),
                        fastest([&](int s) { num->forward_dynamics(q(s), qd(s), qdd(s), out); })};
   const char* ops[4] = {"inverse_dynamics", "mass_matrix", "bias", "forward_dynamics"};
-  for (int k = 0; k < 4; ++k) std::printf("%s %s %.1f %.1f\n", model, ops[k], g[k], n[k]);
+  for (int k = 0; k < 4; ++k) std::printf("%s %s %.1f %.1f\n", Kernels::kName, ops[k], g[k], n[k]);
 }
 
-#define GENDYN_PLACEMENT_KERNELS(TYPE, NS)                                                                     \
-  struct TYPE {                                                                                                \
-    static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* t) noexcept { \
-      NS::inverse_dynamics(q, qd, qdd, t);                                                                     \
-    }                                                                                                          \
-    static void mass_matrix(const double* q, double* M) noexcept { NS::mass_matrix(q, M); }                    \
-    static void bias(const double* q, const double* qd, double* h) noexcept { NS::bias(q, qd, h); }            \
-    static void forward_dynamics(const double* q, const double* qd, const double* t, double* a) noexcept {    \
-      NS::forward_dynamics(q, qd, t, a);                                                                       \
-    }                                                                                                          \
-  }
-GENDYN_PLACEMENT_KERNELS(Solo12, solo12_final);
-GENDYN_PLACEMENT_KERNELS(Humanoid, humanoid_final);
-#undef GENDYN_PLACEMENT_KERNELS
 
 }  // namespace
 
@@ -105,6 +91,6 @@ int main() {
   void (*volatile fillers[])() noexcept = {gendyn_placement_filler_a, gendyn_placement_filler_b, gendyn_placement_filler_c};
   (void)fillers;
   std::printf("# model operation gendyn_ns numeric_ns\n");
-  run<solo12_final::kNq, solo12_final::kDof>("solo12", GENDYN_BENCH_SOLO12_YAML, Solo12{});
-  run<humanoid_final::kNq, humanoid_final::kDof>("humanoid", GENDYN_BENCH_HUMANOID_YAML, Humanoid{});
+  run<gendyn_bench::Solo12>();
+  run<gendyn_bench::Humanoid>();
 }

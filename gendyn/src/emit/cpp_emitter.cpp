@@ -171,14 +171,12 @@ class BodyEmitter {
       }
     }
     std::string consts, slots, trig, outs;
-    // The temporaries and the outputs stored as soon as they are known, as statements to be
-    // ordered by schedule_for_pressure(): their text, the statements they read, and which define
-    // a value (a temporary t<k>, k its creation index until the order renames it).
+    // The temporaries, then the outputs stored as soon as they are known, as statements to be
+    // ordered by schedule_for_pressure(): their text and the statements they read. Statement k < temp
+    // defines temporary t<k> (k its creation index until the order renames it).
     std::vector<std::string> stmts;
     std::vector<std::vector<std::size_t>> stmt_refs;
-    std::vector<char> stmt_defines;
     std::vector<std::vector<std::size_t>> refs(g_.size());  // the statements a node's text reads
-    std::vector<std::size_t> temp_stmt;                      // statement of temporary k
     std::set<std::string> const_names;
     // One declaration per constant of this kernel: magnitude and origin (without its sign).
     struct Declared {
@@ -262,10 +260,8 @@ class BodyEmitter {
       }
       if (!tree_ && (uses[id] > 1 || force[id] || t.s.size() > kMaxInline)) {
         std::string name = "t" + std::to_string(temp++);
-        temp_stmt.push_back(stmts.size());
         stmts.push_back(fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : pair_[id] ? "Pair" : real_, name, t.s));
         stmt_refs.push_back(std::move(refs[id]));
-        stmt_defines.push_back(1);
         refs[id] = {stmts.size() - 1};
         t = {name, kAtomP};
       }
@@ -296,23 +292,20 @@ class BodyEmitter {
       const std::string where = o_.describe ? o_.describe(o) : "";
       stmts.push_back(fmt::format("  {}[{}] = {};{}\n", o.array, o.index, text_[o.node].s, where.empty() ? "" : "  // " + where));
       stmt_refs.push_back(refs[o.node]);
-      stmt_defines.push_back(0);
       stored[i] = 1;
     }
     std::vector<std::size_t> written(stmts.size());
     for (std::size_t i = 0; i < written.size(); ++i) written[i] = i;
-    if (!batch_) written = schedule_for_pressure(stmt_refs, stmt_defines);
-    std::vector<std::size_t> position(stmts.size());  // of each statement, in the written order
-    for (std::size_t i = 0; i < written.size(); ++i) position[written[i]] = i;
-    std::vector<std::size_t> renamed(temp_stmt.size());  // temporaries numbered as written
-    {
-      std::vector<std::size_t> by_position(temp_stmt.size());
-      for (std::size_t k = 0; k < temp_stmt.size(); ++k) by_position[k] = k;
-      std::sort(by_position.begin(), by_position.end(), [&](std::size_t a, std::size_t b) { return position[temp_stmt[a]] < position[temp_stmt[b]]; });
-      for (std::size_t k = 0; k < by_position.size(); ++k) renamed[by_position[k]] = k;
-    }
+    std::vector<char> defines(stmts.size(), 0);
+    std::fill(defines.begin(), defines.begin() + temp, 1);
+    if (!batch_) written = schedule_for_pressure(stmt_refs, defines);
+    std::vector<std::size_t> renamed(static_cast<std::size_t>(temp));  // temporaries numbered as written
+    std::size_t next = 0;
     std::string temps;
-    for (std::size_t i : written) temps += stmts[i];
+    for (std::size_t i : written) {
+      if (defines[i]) renamed[i] = next++;
+      temps += stmts[i];
+    }
     for (std::size_t i = 0; i < k_.outputs.size(); ++i) {
       const ir::Output& o = k_.outputs[i];
       if (stored[i]) continue;
