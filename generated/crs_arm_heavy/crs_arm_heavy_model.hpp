@@ -197,13 +197,42 @@ __attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N
   block<W, At>(x, out, wide, std::make_index_sequence<W>{});
 }
 
-// The angles from At on: whole vectors of W lanes, then a padded one if the rest fills more than
-// half of it, else narrower vectors; one angle alone by sin_cos(double).
+// Angles at .. at + W − 1 of x as one vector, at not known at compile time (built in registers,
+// as load()).
+template <std::size_t W, std::size_t N, std::size_t... L>
+__attribute__((always_inline)) inline typename Lanes<W>::V load_at(const double (&x)[N], std::size_t at,
+                                                                   std::index_sequence<L...>) noexcept {
+  return typename Lanes<W>::V{x[at + L]...};
+}
+
+// From kTrigLoopAngles angles and four whole vectors on, the whole vectors go through one loop,
+// whose code is one vector's: a large kernel is bound by its code's bytes, and the humanoid's 30
+// angles written out as 15 SSE2 vectors are 9 KB of each of its kernels, 1.4 KB as the loop
+// (bench/README.md: its kernels on baseline x86-64 4 to 9% faster so). Fewer are written out:
+// UR3's transforms (6 angles, 3 SSE2 vectors) took 40.8 ns as the loop, 37.8 written out; the
+// humanoid's mass matrix with AVX-512 (30 angles, 3 vectors and a rest) 489 ns as the loop, 328
+// written out (medians of bench/placement.sh).
+inline constexpr std::size_t kTrigLoopAngles = 16;
+
+// The angles from At on: whole vectors of W lanes (a loop over them, see kTrigLoopAngles), then
+// a padded one if the rest fills more than half of it, else narrower vectors; one angle alone by
+// sin_cos(double).
 template <std::size_t W, std::size_t At, std::size_t N>
 __attribute__((always_inline)) inline void blocks(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
   constexpr std::size_t kRest = N - At;
   if constexpr (kRest == 0) {
     return;
+  } else if constexpr (W > 1 && kRest >= kTrigLoopAngles && kRest >= 4 * W) {
+    constexpr std::size_t kEnd = At + kRest / W * W;
+    typename Lanes<W>::U library{};  // all ones in a lane that had an angle for the library
+    for (std::size_t at = At; at < kEnd; at += W) {
+      typename Lanes<W>::V sv, cv;
+      library |= ~lanes<W>(load_at<W>(x, at, std::make_index_sequence<W>{}), sv, cv);
+      __builtin_memcpy(out.s + at, &sv, sizeof sv);
+      __builtin_memcpy(out.c + at, &cv, sizeof cv);
+    }
+    for (std::size_t l = 0; l < W; ++l) wide |= library[l] != 0;
+    blocks<W, kEnd>(x, out, wide);
   } else if constexpr (W == 1) {
     const SinCos r = sin_cos(x[At]);
     out.s[At] = r.s;

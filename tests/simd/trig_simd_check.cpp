@@ -1,8 +1,9 @@
 // The model header's vector sin_cos() built for one instruction set (GENDYN_SIMD_FLAGS in
 // tests/CMakeLists.txt: SSE2, AVX2, AVX-512): its lane count, and every lane within 2 ulp of the
-// C library at N = 1 … 17 angles (the rests done one at a time included), next to multiples of
-// π/4 and with large and non-finite angles in any lane. A program of its own per instruction set,
-// so that no inline function is compiled two ways in one program. Exit 77: this CPU lacks the set.
+// C library at N = 1 … 17, 32 and 35 angles (the loop over four or more whole vectors and the
+// rests done one at a time included), next to multiples of π/4 and with large and non-finite
+// angles in any lane. A program of its own per instruction set, so that no inline function is
+// compiled two ways in one program. Exit 77: this CPU lacks the set.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -90,6 +91,8 @@ int main() {
   std::mt19937_64 rng(20261224);
   Worst w;
   run_all(rng, w, std::make_index_sequence<17>{});
+  run<32>(rng, w);  // AVX-512's loop over four whole vectors, and with a rest
+  run<35>(rng, w);
   double q[6] = {0.1, -2.0, 3.0, 40.0, -0.7, 1e3}, s[6], c[6];
   gendyn_trig_probe(q, s, c);
   for (int i = 0; i < 6; ++i) w.ulp = std::max({w.ulp, ulps(s[i], std::sin(q[i])), ulps(c[i], std::cos(q[i]))});
