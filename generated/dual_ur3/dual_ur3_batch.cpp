@@ -12605,49 +12605,55 @@ void centroidal_momentum(std::size_t n, const double* q, const double* qd, doubl
 namespace block {
 // forward_dynamics() on the kLanes states at the arrays' starts; rows `stride` apart.
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, std::size_t stride) noexcept {
-  constexpr double k0 = 0.245552507585;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
-  constexpr double k1 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass
-  constexpr double k2 = -0.2132;  // left_wrist_1.origin.x
-  constexpr double k3 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k4 = 0.33381826576000001;  // from left_forearm.mass, left_wrist_3.mass, left_wrist_2.mass, ...
-  constexpr double k5 = -0.24360000000000001;  // left_elbow.origin.x
-  constexpr double k6 = 0.0027195328650000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k7 = 0.11235000000000001;  // left_wrist_2.origin.z
-  constexpr double k8 = 0.011200519785000002;  // from left_wrist_1.com.y, left_wrist_1.com.z, ...
-  constexpr double k9 = 0.00053834187418891821;  // 0.00479165*left_wrist_2.origin.z
-  constexpr double k10 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
-  constexpr double k11 = 1.21356753376;  // from left_upper_arm.mass, left_wrist_3.mass, ...
-  constexpr double k12 = 0.15190000000000001;  // left_shoulder_lift.origin.z
+  constexpr double k0 = 0.15190000000000001;  // left_shoulder_lift.origin.z
+  constexpr double k1 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k2 = 0.245552507585;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k3 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass
+  constexpr double k4 = 0.04545424;  // left_wrist_1.origin.x*left_wrist_1.origin.x
+  constexpr double k5 = 0.33381826576000001;  // from left_forearm.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k6 = -0.2132;  // left_wrist_1.origin.x
+  constexpr double k7 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
+  constexpr double k8 = 0.059340960000000005;  // left_elbow.origin.x*left_elbow.origin.x
+  constexpr double k9 = 1.21356753376;  // from left_upper_arm.mass, left_wrist_3.mass, ...
+  constexpr double k10 = -0.24360000000000001;  // left_elbow.origin.x
+  constexpr double k11 = 0.20000000000000001;  // left_shoulder_pan.origin.y
+  constexpr double k12 = 0.011200519785000002;  // from left_wrist_1.com.y, left_wrist_1.com.z, ...
   constexpr double k13 = 0.12205250758500001;  // from left_wrist_1.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
-  constexpr double k14 = 0.0054390657300000004;  // from left_wrist_2.com.y, left_wrist_2.mass
-  constexpr double k15 = 6.048270956512496e-05;  // 0.00479165*left_wrist_2.origin.z*left_wrist_2.origin.z
-  constexpr double k16 = 1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
-  constexpr double k17 = -1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass, ...
-  constexpr double k18 = 0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z, ...
-  constexpr double k19 = -0.20000000000000001;  // right_shoulder_pan.origin.y
-  constexpr double k20 = -0.24360000000000001;  // right_elbow.origin.x
-  constexpr double k21 = -0.2132;  // right_wrist_1.origin.x
-  constexpr double k22 = 0.33381826576000001;  // from right_forearm.mass, left_wrist_3.mass, ...
-  constexpr double k23 = 0.00053834187418891821;  // 0.00479165*right_wrist_2.origin.z
-  constexpr double k24 = 0.11235000000000001;  // right_wrist_2.origin.z
-  constexpr double k25 = 6.048270956512496e-05;  // 0.00479165*right_wrist_2.origin.z*right_wrist_2.origin.z
-  constexpr double k26 = 0.15190000000000001;  // right_shoulder_lift.origin.z
-  constexpr double k27 = 0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z, ...
-  constexpr double k28 = 0.20000000000000001;  // left_shoulder_pan.origin.y
-  constexpr double k29 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass, ...
-  constexpr double k30 = 0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy, ...
-  constexpr double k31 = 0.0067000000000000002;  // right_wrist_3.Izz
-  constexpr double k32 = -0.016895357123041847;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
-  constexpr double k33 = -0.19795380343341359;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
-  constexpr double k34 = 1.0016593646875001;  // from left_shoulder.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
-  constexpr double k35 = 1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass
-  constexpr double k36 = 0.0067000000000000002;  // left_wrist_3.Izz
-  constexpr double k37 = -0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z
-  constexpr double k38 = 3.4612430751699996;  // from left_shoulder.mass, right_shoulder.mass, ...
-  constexpr double k39 = 0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
-  constexpr double k40 = 8.1779154434833483;  // 1/(from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy)
-  constexpr double k41 = 149.25373134328359;  // 1/(left_wrist_3.Izz)
-  constexpr double k42 = 149.25373134328359;  // 1/(right_wrist_3.Izz)
+  constexpr double k14 = 0.11235000000000001;  // left_wrist_2.origin.z
+  constexpr double k15 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass, ...
+  constexpr double k16 = 0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy, ...
+  constexpr double k17 = -0.016895357123041847;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
+  constexpr double k18 = 0.0067000000000000002;  // left_wrist_3.Izz
+  constexpr double k19 = 0.0027195328650000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k20 = -0.19795380343341359;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
+  constexpr double k21 = 0.00053834187418891821;  // 0.00479165*left_wrist_2.origin.z
+  constexpr double k22 = -1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass, ...
+  constexpr double k23 = 6.048270956512496e-05;  // 0.00479165*left_wrist_2.origin.z*left_wrist_2.origin.z
+  constexpr double k24 = 0.0054390657300000004;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k25 = 1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k26 = 0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k27 = 1.0016593646875001;  // from left_shoulder.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k28 = -0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z
+  constexpr double k29 = 1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass
+  constexpr double k30 = 0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k31 = -0.20000000000000001;  // right_shoulder_pan.origin.y
+  constexpr double k32 = 0.15190000000000001;  // right_shoulder_lift.origin.z
+  constexpr double k33 = 0.11235000000000001;  // right_wrist_2.origin.z
+  constexpr double k34 = -0.2132;  // right_wrist_1.origin.x
+  constexpr double k35 = 0.00053834187418891821;  // 0.00479165*right_wrist_2.origin.z
+  constexpr double k36 = 0.33381826576000001;  // from right_forearm.mass, left_wrist_3.mass, ...
+  constexpr double k37 = 0.04545424;  // right_wrist_1.origin.x*right_wrist_1.origin.x
+  constexpr double k38 = -0.24360000000000001;  // right_elbow.origin.x
+  constexpr double k39 = 0.059340960000000005;  // right_elbow.origin.x*right_elbow.origin.x
+  constexpr double k40 = 0.0067000000000000002;  // right_wrist_3.Izz
+  constexpr double k41 = 6.048270956512496e-05;  // 0.00479165*right_wrist_2.origin.z*right_wrist_2.origin.z
+  constexpr double k42 = 0.023073610000000001;  // right_shoulder_lift.origin.z*right_shoulder_lift.origin.z
+  constexpr double k43 = 0.023073610000000001;  // left_shoulder_lift.origin.z*left_shoulder_lift.origin.z
+  constexpr double k44 = 3.4612430751699996;  // from left_shoulder.mass, right_shoulder.mass, ...
+  constexpr double k45 = 8.1779154434833483;  // 1/(from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy)
+  constexpr double k46 = 0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
+  constexpr double k47 = 149.25373134328359;  // 1/(left_wrist_3.Izz)
+  constexpr double k48 = 149.25373134328359;  // 1/(right_wrist_3.Izz)
   const Pack q_1 = load(q + 1 * stride);
   const Pack q_2 = load(q + 2 * stride);
   const Pack q_3 = load(q + 3 * stride);
@@ -12699,740 +12705,697 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
   const Pack s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const Pack s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
-  const Pack t0 = -s_left_wrist_2*0.0047916499705288667;
-  const Pack t1 = -s_left_wrist_2*0.00040896732498463869;
-  const Pack t2 = t1*c_left_wrist_2;
-  const Pack t3 = -c_left_wrist_2*3.4905361187438911e-05;
-  const Pack t4 = k1*s_left_wrist_2;
-  const Pack t5 = t3*c_left_wrist_2 + k0 + t4*s_left_wrist_2;
-  const Pack t6 = 1.0/t5;
-  const Pack t7 = t2*t6;
-  const Pack t8 = t0*s_left_wrist_2 - t2*t7;
-  const Pack t9 = t2 - t5*t7;
-  const Pack t10 = -c_left_wrist_2*0.00040896732498463869;
-  const Pack t11 = t10*c_left_wrist_2 + 0.099693100000000007;
-  const Pack t12 = t0*c_left_wrist_2 - t11*t7;
-  const Pack t13 = k3*s_left_wrist_2;
-  const Pack t14 = t13*t7;
-  const Pack t15 = t12*s_left_wrist_1 - t14*c_left_wrist_1;
-  const Pack t16 = t9 + k2*t15;
-  const Pack t17 = t13*t6;
-  const Pack t18 = t11*t17;
-  const Pack t19 = t18*s_left_wrist_1;
-  const Pack t20 = t13*t17;
-  const Pack t21 = -t19 - t20*c_left_wrist_1;
-  const Pack t22 = -t18*c_left_wrist_1;
-  const Pack t23 = c_left_wrist_2*c_left_wrist_2;
-  const Pack t24 = t11*t6;
-  const Pack t25 = -t23*0.0047916499705288667 - t11*t24;
-  const Pack t26 = t22 + s_left_wrist_1*t25;
-  const Pack t27 = c_left_wrist_1*t21 + s_left_wrist_1*t26;
-  const Pack t28 = -t5*t17 + t13;
-  const Pack t29 = t11 - t5*t24;
-  const Pack t30 = t28*c_left_wrist_1 + t29*s_left_wrist_1;
-  const Pack t31 = t27*k2 + t30;
-  const Pack t32 = k2*(t31 + t30) + k4;
-  const Pack t33 = 1.0/t32;
-  const Pack t34 = t16*t33;
-  const Pack t35 = t8 - t34*t16;
-  const Pack t36 = (k6 - t3)*s_left_wrist_2 + t4*c_left_wrist_2;
-  const Pack t37 = -t36*t17 + k3*c_left_wrist_2;
-  const Pack t38 = -t24*t36 - t10*s_left_wrist_2;
-  const Pack t39 = t37*c_left_wrist_1 + s_left_wrist_1*t38;
-  const Pack t40 = k7*c_left_wrist_2;
-  const Pack t41 = t10*t40 + k8;
-  const Pack t42 = -t24*t41 - t23*k9;
-  const Pack t43 = t41*t17;
-  const Pack t44 = t42*s_left_wrist_1 - c_left_wrist_1*t43;
-  const Pack t45 = s_left_wrist_1*t39 - k2*t15 + c_left_wrist_1*t44;
-  const Pack t46 = -k2*t9 + k2*t45;
-  const Pack t47 = t0*t40 - t41*t7;
-  const Pack t48 = -(0.099693100000000007 + t1*s_left_wrist_2 + t36*t7);
-  const Pack t49 = c_left_wrist_1*t47 + s_left_wrist_1*t48;
-  const Pack t50 = t49 - t8*k2;
-  const Pack t51 = 0.64748680000000003 + t50 - t34*t46;
-  const Pack t52 = c_left_wrist_1*t48 - s_left_wrist_1*t47;
-  const Pack t53 = c_left_wrist_1*t39 - s_left_wrist_1*t44;
-  const Pack t54 = 0.051978537660000004 + k2*t53;
-  const Pack t55 = t52 - t34*t54;
-  const Pack t56 = t51*c_left_elbow + t55*s_left_elbow;
-  const Pack t57 = -t35*k5 + t56;
-  const Pack t58 = -t34*t32 + t16;
-  const Pack t59 = t14*s_left_wrist_1 + t12*c_left_wrist_1;
-  const Pack t60 = -s_left_wrist_1*t21 + c_left_wrist_1*t26;
-  const Pack t61 = t29*c_left_wrist_1 - t28*s_left_wrist_1 + k2*t60;
-  const Pack t62 = t59 - t61*t34;
-  const Pack t63 = k10 + t31;
-  const Pack t64 = -t34*t63 + t15;
-  const Pack t65 = t62*s_left_elbow + t64*c_left_elbow;
-  const Pack t66 = t58 + t65*k5;
-  const Pack t67 = t33*t63;
-  const Pack t68 = -t67*t32 + t63;
-  const Pack t69 = t61*t33;
-  const Pack t70 = t61 - t32*t69;
-  const Pack t71 = c_left_elbow*t68 + s_left_elbow*t70;
-  const Pack t72 = t27 - t67*t63;
-  const Pack t73 = -t67*t61 + t60;
-  const Pack t74 = s_left_elbow*t73;
-  const Pack t75 = c_left_elbow*t72 + t74;
-  const Pack t76 = c_left_wrist_1*(t19 + c_left_wrist_1*t25) - (t22 + t20*s_left_wrist_1)*s_left_wrist_1 - t61*t69;
-  const Pack t77 = c_left_elbow*t73;
-  const Pack t78 = s_left_elbow*t76 + t77;
-  const Pack t79 = c_left_elbow*t75 + s_left_elbow*t78;
-  const Pack t80 = t71 + k5*t79;
-  const Pack t81 = k5*(t71 + t80) + k11;
-  const Pack t82 = 1.0/t81;
-  const Pack t83 = t66*t82;
-  const Pack t84 = -t67*t46 + t45;
-  const Pack t85 = t42*c_left_wrist_1 + s_left_wrist_1*t43;
-  const Pack t86 = c_left_wrist_1*t38 - t37*s_left_wrist_1;
-  const Pack t87 = t85*c_left_wrist_1 - k2*t59 + s_left_wrist_1*t86 - t69*t46;
-  const Pack t88 = c_left_elbow*t84 + s_left_elbow*t87;
-  const Pack t89 = t53 - t67*t54;
-  const Pack t90 = c_left_wrist_1*t86 - t85*s_left_wrist_1 - t54*t69;
-  const Pack t91 = c_left_elbow*t89 + s_left_elbow*t90;
-  const Pack t92 = c_left_elbow*t88 - t65*k5 + s_left_elbow*t91;
-  const Pack t93 = t92*k5 - k5*t58;
-  const Pack t94 = t57 + 1.2132016000000001 - t83*t93;
-  const Pack t95 = t55*c_left_elbow - t51*s_left_elbow;
-  const Pack t96 = c_left_elbow*t91 - s_left_elbow*t88;
-  const Pack t97 = 0.10661682782000001 + t96*k5;
-  const Pack t98 = t95 - t83*t97;
-  const Pack t99 = -c_left_shoulder_lift*t94 - t98*s_left_shoulder_lift;
-  const Pack t100 = t33*t46;
-  const Pack t101 = t6*t36;
-  const Pack t102 = k13 - s_left_wrist_2*3.4905361187438911e-05*s_left_wrist_2
-      + (k14 + k1*c_left_wrist_2)*c_left_wrist_2 - t101*t36;
-  const Pack t103 = t6*t41;
-  const Pack t104 = -t10*(k7*s_left_wrist_2) - t36*t103;
-  const Pack t105 = t104*c_left_wrist_1;
-  const Pack t106 = t102*s_left_wrist_1 + t105;
-  const Pack t107 = t104*s_left_wrist_1;
-  const Pack t108 = -t41*t103 - k15*t23;
-  const Pack t109 = t107 + t108*c_left_wrist_1;
-  const Pack t110 = t106*c_left_wrist_1 - k2*t52 - s_left_wrist_1*t109 - t100*t54;
-  const Pack t111 = c_left_elbow*t110;
-  const Pack t112 = t33*t54;
-  const Pack t113 = (-t107 + t102*c_left_wrist_1)*c_left_wrist_1
-      - ((-t108*s_left_wrist_1 + t105)*s_left_wrist_1 + 0.12631826575999999) - t112*t54;
-  const Pack t114 = t111 + s_left_elbow*t113;
-  const Pack t115 = c_left_wrist_1*t109 + t106*s_left_wrist_1 - (t49 + t50)*k2 - t100*t46;
-  const Pack t116 = s_left_elbow*t110;
-  const Pack t117 = c_left_elbow*t115 + t116;
-  const Pack t118 = t82*t93;
-  const Pack t119 = c_left_elbow*t114 - s_left_elbow*t117 - t95*k5 - t118*t97;
-  const Pack t120 = c_left_shoulder_lift*t119;
-  const Pack t121 = t97*t82;
-  const Pack t122 = c_left_elbow*(-t116 + c_left_elbow*t113) - 0.24466753376000006
-      - (t111 - s_left_elbow*t115)*s_left_elbow - t121*t97;
-  const Pack t123 = t120 + t122*s_left_shoulder_lift;
-  const Pack t124 = c_left_elbow*t117 + s_left_elbow*t114 - k5*(t57 + t56) - t118*t93;
-  const Pack t125 = t119*s_left_shoulder_lift;
-  const Pack t126 = t124*c_left_shoulder_lift + t125;
-  const Pack t127 = c_left_shoulder_lift*t123 - t99*k12 - s_left_shoulder_lift*t126;
-  const Pack t128 = 1.0/(t123*s_left_shoulder_lift + k16 + c_left_shoulder_lift*t126);
-  const Pack t129 = t128*t99;
-  const Pack t130 = -c_left_shoulder_lift*t98 + s_left_shoulder_lift*t94;
-  const Pack t131 = t35 - t83*t66;
-  const Pack t132 = t130 - t131*k12;
-  const Pack t133 = -t127*t129 + t132;
-  const Pack t134 = c_left_elbow*t78 - s_left_elbow*t75;
-  const Pack t135 = c_left_elbow*t70 - s_left_elbow*t68 + t134*k5;
-  const Pack t136 = t135*t82;
-  const Pack t137 = c_left_elbow*t90 - s_left_elbow*t89;
-  const Pack t138 = -s_left_elbow*t84 + c_left_elbow*t87;
-  const Pack t139 = t62*c_left_elbow - t64*s_left_elbow;
-  const Pack t140 = s_left_elbow*t137 + c_left_elbow*t138 - k5*t139 - t136*t93;
-  const Pack t141 = k17 + t80;
-  const Pack t142 = t141*t82;
-  const Pack t143 = -t142*t93 + t92;
-  const Pack t144 = t140*c_left_shoulder_lift - t143*s_left_shoulder_lift;
-  const Pack t145 = c_left_elbow*t137 - s_left_elbow*t138 - t136*t97;
-  const Pack t146 = t96 - t97*t142;
-  const Pack t147 = c_left_shoulder_lift*t145 - t146*s_left_shoulder_lift;
-  const Pack t148 = -t83*t135 + t139;
-  const Pack t149 = t65 - t141*t83;
-  const Pack t150 = -c_left_shoulder_lift*t148 + t149*s_left_shoulder_lift;
-  const Pack t151 = c_left_shoulder_lift*t147 - s_left_shoulder_lift*t144 - t150*k12;
-  const Pack t152 = t147*s_left_shoulder_lift + c_left_shoulder_lift*t144;
-  const Pack t153 = t152 + 0.65035120000000002;
-  const Pack t154 = t128*t153;
-  const Pack t155 = t151 - t154*t127;
-  const Pack t156 = k18 + t152*k12;
-  const Pack t157 = c_left_elbow*(t76*c_left_elbow - t74) - s_left_elbow*(-s_left_elbow*t72 + t77) - t135*t136;
-  const Pack t158 = t134 - t135*t142;
-  const Pack t159 = -t141*t142 + t79;
-  const Pack t160 = c_left_shoulder_lift*(c_left_shoulder_lift*t157 - s_left_shoulder_lift*t158)
-      - (c_left_shoulder_lift*t158 - s_left_shoulder_lift*t159)*s_left_shoulder_lift;
-  const Pack t161 = t135 - t81*t136;
-  const Pack t162 = t141 - t81*t142;
-  const Pack t163 = c_left_shoulder_lift*t161 - t162*s_left_shoulder_lift;
-  const Pack t164 = t160*k12 - t163;
-  const Pack t165 = -t154*t156 + t164;
-  const Pack t166 = t66 - t83*t81;
-  const Pack t167 = t150*k12 + t166 - t156*t129;
-  const Pack t168 = c_right_wrist_2*c_right_wrist_2;
-  const Pack t169 = -c_right_wrist_2*0.00040896732498463869;
-  const Pack t170 = t169*c_right_wrist_2 + 0.099693100000000007;
-  const Pack t171 = s_right_wrist_2*k1;
-  const Pack t172 = -c_right_wrist_2*3.4905361187438911e-05;
-  const Pack t173 = t171*s_right_wrist_2 + k0 + t172*c_right_wrist_2;
-  const Pack t174 = 1.0/t173;
-  const Pack t175 = t170*t174;
-  const Pack t176 = -t168*0.0047916499705288667 - t170*t175;
-  const Pack t177 = k3*s_right_wrist_2;
-  const Pack t178 = t177*t174;
-  const Pack t179 = t170*t178;
-  const Pack t180 = -t179*c_right_wrist_1;
-  const Pack t181 = s_right_wrist_1*t176 + t180;
-  const Pack t182 = t177*t178;
-  const Pack t183 = t179*s_right_wrist_1;
-  const Pack t184 = -c_right_wrist_1*t182 - t183;
-  const Pack t185 = c_right_wrist_1*t181 - s_right_wrist_1*t184;
-  const Pack t186 = t177 - t173*t178;
-  const Pack t187 = t170 - t175*t173;
-  const Pack t188 = t185*k21 + (c_right_wrist_1*t187 - s_right_wrist_1*t186);
-  const Pack t189 = t187*s_right_wrist_1 + c_right_wrist_1*t186;
-  const Pack t190 = s_right_wrist_1*t181 + c_right_wrist_1*t184;
-  const Pack t191 = t189 + t190*k21;
-  const Pack t192 = t191 + k10;
-  const Pack t193 = (t191 + t189)*k21 + k22;
-  const Pack t194 = 1.0/t193;
-  const Pack t195 = t192*t194;
-  const Pack t196 = -t188*t195 + t185;
-  const Pack t197 = t196*c_right_elbow;
-  const Pack t198 = t188*t194;
-  const Pack t199 = c_right_wrist_1*(t183 + c_right_wrist_1*t176) - s_right_wrist_1*(s_right_wrist_1*t182 + t180)
-      - t198*t188;
-  const Pack t200 = t197 + t199*s_right_elbow;
-  const Pack t201 = t190 - t192*t195;
-  const Pack t202 = t196*s_right_elbow;
-  const Pack t203 = c_right_elbow*t201 + t202;
-  const Pack t204 = t200*s_right_elbow + t203*c_right_elbow;
-  const Pack t205 = -t198*t193 + t188;
-  const Pack t206 = t192 - t193*t195;
-  const Pack t207 = t205*s_right_elbow + t206*c_right_elbow;
-  const Pack t208 = k20*t204 + t207;
-  const Pack t209 = k17 + t208;
-  const Pack t210 = k20*(t207 + t208) + k11;
-  const Pack t211 = 1.0/t210;
-  const Pack t212 = -s_right_wrist_2*0.0047916499705288667;
-  const Pack t213 = -s_right_wrist_2*0.00040896732498463869;
-  const Pack t214 = c_right_wrist_2*t213;
-  const Pack t215 = t214*t174;
-  const Pack t216 = c_right_wrist_2*t212 - t170*t215;
-  const Pack t217 = t177*t215;
-  const Pack t218 = s_right_wrist_1*t216 - c_right_wrist_1*t217;
-  const Pack t219 = t214 - t173*t215;
-  const Pack t220 = t218*k21 + t219;
-  const Pack t221 = t220*t194;
-  const Pack t222 = t220 - t221*t193;
-  const Pack t223 = c_right_wrist_1*t216 + s_right_wrist_1*t217;
-  const Pack t224 = t223 - t221*t188;
-  const Pack t225 = -t221*t192 + t218;
-  const Pack t226 = s_right_elbow*t224 + c_right_elbow*t225;
-  const Pack t227 = t222 + k20*t226;
-  const Pack t228 = t211*t227;
-  const Pack t229 = -t209*t228 + t226;
-  const Pack t230 = c_right_elbow*t224 - s_right_elbow*t225;
-  const Pack t231 = -t203*s_right_elbow + t200*c_right_elbow;
-  const Pack t232 = t205*c_right_elbow - t206*s_right_elbow + t231*k20;
-  const Pack t233 = t230 - t228*t232;
-  const Pack t234 = t229*s_right_shoulder_lift - t233*c_right_shoulder_lift;
-  const Pack t235 = c_right_wrist_2*k24;
-  const Pack t236 = t169*t235 + k8;
-  const Pack t237 = -t168*k23 - t175*t236;
-  const Pack t238 = t236*t178;
-  const Pack t239 = s_right_wrist_1*t237 - c_right_wrist_1*t238;
-  const Pack t240 = s_right_wrist_2*(-t172 + k6) + t171*c_right_wrist_2;
-  const Pack t241 = -t169*s_right_wrist_2 - t240*t175;
-  const Pack t242 = k3*c_right_wrist_2 - t240*t178;
-  const Pack t243 = s_right_wrist_1*t241 + c_right_wrist_1*t242;
-  const Pack t244 = -s_right_wrist_1*t239 + c_right_wrist_1*t243;
-  const Pack t245 = 0.051978537660000004 + t244*k21;
-  const Pack t246 = c_right_wrist_1*t241 - t242*s_right_wrist_1;
-  const Pack t247 = t238*s_right_wrist_1 + c_right_wrist_1*t237;
-  const Pack t248 = c_right_wrist_1*t246 - t247*s_right_wrist_1 - t245*t198;
-  const Pack t249 = -t245*t195 + t244;
-  const Pack t250 = t248*c_right_elbow - s_right_elbow*t249;
-  const Pack t251 = t211*t232;
-  const Pack t252 = s_right_elbow*t248 + c_right_elbow*t249;
-  const Pack t253 = s_right_wrist_1*t243 - t218*k21 + c_right_wrist_1*t239;
-  const Pack t254 = t253*k21 - k21*t219;
-  const Pack t255 = t253 - t254*t195;
-  const Pack t256 = c_right_wrist_1*t247 + s_right_wrist_1*t246 - k21*t223 - t198*t254;
-  const Pack t257 = t255*c_right_elbow + s_right_elbow*t256;
-  const Pack t258 = c_right_elbow*t252 - t257*s_right_elbow;
-  const Pack t259 = 0.10661682782000001 + k20*t258;
-  const Pack t260 = c_right_elbow*t256 - t255*s_right_elbow;
-  const Pack t261 = c_right_elbow*t250 - t260*s_right_elbow - t251*t259;
-  const Pack t262 = t209*t211;
-  const Pack t263 = -t262*t259 + t258;
-  const Pack t264 = c_right_shoulder_lift*t261 - t263*s_right_shoulder_lift;
-  const Pack t265 = s_right_elbow*t252 + t257*c_right_elbow - k20*t226;
-  const Pack t266 = -k20*t222 + k20*t265;
-  const Pack t267 = t260*c_right_elbow - t230*k20 + s_right_elbow*t250 - t251*t266;
-  const Pack t268 = t265 - t262*t266;
-  const Pack t269 = c_right_shoulder_lift*t267 - t268*s_right_shoulder_lift;
-  const Pack t270 = t264*s_right_shoulder_lift + c_right_shoulder_lift*t269;
-  const Pack t271 = t270 + 0.65035120000000002;
-  const Pack t272 = -t236*t215 + t212*t235;
-  const Pack t273 = -(s_right_wrist_2*t213 + 0.099693100000000007 + t240*t215);
-  const Pack t274 = -s_right_wrist_1*t272 + t273*c_right_wrist_1;
-  const Pack t275 = t274 - t221*t245;
-  const Pack t276 = t273*s_right_wrist_1 + c_right_wrist_1*t272;
-  const Pack t277 = t212*s_right_wrist_2 - t214*t215;
-  const Pack t278 = t276 - k21*t277;
-  const Pack t279 = t278 + 0.64748680000000003 - t221*t254;
-  const Pack t280 = c_right_elbow*t275 - s_right_elbow*t279;
-  const Pack t281 = -t228*t259 + t280;
-  const Pack t282 = s_right_elbow*t275 + t279*c_right_elbow;
-  const Pack t283 = -t220*t221 + t277;
-  const Pack t284 = t282 - t283*k20;
-  const Pack t285 = t284 + 1.2132016000000001 - t266*t228;
-  const Pack t286 = -t281*s_right_shoulder_lift - c_right_shoulder_lift*t285;
-  const Pack t287 = t254*t194;
-  const Pack t288 = t236*t174;
-  const Pack t289 = -t240*t288 - t169*(s_right_wrist_2*k24);
-  const Pack t290 = t289*c_right_wrist_1;
-  const Pack t291 = t240*t174;
-  const Pack t292 = k13 - s_right_wrist_2*3.4905361187438911e-05*s_right_wrist_2
-      + c_right_wrist_2*(c_right_wrist_2*k1 + k14) - t240*t291;
-  const Pack t293 = t290 + t292*s_right_wrist_1;
-  const Pack t294 = t289*s_right_wrist_1;
-  const Pack t295 = -t288*t236 - t168*k25;
-  const Pack t296 = t294 + c_right_wrist_1*t295;
-  const Pack t297 = c_right_wrist_1*t293 - t274*k21 - s_right_wrist_1*t296 - t245*t287;
-  const Pack t298 = t297*s_right_elbow;
-  const Pack t299 = s_right_wrist_1*t293 + c_right_wrist_1*t296 - k21*(t276 + t278) - t287*t254;
-  const Pack t300 = t298 + t299*c_right_elbow;
-  const Pack t301 = t211*t266;
-  const Pack t302 = t297*c_right_elbow;
-  const Pack t303 = t245*t194;
-  const Pack t304 = c_right_wrist_1*(-t294 + t292*c_right_wrist_1)
-      - ((-t295*s_right_wrist_1 + t290)*s_right_wrist_1 + 0.12631826575999999) - t245*t303;
-  const Pack t305 = t302 + t304*s_right_elbow;
-  const Pack t306 = t305*c_right_elbow - (s_right_elbow*t300 + k20*t280) - t301*t259;
-  const Pack t307 = c_right_shoulder_lift*t306;
-  const Pack t308 = t211*t259;
-  const Pack t309 = c_right_elbow*(t304*c_right_elbow - t298)
-      - (s_right_elbow*(t302 - t299*s_right_elbow) + 0.24466753376000006) - t308*t259;
-  const Pack t310 = t307 + s_right_shoulder_lift*t309;
-  const Pack t311 = s_right_shoulder_lift*t306;
-  const Pack t312 = c_right_elbow*t300 + t305*s_right_elbow - k20*(t282 + t284) - t301*t266;
-  const Pack t313 = t311 + t312*c_right_shoulder_lift;
-  const Pack t314 = 1.0/(t310*s_right_shoulder_lift + k16 + c_right_shoulder_lift*t313);
-  const Pack t315 = t286*t314;
-  const Pack t316 = t234 - t271*t315;
-  const Pack t317 = -1.0*t316;
-  const Pack t318 = t283 - t227*t228;
-  const Pack t319 = t318 - t286*t315;
-  const Pack t320 = -c_right_shoulder_pan;
-  const Pack t321 = t271*t314;
-  const Pack t322 = t231 - t262*t232;
-  const Pack t323 = (-t202 + t199*c_right_elbow)*c_right_elbow - (t197 - s_right_elbow*t201)*s_right_elbow - t251*t232;
-  const Pack t324 = t204 - t209*t262;
-  const Pack t325 = c_right_shoulder_lift*(-t322*s_right_shoulder_lift + c_right_shoulder_lift*t323)
-      - s_right_shoulder_lift*(c_right_shoulder_lift*t322 - t324*s_right_shoulder_lift);
-  const Pack t326 = -t271*t321 + t325;
-  const Pack t327 = -s_right_shoulder_pan;
-  const Pack t328 = t270*k26 + k27;
-  const Pack t329 = t227 - t210*t228;
-  const Pack t330 = t234*k26 + t329 - t328*t315;
-  const Pack t331 = -t251*t210 + t232;
-  const Pack t332 = t209 - t262*t210;
-  const Pack t333 = c_right_shoulder_lift*t331 - s_right_shoulder_lift*t332;
-  const Pack t334 = k26*t325 - t333;
-  const Pack t335 = -t328*t321 + t334;
-  const Pack t336 = t310*c_right_shoulder_lift - s_right_shoulder_lift*t313 - t286*k26;
-  const Pack t337 = -t281*c_right_shoulder_lift + t285*s_right_shoulder_lift;
-  const Pack t338 = t337 - t318*k26;
-  const Pack t339 = -t336*t315 + t338;
-  const Pack t340 = t264*c_right_shoulder_lift - (s_right_shoulder_lift*t269 + t234*k26);
-  const Pack t341 = -t336*t321 + t340;
-  const Pack t342 = t150 - t153*t129;
-  const Pack t343 = t342*1.0;
-  const Pack t344 = -t99*t129 + t131;
-  const Pack t345 = t160 - t154*t153;
-  const Pack t346 = -(-s_left_shoulder_pan*t343 - c_left_shoulder_pan*t344)*s_left_shoulder_pan
-      + c_left_shoulder_pan*(-c_left_shoulder_pan*t343 - s_left_shoulder_pan*t345);
-  const Pack t347 = (-t320*t330 - t335*t327)*c_right_shoulder_pan + (-t320*t339 - t341*t327)*s_right_shoulder_pan
-      - ((-c_left_shoulder_pan*t133 - s_left_shoulder_pan*t155)*s_left_shoulder_pan
-         + c_left_shoulder_pan*(-s_left_shoulder_pan*t165 - c_left_shoulder_pan*t167))
-      - k19*(-(-t317*s_right_shoulder_pan - t319*t320)*s_right_shoulder_pan
-             + (-t326*t327 - t317*c_right_shoulder_pan)*c_right_shoulder_pan) - t346*k28;
-  const Pack t348 = s_right_shoulder_pan*qd_0;
-  const Pack t349 = qd_7*s_right_shoulder_lift + t348*c_right_shoulder_lift;
-  const Pack t350 = t349*qd_8;
-  const Pack t351 = k19*qd_0;
-  const Pack t352 = t351*c_right_shoulder_pan;
-  const Pack t353 = -t352 + k26*qd_0*c_right_shoulder_pan;
-  const Pack t354 = s_right_shoulder_lift*t353;
-  const Pack t355 = t354*qd_8;
-  const Pack t356 = t327*qd_0;
-  const Pack t357 = t356*s_right_shoulder_lift + c_right_shoulder_lift*qd_7;
-  const Pack t358 = t357*1.2132016000000001;
-  const Pack t359 = t320*qd_0;
-  const Pack t360 = t359 + qd_8;
-  const Pack t361 = qd_9 + t360;
-  const Pack t362 = -0.64748680000000003*t361;
-  const Pack t363 = -s_right_elbow*t349 + t357*c_right_elbow;
-  const Pack t364 = 0.64748680000000003*t363;
-  const Pack t365 = t357*s_right_elbow + t349*c_right_elbow;
-  const Pack t366 = c_right_wrist_1*t365 + s_right_wrist_1*t363;
-  const Pack t367 = t366*qd_10;
-  const Pack t368 = k20*t360 - t354;
-  const Pack t369 = c_right_shoulder_lift*t353;
-  const Pack t370 = t368*c_right_elbow - t369*s_right_elbow;
-  const Pack t371 = t370 + t361*k21;
-  const Pack t372 = t368*s_right_elbow + t369*c_right_elbow;
-  const Pack t373 = c_right_wrist_1*t371 - s_right_wrist_1*t372;
-  const Pack t374 = t373*qd_10;
-  const Pack t375 = c_right_wrist_1*t363 - t365*s_right_wrist_1;
-  const Pack t376 = qd_11 - t375;
-  const Pack t377 = -t376*0.024205900000000002;
-  const Pack t378 = t373 - t366*k24;
-  const Pack t379 = t361 + qd_10;
-  const Pack t380 = c_right_wrist_2*t366 + t379*s_right_wrist_2;
-  const Pack t381 = k29*t380 + k3*t378;
-  const Pack t382 = t351*s_right_shoulder_pan;
-  const Pack t383 = t382 - t348*k26;
-  const Pack t384 = -t357*k20 - t383;
-  const Pack t385 = -k21*t363 + t384;
-  const Pack t386 = t371*s_right_wrist_1 + c_right_wrist_1*t372;
-  const Pack t387 = t375*k24 + t386;
-  const Pack t388 = c_right_wrist_2*t385 - s_right_wrist_2*t387;
-  const Pack t389 = -s_right_wrist_2*t366 + t379*c_right_wrist_2;
-  const Pack t390 = s_right_wrist_2*t385 + c_right_wrist_2*t387;
-  const Pack t391 = t376*k30 - 0.0020659735649999999*t389 - t390*0.024205900000000002;
-  const Pack t392 = -t376*0.0020659735649999999;
-  const Pack t393 = (t389 + qd_12)*k31;
-  const Pack t394 = t393*(-t376*s_right_wrist_3 + t380*c_right_wrist_3);
-  const Pack t395 = t393*(-t376*c_right_wrist_3 - t380*s_right_wrist_3);
-  const Pack t396 = t392*t380 + (t394*c_right_wrist_3 - t395*s_right_wrist_3);
-  const Pack t397 = -t388*t377 - t381*t389;
-  const Pack t398 = -(t396 + t397);
-  const Pack t399 = t398 + tau_11;
-  const Pack t400 = 0.024205900000000002*t380;
-  const Pack t401 = tau_12 - t377*t378 + t376*t381 - t400*t390
-      + (t380*3.4905361187438911e-05 - t388*0.00040896732498463869)*qd_11 - t391*t380 + t399*k32;
-  const Pack t402 = k13*t366 - 0.099693100000000007*t385;
-  const Pack t403 = t379*k8;
-  const Pack t404 = t379*0.099693100000000007;
-  const Pack t405 = t395*c_right_wrist_3 - t376*t392 + (t394*s_right_wrist_3 + t400*t388) + (t391 + k1*qd_11)*t389;
-  const Pack t406 = tau_10 - (c_right_wrist_2*t401 + (t403*t366 - t375*t402 - t373*t404 + s_right_wrist_2*t405));
-  const Pack t407 = t386*qd_10;
-  const Pack t408 = t389*(-qd_11*k3 - t377);
-  const Pack t409 = t375*qd_10;
-  const Pack t410 = -0.099693100000000007*t366;
-  const Pack t411 = t238*t367 + (t379*t404 - t366*t410) - t408 + (t407*t182 - t179*t374 + t242*t409) + t406*t178;
-  const Pack t412 = qd_9*t372;
-  const Pack t413 = t365*qd_9;
-  const Pack t414 = t399*k33 + (t400*t389 + (0.00040896732498463869*t380 - t388*0.0047916499705288667)*qd_11);
-  const Pack t415 = -t400*t380 + t376*t377;
-  const Pack t416 = t414*c_right_wrist_2 - s_right_wrist_2*t415;
-  const Pack t417 = t375*t410 + t179*t407 + t374*t176 + (t241*t409 - t367*t237) + t416 + t175*t406;
-  const Pack t418 = s_right_wrist_1*t417 + c_right_wrist_1*t411;
-  const Pack t419 = 0.051978537660000004*t361 - t365*0.12631826575999999;
-  const Pack t420 = 0.64748680000000003*t384;
-  const Pack t421 = tau_9 - (k21*t418 + (t187*t374 + (t365*t420 - t419*t363 + (t362*t372 + tau_10)) - t407*t186));
-  const Pack t422 = t370*qd_9;
-  const Pack t423 = qd_9*t363;
-  const Pack t424 = t364*t363 - t362*t361 - s_right_wrist_1*t411 + c_right_wrist_1*t417 - t196*t412 + t423*t248
-      + (t199*t422 - t413*t256) + t421*t198;
-  const Pack t425 = t196*t422 - t412*t201 + (t418 - t365*t364) + (t423*t249 - t413*t255) + t421*t195;
-  const Pack t426 = t369*qd_8;
-  const Pack t427 = t424*s_right_elbow + c_right_elbow*t425;
-  const Pack t428 = t383*1.2132016000000001;
-  const Pack t429 = -1.2132016000000001*t360;
-  const Pack t430 = 0.10661682782000001*t360 - 0.24466753376000006*t349;
-  const Pack t431 = -(tau_9 + t429*t369 - t349*t428 - t357*t430 - t206*t412 + t205*t422 + k20*t427) + tau_8;
-  const Pack t432 = t357*qd_8;
-  const Pack t433 = (t357*t358 - t429*t360 + t424*c_right_elbow - s_right_elbow*t425 + t431*t251 - t350*t267 + t432*t261
-                     - (t323*t355 + t322*t426))*c_right_shoulder_lift;
-  const Pack t434 = t433 - (t431*t262 + (t427 - t358*t349) - t324*t426 - t322*t355 + (t263*t432 - t350*t268))*
-      s_right_shoulder_lift;
-  const Pack t435 = t352*qd_7;
-  const Pack t436 = c_right_shoulder_pan*qd_0;
-  const Pack t437 = -0.65035120000000002*t348;
-  const Pack t438 = t348*k34;
-  const Pack t439 = qd_7*k27;
-  const Pack t440 = qd_7*0.65035120000000002;
-  const Pack t441 = k22*t361 + t365*0.051978537660000004 + t370*k10;
-  const Pack t442 = t375*k8 + t379*k0 + 0.099693100000000007*t386;
-  const Pack t443 = t238*t407 + t379*t402 - t366*t442 + (t404*t385 - t410*t386 + t374*t237 + (t289*t409 - t295*t367))
-      - (t396 + (tau_11 + t397) + t398) + t416*k24 + t288*t406;
-  const Pack t444 = t373*t410 - t379*t403 - t289*t367 + t408*k24 + (t375*t442 + t241*t374 + (t292*t409 - t407*t242))
-      + c_right_wrist_2*t405 - s_right_wrist_2*t401 + t406*t291;
-  const Pack t445 = t407*t217 - t375*t404 + t273*t409 + (t216*t374 - t367*t272) + c_right_wrist_2*t415
-      + t414*s_right_wrist_2 + t406*t215;
-  const Pack t446 = t419*t361 - t364*t372 - t365*t441 + c_right_wrist_1*t443 + (s_right_wrist_1*t444 - k21*t445)
-      - t413*t299 - t255*t412 + (t297*t423 + t422*t256) + t421*t287;
-  const Pack t447 = 0.10661682782000001*t349 + (k11*t360 + k35*s_right_shoulder_lift*t353);
-  const Pack t448 = t370*t364 - (t362*t384 + t361*t420) + t441*t363 + c_right_wrist_1*t444 - t443*s_right_wrist_1
-      + t422*t248 - t412*t249 + (t304*t423 - t297*t413) + t421*t303;
-  const Pack t449 = t357*t447 - t354*t358 + (t429*t383 + t428*t360) - s_right_elbow*t446 + t448*c_right_elbow
-      + t431*t308 - t350*t306 + t432*t309 - (t355*t261 + t263*t426);
-  const Pack t450 = t362*t365 + t445 - t225*t412 + t423*t275 + (t422*t224 - t413*t279) + t421*t221;
-  const Pack t451 = t446*c_right_elbow + (t360*t430 - (t349*t447 + t369*t358)) + (t448*s_right_elbow - k20*t450)
-      + t431*t301 - t268*t426 + t432*t306 - (t350*t312 + t355*t267);
-  const Pack t452 = tau_7 - (s_right_shoulder_lift*t449 - (t438*t436 + (t356*t439 + t382*t440))
-                             + c_right_shoulder_lift*t451);
-  const Pack t453 = t436*qd_7;
-  const Pack t454 = t382*qd_7;
-  const Pack t455 = -qd_7;
-  const Pack t456 = t455*t348;
-  const Pack t457 = t429*t349 + t450 + t431*t228 - t350*t285 + t281*t432 - (t233*t355 + t229*t426);
-  const Pack t458 = t436*t455;
-  const Pack t459 = qd_7*t348;
-  const Pack t460 = (t434 + t436*t437 + t452*t321 + t435*t316 + t453*(t341*1.0) + (t326*t454 + t456*t335))*
-      c_right_shoulder_pan - (t319*t435 + (qd_7*t440 - t348*t437 - t457 + t452*t315) + (t454*t316 - t339*t458)
-                              - 1.0*t330*t459)*s_right_shoulder_pan;
-  const Pack t461 = s_left_shoulder_pan*qd_0;
-  const Pack t462 = qd_1*c_left_shoulder_lift + t461*s_left_shoulder_lift;
-  const Pack t463 = t462*qd_2;
-  const Pack t464 = qd_1*s_left_shoulder_lift - c_left_shoulder_lift*t461;
-  const Pack t465 = t464*c_left_elbow + s_left_elbow*t462;
-  const Pack t466 = c_left_shoulder_pan*qd_0;
-  const Pack t467 = qd_2 + t466;
-  const Pack t468 = k28*qd_0;
-  const Pack t469 = c_left_shoulder_pan*t468;
-  const Pack t470 = -t469 - c_left_shoulder_pan*(k12*qd_0);
-  const Pack t471 = t470*s_left_shoulder_lift;
-  const Pack t472 = t467*k5 - t471;
-  const Pack t473 = t470*c_left_shoulder_lift;
-  const Pack t474 = c_left_elbow*t472 - t473*s_left_elbow;
-  const Pack t475 = t467 + qd_3;
-  const Pack t476 = t465*0.051978537660000004 + t475*k4 + t474*k10;
-  const Pack t477 = c_left_elbow*t462 - t464*s_left_elbow;
-  const Pack t478 = t474*qd_3;
-  const Pack t479 = t477*qd_3;
-  const Pack t480 = -0.64748680000000003*t475;
-  const Pack t481 = t473*c_left_elbow + s_left_elbow*t472;
-  const Pack t482 = t474 + k2*t475;
-  const Pack t483 = t482*s_left_wrist_1 + t481*c_left_wrist_1;
-  const Pack t484 = qd_4*t483;
-  const Pack t485 = s_left_shoulder_pan*t468;
-  const Pack t486 = t485 + t461*k12;
-  const Pack t487 = -t486 - t462*k5;
-  const Pack t488 = t487*0.64748680000000003;
-  const Pack t489 = -t465*s_left_wrist_1 + t477*c_left_wrist_1;
-  const Pack t490 = qd_5 - t489;
-  const Pack t491 = -t490*0.024205900000000002;
-  const Pack t492 = qd_4 + t475;
-  const Pack t493 = t465*c_left_wrist_1 + t477*s_left_wrist_1;
-  const Pack t494 = t492*s_left_wrist_2 + t493*c_left_wrist_2;
-  const Pack t495 = 0.024205900000000002*t494;
-  const Pack t496 = t491*t490 - t495*t494;
-  const Pack t497 = -t493*s_left_wrist_2 + t492*c_left_wrist_2;
-  const Pack t498 = -0.0020659735649999999*t490;
-  const Pack t499 = k36*(t497 + qd_6);
-  const Pack t500 = t499*(c_left_wrist_3*t494 - t490*s_left_wrist_3);
-  const Pack t501 = t499*(-c_left_wrist_3*t490 - t494*s_left_wrist_3);
-  const Pack t502 = t498*t494 + (c_left_wrist_3*t500 - t501*s_left_wrist_3);
-  const Pack t503 = k7*t489 + t483;
-  const Pack t504 = -k2*t477 + t487;
-  const Pack t505 = -t503*s_left_wrist_2 + t504*c_left_wrist_2;
-  const Pack t506 = -t481*s_left_wrist_1 + t482*c_left_wrist_1;
-  const Pack t507 = -t493*k7 + t506;
-  const Pack t508 = k3*t507 + k29*t494;
-  const Pack t509 = -t491*t505 - t497*t508;
-  const Pack t510 = -(t502 + t509);
-  const Pack t511 = tau_5 + t510;
-  const Pack t512 = t497*t495 + qd_5*(0.00040896732498463869*t494 - t505*0.0047916499705288667) + t511*k33;
-  const Pack t513 = -t496*s_left_wrist_2 + t512*c_left_wrist_2;
-  const Pack t514 = -0.099693100000000007*t493;
-  const Pack t515 = qd_4*t506;
-  const Pack t516 = qd_4*t489;
-  const Pack t517 = t492*k8;
-  const Pack t518 = t492*0.099693100000000007;
-  const Pack t519 = t503*c_left_wrist_2 + t504*s_left_wrist_2;
-  const Pack t520 = k30*t490 - 0.0020659735649999999*t497 - t519*0.024205900000000002;
-  const Pack t521 = t511*k32 + (tau_6 - t491*t507 - t519*t495 + t490*t508
-                                + qd_5*(-t505*0.00040896732498463869 + 3.4905361187438911e-05*t494) - t520*t494);
-  const Pack t522 = k13*t493 - 0.099693100000000007*t504;
-  const Pack t523 = t501*c_left_wrist_3 - t498*t490 + (t500*s_left_wrist_3 + t505*t495) + (t520 + qd_5*k1)*t497;
-  const Pack t524 = tau_4 - (t517*t493 - t518*t506 - t522*t489 + t523*s_left_wrist_2 + t521*c_left_wrist_2);
-  const Pack t525 = qd_4*t493;
-  const Pack t526 = t513 + (t514*t489 + t18*t484 - t42*t525 + (t515*t25 + t516*t38)) + t24*t524;
-  const Pack t527 = (-t491 - qd_5*k3)*t497;
-  const Pack t528 = t492*t518 - t514*t493 + t43*t525 - t527 + (t20*t484 - t515*t18 + t516*t37) + t524*t17;
-  const Pack t529 = s_left_wrist_1*t526 + t528*c_left_wrist_1;
-  const Pack t530 = -t465*0.12631826575999999 + 0.051978537660000004*t475;
-  const Pack t531 = tau_3 - (tau_4 + t480*t481 + t465*t488 - t477*t530 - t28*t484 + t29*t515 + t529*k2);
-  const Pack t532 = t492*k0 + k8*t489 + 0.099693100000000007*t483;
-  const Pack t533 = t527*k7 - t104*t525 + (t515*t38 + t102*t516) + (t514*t506 - t517*t492 - t37*t484 + t532*t489)
-      + t523*c_left_wrist_2 - t521*s_left_wrist_2 + t101*t524;
-  const Pack t534 = t477*0.64748680000000003;
-  const Pack t535 = t492*t522 + t504*t518 - t108*t525 + (t104*t516 + t42*t515) + (t484*t43 - t514*t483 - t532*t493)
-      - (t502 + (tau_5 + t509) + t510) + t513*k7 + t524*t103;
-  const Pack t536 = t481*qd_3;
-  const Pack t537 = t465*qd_3;
-  const Pack t538 = t476*t477 + (t474*t534 - (t488*t475 + t480*t487)) + t533*c_left_wrist_1 - s_left_wrist_1*t535
-      + t478*t90 - t537*t110 + (t113*t479 - t89*t536) + t531*t112;
-  const Pack t539 = -t467*1.2132016000000001;
-  const Pack t540 = t486*1.2132016000000001;
-  const Pack t541 = t464*0.10661682782000001 + (t467*k11 + t470*(k35*s_left_shoulder_lift));
-  const Pack t542 = -t464*0.24466753376000006 + t467*0.10661682782000001;
-  const Pack t543 = t529 - t465*t534 + t89*t479 + t478*t73 - (t536*t72 + t537*t84) + t531*t67;
-  const Pack t544 = t90*t479 + (c_left_wrist_1*t526 + (t477*t534 - t480*t475) - t528*s_left_wrist_1) - t537*t87
-      + (t76*t478 - t536*t73) + t531*t69;
-  const Pack t545 = c_left_elbow*t543 + s_left_elbow*t544;
-  const Pack t546 = tau_2 - (tau_3 + t473*t539 - t464*t540 - t462*t542 - t68*t536 + t478*t70 + t545*k5);
-  const Pack t547 = t14*t484 - t518*t489 + t515*t12 + (t516*t48 - t525*t47) + t496*c_left_wrist_2 + t512*s_left_wrist_2
-      + t524*t7;
-  const Pack t548 = t110*t479 - t537*t115 + t478*t87 + (t475*t530 - t481*t534 - t465*t476 - k2*t547
-                                                        + (c_left_wrist_1*t535 + t533*s_left_wrist_1) - t536*t84)
-      + t531*t100;
-  const Pack t549 = qd_2*t471;
-  const Pack t550 = t462*1.2132016000000001;
-  const Pack t551 = t473*qd_2;
-  const Pack t552 = t464*qd_2;
-  const Pack t553 = t122*t463 + (c_left_elbow*t538 + (t539*t486 + t467*t540 - t471*t550 + t462*t541) - s_left_elbow*t548
-                                 + t121*t546) - t119*t552 - (t549*t145 + t146*t551);
-  const Pack t554 = t461*k34;
-  const Pack t555 = qd_1*0.65035120000000002;
-  const Pack t556 = t480*t465 + t547 - t64*t536 + t55*t479 + (t62*t478 - t51*t537) + t531*t34;
-  const Pack t557 = t119*t463 + (t467*t542 - (t473*t550 + t464*t541) - t556*k5 + (c_left_elbow*t548 + s_left_elbow*t538)
-                                 + t118*t546) - t143*t551 - (t124*t552 + t140*t549);
-  const Pack t558 = qd_1*k18;
-  const Pack t559 = -(t553*s_left_shoulder_lift - (t554*t466 + (t485*t555 + t461*t558)) + c_left_shoulder_lift*t557)
-      + tau_1;
-  const Pack t560 = (t462*t550 - t467*t539 + c_left_elbow*t544 - s_left_elbow*t543 + t136*t546 - t551*t158 + t463*t145
-                     - (t140*t552 + t549*t157))*c_left_shoulder_lift;
-  const Pack t561 = t560 - (t545 - t464*t550 + t142*t546 - t143*t552 - t549*t158 + (t146*t463 - t551*t159))*
+  const Pack t0 = s_left_shoulder_pan*qd_0;
+  const Pack t1 = qd_1*s_left_shoulder_lift - c_left_shoulder_lift*t0;
+  const Pack t2 = c_left_shoulder_pan*qd_0;
+  const Pack t3 = qd_2 + t2;
+  const Pack t4 = -t3*1.2132016000000001;
+  const Pack t5 = -c_left_wrist_2*0.00040896732498463869;
+  const Pack t6 = t5*c_left_wrist_2 + 0.099693100000000007;
+  const Pack t7 = k1*s_left_wrist_2;
+  const Pack t8 = -c_left_wrist_2*3.4905361187438911e-05;
+  const Pack t9 = k3*s_left_wrist_2;
+  const Pack t10 = t8*c_left_wrist_2 + k2 + t9*s_left_wrist_2;
+  const Pack t11 = 1.0/t10;
+  const Pack t12 = t7*t11;
+  const Pack t13 = t6*t12;
+  const Pack t14 = t13*s_left_wrist_1;
+  const Pack t15 = t7*t12;
+  const Pack t16 = -t14 - t15*c_left_wrist_1;
+  const Pack t17 = -t13*c_left_wrist_1;
+  const Pack t18 = c_left_wrist_2*c_left_wrist_2;
+  const Pack t19 = t6*t11;
+  const Pack t20 = -t18*0.0047916499705288667 - t6*t19;
+  const Pack t21 = t17 + s_left_wrist_1*t20;
+  const Pack t22 = c_left_wrist_1*t16 + s_left_wrist_1*t21;
+  const Pack t23 = t22*k4 + k5;
+  const Pack t24 = 1.0/t23;
+  const Pack t25 = t22*k6 + k7;
+  const Pack t26 = t24*t25;
+  const Pack t27 = -s_left_wrist_1*t16 + c_left_wrist_1*t21;
+  const Pack t28 = k6*t27;
+  const Pack t29 = -t26*t28 + t27;
+  const Pack t30 = c_left_elbow*t29;
+  const Pack t31 = t24*t28;
+  const Pack t32 = c_left_wrist_1*(t14 + c_left_wrist_1*t20) - (t17 + t15*s_left_wrist_1)*s_left_wrist_1 - t31*t28;
+  const Pack t33 = t30 + s_left_elbow*t32;
+  const Pack t34 = t22 - t25*t26;
+  const Pack t35 = s_left_elbow*t29;
+  const Pack t36 = c_left_elbow*t34 + t35;
+  const Pack t37 = s_left_elbow*t33 + c_left_elbow*t36;
+  const Pack t38 = t37*k8 + k9;
+  const Pack t39 = 1.0/t38;
+  const Pack t40 = -s_left_wrist_2*0.0047916499705288667;
+  const Pack t41 = -s_left_wrist_2*0.00040896732498463869;
+  const Pack t42 = t41*c_left_wrist_2;
+  const Pack t43 = t42*t11;
+  const Pack t44 = t40*c_left_wrist_2 - t6*t43;
+  const Pack t45 = t7*t43;
+  const Pack t46 = t44*s_left_wrist_1 - t45*c_left_wrist_1;
+  const Pack t47 = k6*t46;
+  const Pack t48 = t24*t47;
+  const Pack t49 = -t48*t25 + t46;
+  const Pack t50 = t45*s_left_wrist_1 + t44*c_left_wrist_1;
+  const Pack t51 = t50 - t48*t28;
+  const Pack t52 = c_left_elbow*t49 + s_left_elbow*t51;
+  const Pack t53 = t52*k10;
+  const Pack t54 = t39*t53;
+  const Pack t55 = k11*qd_0;
+  const Pack t56 = s_left_shoulder_pan*t55;
+  const Pack t57 = t56 + t0*k0;
+  const Pack t58 = t57*1.2132016000000001;
+  const Pack t59 = qd_1*c_left_shoulder_lift + t0*s_left_shoulder_lift;
+  const Pack t60 = -t1*0.24466753376000006 + t3*0.10661682782000001;
+  const Pack t61 = c_left_shoulder_pan*t55;
+  const Pack t62 = -t61 - c_left_shoulder_pan*(k0*qd_0);
+  const Pack t63 = t62*c_left_shoulder_lift;
+  const Pack t64 = t3 + qd_3;
+  const Pack t65 = qd_4 + t64;
+  const Pack t66 = t65*k12;
+  const Pack t67 = t1*c_left_elbow + s_left_elbow*t59;
+  const Pack t68 = c_left_elbow*t59 - t1*s_left_elbow;
+  const Pack t69 = t67*c_left_wrist_1 + t68*s_left_wrist_1;
+  const Pack t70 = t65*0.099693100000000007;
+  const Pack t71 = t62*s_left_shoulder_lift;
+  const Pack t72 = t3*k10 - t71;
+  const Pack t73 = t63*c_left_elbow + s_left_elbow*t72;
+  const Pack t74 = c_left_elbow*t72 - t63*s_left_elbow;
+  const Pack t75 = t74 + k6*t64;
+  const Pack t76 = -t73*s_left_wrist_1 + t75*c_left_wrist_1;
+  const Pack t77 = -t57 - t59*k10;
+  const Pack t78 = -k6*t68 + t77;
+  const Pack t79 = k13*t69 - 0.099693100000000007*t78;
+  const Pack t80 = -t67*s_left_wrist_1 + t68*c_left_wrist_1;
+  const Pack t81 = qd_5 - t80;
+  const Pack t82 = -t81*0.024205900000000002;
+  const Pack t83 = -t69*k14 + t76;
+  const Pack t84 = t75*s_left_wrist_1 + t73*c_left_wrist_1;
+  const Pack t85 = k14*t80 + t84;
+  const Pack t86 = -t85*s_left_wrist_2 + t78*c_left_wrist_2;
+  const Pack t87 = t65*s_left_wrist_2 + t69*c_left_wrist_2;
+  const Pack t88 = t85*c_left_wrist_2 + t78*s_left_wrist_2;
+  const Pack t89 = 0.024205900000000002*t87;
+  const Pack t90 = k1*t83 + k15*t87;
+  const Pack t91 = -t69*s_left_wrist_2 + t65*c_left_wrist_2;
+  const Pack t92 = k16*t81 - 0.0020659735649999999*t91 - t88*0.024205900000000002;
+  const Pack t93 = -0.0020659735649999999*t81;
+  const Pack t94 = k18*(t91 + qd_6);
+  const Pack t95 = t94*(c_left_wrist_3*t87 - t81*s_left_wrist_3);
+  const Pack t96 = t94*(-c_left_wrist_3*t81 - t87*s_left_wrist_3);
+  const Pack t97 = -(t93*t87 - t82*t86 - t96*s_left_wrist_3 + (c_left_wrist_3*t95 - t91*t90)) + tau_5;
+  const Pack t98 = tau_6 - t82*t83 - t88*t89 + t81*t90 + qd_5*(-t86*0.00040896732498463869 + 3.4905361187438911e-05*t87)
+      - t92*t87 + k17*t97;
+  const Pack t99 = t96*c_left_wrist_3 - t93*t81 + (t95*s_left_wrist_3 + t86*t89) + (t92 + qd_5*k3)*t91;
+  const Pack t100 = tau_4 - (t66*t69 - t70*t76 - t79*t80 + t99*s_left_wrist_2 + t98*c_left_wrist_2);
+  const Pack t101 = -0.099693100000000007*t69;
+  const Pack t102 = qd_4*t76;
+  const Pack t103 = qd_4*t80;
+  const Pack t104 = (k19 - t8)*s_left_wrist_2 + t9*c_left_wrist_2;
+  const Pack t105 = -t19*t104 - t5*s_left_wrist_2;
+  const Pack t106 = qd_4*t84;
+  const Pack t107 = t82*t81 - t89*t87;
+  const Pack t108 = t91*t89 + qd_5*(0.00040896732498463869*t87 - t86*0.0047916499705288667) + k20*t97;
+  const Pack t109 = -t107*s_left_wrist_2 + t108*c_left_wrist_2;
+  const Pack t110 = k14*c_left_wrist_2;
+  const Pack t111 = t5*t110 + k12;
+  const Pack t112 = -t19*t111 - t18*k21;
+  const Pack t113 = qd_4*t69;
+  const Pack t114 = t19*t100 + (t101*t80 + t13*t106 - t112*t113 + (t102*t20 + t103*t105) + t109);
+  const Pack t115 = t111*t12;
+  const Pack t116 = -t104*t12 + k1*c_left_wrist_2;
+  const Pack t117 = (-t82 - qd_5*k1)*t91;
+  const Pack t118 = t65*t70 - t101*t69 + t115*t113 - t117 + (t15*t106 - t102*t13 + t103*t116) + t100*t12;
+  const Pack t119 = t114*s_left_wrist_1 + t118*c_left_wrist_1;
+  const Pack t120 = t67*qd_3;
+  const Pack t121 = t116*c_left_wrist_1 + s_left_wrist_1*t105;
+  const Pack t122 = t112*s_left_wrist_1 - c_left_wrist_1*t115;
+  const Pack t123 = s_left_wrist_1*t121 - k6*t46 + c_left_wrist_1*t122;
+  const Pack t124 = k6*t123;
+  const Pack t125 = t123 - t124*t26;
+  const Pack t126 = -0.64748680000000003*t64;
+  const Pack t127 = t77*0.64748680000000003;
+  const Pack t128 = -t67*0.12631826575999999 + 0.051978537660000004*t64;
+  const Pack t129 = -(tau_4 + t126*t73 + t67*t127 - t68*t128 + k6*t119) + tau_3;
+  const Pack t130 = t73*qd_3;
+  const Pack t131 = t74*qd_3;
+  const Pack t132 = c_left_wrist_1*t121 - s_left_wrist_1*t122;
+  const Pack t133 = 0.051978537660000004 + k6*t132;
+  const Pack t134 = t132 - t133*t26;
+  const Pack t135 = t68*qd_3;
+  const Pack t136 = t68*0.64748680000000003;
+  const Pack t137 = t119 + (t29*t131 - t34*t130) + (t134*t135 - (t120*t125 + t67*t136)) + t129*t26;
+  const Pack t138 = c_left_wrist_1*t105 - t116*s_left_wrist_1;
+  const Pack t139 = t112*c_left_wrist_1 + s_left_wrist_1*t115;
+  const Pack t140 = c_left_wrist_1*t138 - t139*s_left_wrist_1 - t31*t133;
+  const Pack t141 = t139*c_left_wrist_1 - k6*t50 + s_left_wrist_1*t138 - t31*t124;
+  const Pack t142 = t32*t131 + (t68*t136 - t126*t64) - t120*t141 - t118*s_left_wrist_1
+      + (t114*c_left_wrist_1 + (t140*t135 - t29*t130)) + t31*t129;
+  const Pack t143 = c_left_elbow*t137 + s_left_elbow*t142;
+  const Pack t144 = tau_2 - (tau_3 + t63*t4 - t1*t58 - t59*t60 + t143*k10);
+  const Pack t145 = k22 + t37*k10;
+  const Pack t146 = t52 - t54*t145;
+  const Pack t147 = t63*qd_2;
+  const Pack t148 = qd_2*t71;
+  const Pack t149 = c_left_elbow*t33 - s_left_elbow*t36;
+  const Pack t150 = t149*k10;
+  const Pack t151 = -s_left_elbow*t49 + c_left_elbow*t51;
+  const Pack t152 = -t150*t54 + t151;
+  const Pack t153 = t40*s_left_wrist_2 - t42*t43;
+  const Pack t154 = t153 - t48*t47;
+  const Pack t155 = -(0.099693100000000007 + t41*s_left_wrist_2 + t104*t43);
+  const Pack t156 = t40*t110 - t111*t43;
+  const Pack t157 = c_left_wrist_1*t155 - s_left_wrist_1*t156;
+  const Pack t158 = t157 - t48*t133;
+  const Pack t159 = c_left_wrist_1*t156 + s_left_wrist_1*t155;
+  const Pack t160 = t159 - t153*k6;
+  const Pack t161 = 0.64748680000000003 + t160 - t48*t124;
+  const Pack t162 = t158*s_left_elbow + c_left_elbow*t161;
+  const Pack t163 = -k10*t154 + t162;
+  const Pack t164 = s_left_elbow*t141 + c_left_elbow*t125;
+  const Pack t165 = s_left_elbow*t140 + c_left_elbow*t134;
+  const Pack t166 = c_left_elbow*t164 - t52*k10 + s_left_elbow*t165;
+  const Pack t167 = k10*t166;
+  const Pack t168 = t163 + 1.2132016000000001 - t167*t54;
+  const Pack t169 = t1*qd_2;
+  const Pack t170 = t59*qd_2;
+  const Pack t171 = c_left_elbow*t165 - s_left_elbow*t164;
+  const Pack t172 = 0.10661682782000001 + t171*k10;
+  const Pack t173 = t158*c_left_elbow - s_left_elbow*t161;
+  const Pack t174 = -t54*t172 + t173;
+  const Pack t175 = t45*t106 - t70*t80 + t102*t44 + (t103*t155 - t113*t156) + t107*c_left_wrist_2 + t108*s_left_wrist_2
+      + t100*t43;
+  const Pack t176 = t126*t67 - t161*t120 + (t158*t135 - t49*t130) + (t175 + t131*t51) + t129*t48;
+  const Pack t177 = t1*t4 + t176 - t146*t147 - (t148*t152 + t168*t169) + (t54*t144 + t170*t174);
+  const Pack t178 = qd_1*t0;
+  const Pack t179 = t11*t111;
+  const Pack t180 = -t111*t179 - k23*t18;
+  const Pack t181 = -t5*(k14*s_left_wrist_2) - t104*t179;
+  const Pack t182 = t181*c_left_wrist_1;
+  const Pack t183 = t181*s_left_wrist_1;
+  const Pack t184 = t11*t104;
+  const Pack t185 = k13 - s_left_wrist_2*3.4905361187438911e-05*s_left_wrist_2
+      + (k24 + k3*c_left_wrist_2)*c_left_wrist_2 - t184*t104;
+  const Pack t186 = t24*t133;
+  const Pack t187 = (-t183 + t185*c_left_wrist_1)*c_left_wrist_1
+      - ((-t180*s_left_wrist_1 + t182)*s_left_wrist_1 + 0.12631826575999999) - t186*t133;
+  const Pack t188 = t185*s_left_wrist_1 + t182;
+  const Pack t189 = t24*t124;
+  const Pack t190 = t183 + t180*c_left_wrist_1;
+  const Pack t191 = t188*c_left_wrist_1 - k6*t157 - s_left_wrist_1*t190 - t189*t133;
+  const Pack t192 = t191*c_left_elbow;
+  const Pack t193 = s_left_elbow*t187 + t192;
+  const Pack t194 = c_left_wrist_1*t190 + t188*s_left_wrist_1 - (t159 + t160)*k6 - t189*t124;
+  const Pack t195 = t191*s_left_elbow;
+  const Pack t196 = c_left_elbow*t194 + t195;
+  const Pack t197 = t39*t167;
+  const Pack t198 = t193*c_left_elbow - t173*k10 - s_left_elbow*t196 - t197*t172;
+  const Pack t199 = c_left_shoulder_lift*t198;
+  const Pack t200 = t39*t172;
+  const Pack t201 = c_left_elbow*(c_left_elbow*t187 - t195) - 0.24466753376000006
+      - s_left_elbow*(t192 - s_left_elbow*t194) - t200*t172;
+  const Pack t202 = t199 + t201*s_left_shoulder_lift;
+  const Pack t203 = s_left_shoulder_lift*t198;
+  const Pack t204 = c_left_elbow*t196 + t193*s_left_elbow - k10*(t163 + t162) - t197*t167;
+  const Pack t205 = t203 + c_left_shoulder_lift*t204;
+  const Pack t206 = 1.0/(t202*s_left_shoulder_lift + k25 + c_left_shoulder_lift*t205);
+  const Pack t207 = t150*t39;
+  const Pack t208 = -s_left_elbow*t125 + c_left_elbow*t141;
+  const Pack t209 = c_left_elbow*t140 - s_left_elbow*t134;
+  const Pack t210 = t209*c_left_elbow - s_left_elbow*t208 - t172*t207;
+  const Pack t211 = t39*t145;
+  const Pack t212 = -t211*t172 + t171;
+  const Pack t213 = c_left_shoulder_lift*t210 - s_left_shoulder_lift*t212;
+  const Pack t214 = c_left_elbow*t208 - k10*t151 + t209*s_left_elbow - t167*t207;
+  const Pack t215 = -t167*t211 + t166;
+  const Pack t216 = c_left_shoulder_lift*t214 - t215*s_left_shoulder_lift;
+  const Pack t217 = s_left_shoulder_lift*t213 + t216*c_left_shoulder_lift;
+  const Pack t218 = k26 + k0*t217;
+  const Pack t219 = t206*t218;
+  const Pack t220 = -t168*c_left_shoulder_lift - s_left_shoulder_lift*t174;
+  const Pack t221 = t202*c_left_shoulder_lift - t220*k0 - t205*s_left_shoulder_lift;
+  const Pack t222 = -c_left_shoulder_lift*t152 + t146*s_left_shoulder_lift;
+  const Pack t223 = c_left_shoulder_lift*t213 - (t216*s_left_shoulder_lift + k0*t222);
+  const Pack t224 = -t219*t221 + t223*k0;
+  const Pack t225 = t224*1.0;
+  const Pack t226 = qd_1*t2;
+  const Pack t227 = t221*t206;
+  const Pack t228 = -t54*t53 + t154;
+  const Pack t229 = -c_left_shoulder_lift*t174 + t168*s_left_shoulder_lift;
+  const Pack t230 = -t228*k0 + t229;
+  const Pack t231 = c_left_shoulder_lift*(c_left_shoulder_lift*t201 - t203) + k27
+      - (-t204*s_left_shoulder_lift + t199)*s_left_shoulder_lift - (t230 + t229)*k0 - t221*t227;
+  const Pack t232 = qd_1*k25 + c_left_shoulder_pan*(-0.65035120000000002*t55 + k28*qd_0);
+  const Pack t233 = qd_1*t56;
+  const Pack t234 = 0.65035120000000002 + t217;
+  const Pack t235 = t234*t206;
+  const Pack t236 = t223 - t221*t235;
+  const Pack t237 = t0*k27;
+  const Pack t238 = t67*0.051978537660000004 + t64*k5 + t74*k7;
+  const Pack t239 = t65*k2 + k12*t80 + 0.099693100000000007*t84;
+  const Pack t240 = t78*t70 - tau_5 + t65*t79 - t180*t113 + (t181*t103 + t112*t102) + (t106*t115 - t101*t84 - t239*t69)
+      + k14*t109 + t100*t179;
+  const Pack t241 = t117*k14 - t181*t113 + (t102*t105 + t185*t103) + (t101*t76 - t66*t65 - t116*t106 + t239*t80)
+      + t99*c_left_wrist_2 - t98*s_left_wrist_2 + t184*t100;
+  const Pack t242 = t238*t68 + (t74*t136 - (t127*t64 + t126*t77)) - t191*t120 + t187*t135 + t241*c_left_wrist_1
+      + (t140*t131 - t130*t134 - s_left_wrist_1*t240) + t186*t129;
+  const Pack t243 = t131*t141 + (t64*t128 - t73*t136 - t67*t238) + t191*t135
+      + (t241*s_left_wrist_1 - (t120*t194 + t130*t125)) + (c_left_wrist_1*t240 - k6*t175) + t189*t129;
+  const Pack t244 = t1*0.10661682782000001 + (t3*k9 + t62*(k29*s_left_shoulder_lift));
+  const Pack t245 = t59*1.2132016000000001;
+  const Pack t246 = c_left_elbow*t242 + (t4*t57 + t3*t58 - t71*t245 + t59*t244) - s_left_elbow*t243 - t147*t212
+      - (t148*t210 + t169*t198) + (t201*t170 + t200*t144);
+  const Pack t247 = qd_1*0.65035120000000002;
+  const Pack t248 = t3*t60 - (t63*t245 + t1*t244) + c_left_elbow*t243 + (s_left_elbow*t242 - k10*t176) - t147*t215
+      - (t204*t169 + t214*t148) + (t170*t198 + t197*t144);
+  const Pack t249 = qd_1*k26;
+  const Pack t250 = -(s_left_shoulder_lift*t246 - (t237*t2 + (t56*t247 + t0*t249)) + c_left_shoulder_lift*t248) + tau_1;
+  const Pack t251 = qd_1*t61;
+  const Pack t252 = t220*t206;
+  const Pack t253 = -t221*t252 + t230;
+  const Pack t254 = -0.65035120000000002*t0;
+  const Pack t255 = k0*t177 - (t232*t2 + qd_1*t249 + t254*t56) + (c_left_shoulder_lift*t246 - t248*s_left_shoulder_lift)
+      + t227*t250 - t226*t231 + t178*t225 + (t233*t236 + t251*t253);
+  const Pack t256 = -c_right_shoulder_pan;
+  const Pack t257 = t256*qd_0;
+  const Pack t258 = k31*qd_0;
+  const Pack t259 = (k30*qd_0 - t258*0.65035120000000002)*c_right_shoulder_pan + qd_7*k25;
+  const Pack t260 = t257 + qd_8;
+  const Pack t261 = -1.2132016000000001*t260;
+  const Pack t262 = s_right_shoulder_pan*qd_0;
+  const Pack t263 = qd_7*s_right_shoulder_lift + t262*c_right_shoulder_lift;
+  const Pack t264 = t263*qd_8;
+  const Pack t265 = -s_right_wrist_2*0.00040896732498463869;
+  const Pack t266 = -c_right_wrist_2*3.4905361187438911e-05;
+  const Pack t267 = s_right_wrist_2*k3;
+  const Pack t268 = s_right_wrist_2*(-t266 + k19) + t267*c_right_wrist_2;
+  const Pack t269 = c_right_wrist_2*t265;
+  const Pack t270 = t267*s_right_wrist_2 + k2 + t266*c_right_wrist_2;
+  const Pack t271 = 1.0/t270;
+  const Pack t272 = t269*t271;
+  const Pack t273 = -(s_right_wrist_2*t265 + 0.099693100000000007 + t268*t272);
+  const Pack t274 = -c_right_wrist_2*0.00040896732498463869;
+  const Pack t275 = c_right_wrist_2*k33;
+  const Pack t276 = t274*t275 + k12;
+  const Pack t277 = -s_right_wrist_2*0.0047916499705288667;
+  const Pack t278 = -t276*t272 + t277*t275;
+  const Pack t279 = t273*s_right_wrist_1 + c_right_wrist_1*t278;
+  const Pack t280 = t277*s_right_wrist_2 - t269*t272;
+  const Pack t281 = t279 - k34*t280;
+  const Pack t282 = t274*c_right_wrist_2 + 0.099693100000000007;
+  const Pack t283 = t282*t271;
+  const Pack t284 = -t274*s_right_wrist_2 - t268*t283;
+  const Pack t285 = k1*s_right_wrist_2;
+  const Pack t286 = t285*t271;
+  const Pack t287 = k1*c_right_wrist_2 - t268*t286;
+  const Pack t288 = s_right_wrist_1*t284 + c_right_wrist_1*t287;
+  const Pack t289 = c_right_wrist_2*t277 - t282*t272;
+  const Pack t290 = t285*t272;
+  const Pack t291 = s_right_wrist_1*t289 - c_right_wrist_1*t290;
+  const Pack t292 = c_right_wrist_2*c_right_wrist_2;
+  const Pack t293 = -t292*k35 - t283*t276;
+  const Pack t294 = t276*t286;
+  const Pack t295 = s_right_wrist_1*t293 - c_right_wrist_1*t294;
+  const Pack t296 = s_right_wrist_1*t288 - t291*k34 + c_right_wrist_1*t295;
+  const Pack t297 = t296*k34;
+  const Pack t298 = t291*k34;
+  const Pack t299 = -t292*0.0047916499705288667 - t282*t283;
+  const Pack t300 = t282*t286;
+  const Pack t301 = -t300*c_right_wrist_1;
+  const Pack t302 = s_right_wrist_1*t299 + t301;
+  const Pack t303 = t285*t286;
+  const Pack t304 = t300*s_right_wrist_1;
+  const Pack t305 = -c_right_wrist_1*t303 - t304;
+  const Pack t306 = s_right_wrist_1*t302 + c_right_wrist_1*t305;
+  const Pack t307 = k36 + t306*k37;
+  const Pack t308 = 1.0/t307;
+  const Pack t309 = t298*t308;
+  const Pack t310 = t281 + 0.64748680000000003 - t297*t309;
+  const Pack t311 = -s_right_wrist_1*t295 + c_right_wrist_1*t288;
+  const Pack t312 = 0.051978537660000004 + t311*k34;
+  const Pack t313 = -s_right_wrist_1*t278 + t273*c_right_wrist_1;
+  const Pack t314 = -t312*t309 + t313;
+  const Pack t315 = t310*c_right_elbow + s_right_elbow*t314;
+  const Pack t316 = -t298*t309 + t280;
+  const Pack t317 = t315 - k38*t316;
+  const Pack t318 = t306*k34 + k7;
+  const Pack t319 = t291 - t318*t309;
+  const Pack t320 = c_right_wrist_1*t289 + s_right_wrist_1*t290;
+  const Pack t321 = c_right_wrist_1*t302 - s_right_wrist_1*t305;
+  const Pack t322 = t321*k34;
+  const Pack t323 = t320 - t322*t309;
+  const Pack t324 = t319*c_right_elbow + s_right_elbow*t323;
+  const Pack t325 = t318*t308;
+  const Pack t326 = -t297*t325 + t296;
+  const Pack t327 = t294*s_right_wrist_1 + c_right_wrist_1*t293;
+  const Pack t328 = c_right_wrist_1*t284 - t287*s_right_wrist_1;
+  const Pack t329 = t322*t308;
+  const Pack t330 = c_right_wrist_1*t327 + s_right_wrist_1*t328 - k34*t320 - t297*t329;
+  const Pack t331 = t326*c_right_elbow + t330*s_right_elbow;
+  const Pack t332 = -t312*t325 + t311;
+  const Pack t333 = c_right_wrist_1*t328 - t327*s_right_wrist_1 - t312*t329;
+  const Pack t334 = c_right_elbow*t332 + t333*s_right_elbow;
+  const Pack t335 = c_right_elbow*t331 - t324*k38 + s_right_elbow*t334;
+  const Pack t336 = t335*k38;
+  const Pack t337 = k38*t324;
+  const Pack t338 = -t322*t325 + t321;
+  const Pack t339 = s_right_elbow*t338;
+  const Pack t340 = -t318*t325 + t306;
+  const Pack t341 = t339 + c_right_elbow*t340;
+  const Pack t342 = t338*c_right_elbow;
+  const Pack t343 = c_right_wrist_1*(t304 + c_right_wrist_1*t299) - s_right_wrist_1*(s_right_wrist_1*t303 + t301)
+      - t329*t322;
+  const Pack t344 = t342 + s_right_elbow*t343;
+  const Pack t345 = c_right_elbow*t341 + s_right_elbow*t344;
+  const Pack t346 = k39*t345 + k9;
+  const Pack t347 = 1.0/t346;
+  const Pack t348 = t337*t347;
+  const Pack t349 = t317 + 1.2132016000000001 - t336*t348;
+  const Pack t350 = -s_right_elbow*t341 + c_right_elbow*t344;
+  const Pack t351 = k38*t350;
+  const Pack t352 = c_right_elbow*t323 - t319*s_right_elbow;
+  const Pack t353 = -t348*t351 + t352;
+  const Pack t354 = t258*c_right_shoulder_pan;
+  const Pack t355 = -t354 + k32*qd_0*c_right_shoulder_pan;
+  const Pack t356 = s_right_shoulder_lift*t355;
+  const Pack t357 = t356*qd_8;
+  const Pack t358 = -s_right_shoulder_pan;
+  const Pack t359 = t358*qd_0;
+  const Pack t360 = t359*s_right_shoulder_lift + c_right_shoulder_lift*qd_7;
+  const Pack t361 = -s_right_elbow*t263 + t360*c_right_elbow;
+  const Pack t362 = t360*s_right_elbow + t263*c_right_elbow;
+  const Pack t363 = c_right_wrist_1*t361 - t362*s_right_wrist_1;
+  const Pack t364 = qd_11 - t363;
+  const Pack t365 = -t364*0.0020659735649999999;
+  const Pack t366 = c_right_wrist_1*t362 + s_right_wrist_1*t361;
+  const Pack t367 = qd_9 + t260;
+  const Pack t368 = t367 + qd_10;
+  const Pack t369 = c_right_wrist_2*t366 + t368*s_right_wrist_2;
+  const Pack t370 = t258*s_right_shoulder_pan;
+  const Pack t371 = t370 - t262*k32;
+  const Pack t372 = -t360*k38 - t371;
+  const Pack t373 = -k34*t361 + t372;
+  const Pack t374 = k38*t260 - t356;
+  const Pack t375 = c_right_shoulder_lift*t355;
+  const Pack t376 = t374*c_right_elbow - t375*s_right_elbow;
+  const Pack t377 = t376 + t367*k34;
+  const Pack t378 = t374*s_right_elbow + t375*c_right_elbow;
+  const Pack t379 = t377*s_right_wrist_1 + c_right_wrist_1*t378;
+  const Pack t380 = t363*k33 + t379;
+  const Pack t381 = c_right_wrist_2*t373 - s_right_wrist_2*t380;
+  const Pack t382 = -t364*0.024205900000000002;
+  const Pack t383 = -s_right_wrist_2*t366 + t368*c_right_wrist_2;
+  const Pack t384 = (t383 + qd_12)*k40;
+  const Pack t385 = t384*(-t364*s_right_wrist_3 + t369*c_right_wrist_3);
+  const Pack t386 = t384*(-t364*c_right_wrist_3 - t369*s_right_wrist_3);
+  const Pack t387 = c_right_wrist_1*t377 - s_right_wrist_1*t378;
+  const Pack t388 = t387 - t366*k33;
+  const Pack t389 = k15*t369 + k1*t388;
+  const Pack t390 = -(t365*t369 - t381*t382 - t389*t383 + (t385*c_right_wrist_3 - t386*s_right_wrist_3)) + tau_11;
+  const Pack t391 = 0.024205900000000002*t369;
+  const Pack t392 = k20*t390 + (t391*t383 + (0.00040896732498463869*t369 - t381*0.0047916499705288667)*qd_11);
+  const Pack t393 = t379*qd_10;
+  const Pack t394 = s_right_wrist_2*t373 + c_right_wrist_2*t380;
+  const Pack t395 = t364*k16 - 0.0020659735649999999*t383 - t394*0.024205900000000002;
+  const Pack t396 = tau_12 - t382*t388 + t364*t389 - t391*t394
+      + (t369*3.4905361187438911e-05 - t381*0.00040896732498463869)*qd_11 - t395*t369 + k17*t390;
+  const Pack t397 = k13*t366 - 0.099693100000000007*t373;
+  const Pack t398 = t368*k12;
+  const Pack t399 = t368*0.099693100000000007;
+  const Pack t400 = t386*c_right_wrist_3 - t364*t365 + (t385*s_right_wrist_3 + t391*t381) + (t395 + k3*qd_11)*t383;
+  const Pack t401 = tau_10 - (c_right_wrist_2*t396 + (t398*t366 - t363*t397 - t387*t399 + s_right_wrist_2*t400));
+  const Pack t402 = t366*qd_10;
+  const Pack t403 = t387*qd_10;
+  const Pack t404 = -t391*t369 + t364*t382;
+  const Pack t405 = t363*qd_10;
+  const Pack t406 = s_right_wrist_2*t392 + (t393*t290 - t363*t399 + t273*t405 + (t289*t403 - t402*t278)
+                                            + c_right_wrist_2*t404) + t401*t272;
+  const Pack t407 = -0.64748680000000003*t367;
+  const Pack t408 = t362*qd_9;
+  const Pack t409 = t376*qd_9;
+  const Pack t410 = qd_9*t378;
+  const Pack t411 = 0.051978537660000004*t367 - t362*0.12631826575999999;
+  const Pack t412 = t383*(-qd_11*k1 - t382);
+  const Pack t413 = -0.099693100000000007*t366;
+  const Pack t414 = t294*t402 + (t368*t399 - t366*t413) - t412 + (t393*t303 - t300*t403 + t287*t405) + t401*t286;
+  const Pack t415 = c_right_wrist_2*t392 - s_right_wrist_2*t404;
+  const Pack t416 = t363*t413 + t300*t393 + t403*t299 + (t284*t405 - t402*t293) + t415 + t401*t283;
+  const Pack t417 = t414*c_right_wrist_1 + t416*s_right_wrist_1;
+  const Pack t418 = 0.64748680000000003*t372;
+  const Pack t419 = tau_9 - (t362*t418 - t411*t361 + (t407*t378 + tau_10) + k34*t417);
+  const Pack t420 = qd_9*t361;
+  const Pack t421 = t406 + t407*t362 + (t409*t323 - t408*t310) + (t420*t314 - t319*t410) + t419*t309;
+  const Pack t422 = k38*t345 + k22;
+  const Pack t423 = t324 - t348*t422;
+  const Pack t424 = t375*qd_8;
+  const Pack t425 = c_right_elbow*t334 - s_right_elbow*t331;
+  const Pack t426 = 0.10661682782000001 + k38*t425;
+  const Pack t427 = -t310*s_right_elbow + c_right_elbow*t314;
+  const Pack t428 = -t348*t426 + t427;
+  const Pack t429 = t360*qd_8;
+  const Pack t430 = t371*1.2132016000000001;
+  const Pack t431 = 0.64748680000000003*t361;
+  const Pack t432 = t431*t361 - t407*t367 - t408*t330 - t338*t410 + t416*c_right_wrist_1
+      + (t333*t420 + t409*t343 - t414*s_right_wrist_1) + t329*t419;
+  const Pack t433 = t420*t332 - (t410*t340 + t362*t431) + (t409*t338 - t326*t408) + t417 + t419*t325;
+  const Pack t434 = s_right_elbow*t432 + c_right_elbow*t433;
+  const Pack t435 = 0.10661682782000001*t260 - 0.24466753376000006*t263;
+  const Pack t436 = -(tau_9 + t261*t375 - t263*t430 - t360*t435 + k38*t434) + tau_8;
+  const Pack t437 = t261*t263 + t421 - t264*t349 - (t353*t357 + t423*t424) + (t428*t429 + t436*t348);
+  const Pack t438 = t262*k27;
+  const Pack t439 = c_right_shoulder_pan*qd_0;
+  const Pack t440 = t336*t347;
+  const Pack t441 = 0.10661682782000001*t263 + (k9*t260 + k29*s_right_shoulder_lift*t355);
+  const Pack t442 = k36*t367 + t362*0.051978537660000004 + t376*k7;
+  const Pack t443 = t276*t271;
+  const Pack t444 = -t443*t276 - t292*k41;
+  const Pack t445 = -t268*t443 - t274*(s_right_wrist_2*k33);
+  const Pack t446 = t363*k12 + t368*k2 + 0.099693100000000007*t379;
+  const Pack t447 = t294*t393 + t368*t397 - t366*t446 + (t399*t373 - tau_11 - t413*t379 + t403*t293
+                                                         + (t445*t405 - t444*t402)) + t415*k33 + t443*t401;
+  const Pack t448 = t312*t308;
+  const Pack t449 = t445*c_right_wrist_1;
+  const Pack t450 = t445*s_right_wrist_1;
+  const Pack t451 = t268*t271;
+  const Pack t452 = k13 - s_right_wrist_2*3.4905361187438911e-05*s_right_wrist_2
+      + c_right_wrist_2*(c_right_wrist_2*k3 + k24) - t268*t451;
+  const Pack t453 = c_right_wrist_1*(-t450 + t452*c_right_wrist_1)
+      - ((-t444*s_right_wrist_1 + t449)*s_right_wrist_1 + 0.12631826575999999) - t312*t448;
+  const Pack t454 = t387*t413 - t368*t398 - t445*t402 + t412*k33 + (t363*t446 + t284*t403 + (t452*t405 - t393*t287))
+      + c_right_wrist_2*t400 - s_right_wrist_2*t396 + t401*t451;
+  const Pack t455 = t297*t308;
+  const Pack t456 = t449 + t452*s_right_wrist_1;
+  const Pack t457 = t450 + c_right_wrist_1*t444;
+  const Pack t458 = c_right_wrist_1*t456 - t313*k34 - s_right_wrist_1*t457 - t312*t455;
+  const Pack t459 = t376*t431 - (t407*t372 + t367*t418) + t442*t361 + t420*t453 + t333*t409 + c_right_wrist_1*t454
+      - (s_right_wrist_1*t447 + (t410*t332 + t408*t458)) + t419*t448;
+  const Pack t460 = s_right_wrist_1*t456 + c_right_wrist_1*t457 - k34*(t279 + t281) - t297*t455;
+  const Pack t461 = t411*t367 - t431*t378 - t362*t442 + t409*t330 - t460*t408
+      + (s_right_wrist_1*t454 + c_right_wrist_1*t447) + (t458*t420 - t326*t410 - t406*k34) + t419*t455;
+  const Pack t462 = -s_right_elbow*t332 + t333*c_right_elbow;
+  const Pack t463 = -t326*s_right_elbow + t330*c_right_elbow;
+  const Pack t464 = t347*t351;
+  const Pack t465 = s_right_elbow*t462 - k38*t352 + t463*c_right_elbow - t336*t464;
+  const Pack t466 = t347*t422;
+  const Pack t467 = t335 - t336*t466;
+  const Pack t468 = t360*1.2132016000000001;
+  const Pack t469 = t458*s_right_elbow;
+  const Pack t470 = t460*c_right_elbow + t469;
+  const Pack t471 = t458*c_right_elbow;
+  const Pack t472 = s_right_elbow*t453 + t471;
+  const Pack t473 = t472*c_right_elbow - (s_right_elbow*t470 + k38*t427) - t440*t426;
+  const Pack t474 = t472*s_right_elbow + c_right_elbow*t470 - k38*(t315 + t317) - t336*t440;
+  const Pack t475 = t260*t435 - (t263*t441 + t375*t468) - k38*t421 + (s_right_elbow*t459 + c_right_elbow*t461)
+      - t357*t465 + (t429*t473 - t467*t424) + (t440*t436 - t264*t474);
+  const Pack t476 = qd_7*k30;
+  const Pack t477 = qd_7*0.65035120000000002;
+  const Pack t478 = t347*t426;
+  const Pack t479 = (c_right_elbow*t453 - t469)*c_right_elbow - 0.24466753376000006
+      - s_right_elbow*(-t460*s_right_elbow + t471) - t478*t426;
+  const Pack t480 = c_right_elbow*t462 - t463*s_right_elbow - t464*t426;
+  const Pack t481 = t425 - t466*t426;
+  const Pack t482 = t429*t479 + (t360*t441 - t356*t468 + (t261*t371 + t430*t260) - s_right_elbow*t461
+                                 + t459*c_right_elbow) - (t480*t357 + t264*t473) + (t436*t478 - t424*t481);
+  const Pack t483 = -(t475*c_right_shoulder_lift - (t438*t439 + (t359*t476 + t370*t477)) + t482*s_right_shoulder_lift)
+      + tau_7;
+  const Pack t484 = s_right_shoulder_lift*t473;
+  const Pack t485 = t484 + c_right_shoulder_lift*t474;
+  const Pack t486 = c_right_shoulder_lift*t473;
+  const Pack t487 = t486 + s_right_shoulder_lift*t479;
+  const Pack t488 = -c_right_shoulder_lift*t349 - t428*s_right_shoulder_lift;
+  const Pack t489 = t487*c_right_shoulder_lift - t485*s_right_shoulder_lift - t488*k32;
+  const Pack t490 = 1.0/(c_right_shoulder_lift*t485 + k25 + t487*s_right_shoulder_lift);
+  const Pack t491 = t489*t490;
+  const Pack t492 = -0.65035120000000002*t262;
+  const Pack t493 = t488*t490;
+  const Pack t494 = -c_right_shoulder_lift*t428 + t349*s_right_shoulder_lift;
+  const Pack t495 = -t348*t337 + t316;
+  const Pack t496 = t494 - k32*t495;
+  const Pack t497 = -t493*t489 + t496;
+  const Pack t498 = t354*qd_7;
+  const Pack t499 = -qd_7;
+  const Pack t500 = t439*t499;
+  const Pack t501 = k27 - s_right_shoulder_lift*(t486 - s_right_shoulder_lift*t474)
+      + (c_right_shoulder_lift*t479 - t484)*c_right_shoulder_lift - k32*(t494 + t496) - t491*t489;
+  const Pack t502 = c_right_shoulder_lift*t480 - s_right_shoulder_lift*t481;
+  const Pack t503 = -t467*s_right_shoulder_lift + c_right_shoulder_lift*t465;
+  const Pack t504 = s_right_shoulder_lift*t502 + t503*c_right_shoulder_lift;
+  const Pack t505 = t504 + 0.65035120000000002;
+  const Pack t506 = t505*t490;
+  const Pack t507 = t423*s_right_shoulder_lift - c_right_shoulder_lift*t353;
+  const Pack t508 = c_right_shoulder_lift*t502 - (t503*s_right_shoulder_lift + k32*t507);
+  const Pack t509 = -t489*t506 + t508;
+  const Pack t510 = t370*qd_7;
+  const Pack t511 = k32*t504 + k30;
+  const Pack t512 = t511*t490;
+  const Pack t513 = k32*t508 - t489*t512;
+  const Pack t514 = -t513*1.0;
+  const Pack t515 = k32*t437 - (t257*t259 + qd_7*t476 + t258*t358*t492)
+      + (c_right_shoulder_lift*t482 - t475*s_right_shoulder_lift) + t483*t491 + t497*t498 + (t509*t510 - t500*t501)
+      + t514*(qd_7*t262);
+  const Pack t516 = t228 - t220*t252;
+  const Pack t517 = -t234*t252 + t222;
+  const Pack t518 = k0*t222 - t252*t218;
+  const Pack t519 = c_left_elbow*(c_left_elbow*t32 - t35) - s_left_elbow*(t30 - s_left_elbow*t34) - t150*t207;
+  const Pack t520 = t149 - t150*t211;
+  const Pack t521 = c_left_shoulder_lift*(t59*t245 - t3*t4 - s_left_elbow*t137 + c_left_elbow*t142 - t519*t148
+                                          - (t214*t169 + t520*t147) + (t170*t210 + t207*t144));
+  const Pack t522 = t37 - t211*t145;
+  const Pack t523 = t521 - (t143 - t1*t245 + t170*t212 - (t215*t169 + t147*t522) + (t211*t144 - t520*t148))*
       s_left_shoulder_lift;
-  const Pack t562 = qd_1*t461;
-  const Pack t563 = qd_1*t469;
-  const Pack t564 = qd_1*t466;
-  const Pack t565 = qd_1*t485;
-  const Pack t566 = -0.65035120000000002*t461;
-  const Pack t567 = t464*t539 + t556 + t83*t546 - t549*t148 - t551*t149 + (t98*t463 - t552*t94);
-  const Pack t568 = c_left_shoulder_pan*(t154*t559 + (t561 + t566*t466) + t562*t165 + (t342*t563 + t345*t565)
-                                         - t155*1.0*t564) - s_left_shoulder_pan*(qd_1*t555 - t566*t461 - t567
-      + t559*t129 - t564*t133 + t562*(t167*1.0) + (t344*t563 + t342*t565));
-  const Pack t569 = (k27*qd_0 - t351*0.65035120000000002)*c_right_shoulder_pan + qd_7*k16;
-  const Pack t570 = t328*t314;
-  const Pack t571 = -1.0*(k26*t334 - k26*t333 - t328*t570);
-  const Pack t572 = k26*t340 - k26*t329 - t336*t570;
-  const Pack t573 = t434*k26 + (t356*t569 - t438*t455 - t348*0.65035120000000002*t352 - (tau_8 - t426*t332 - t331*t355))
-      + t452*t570 + t335*t454 + t435*t330 + (t571*t459 + t453*(t572*1.0));
-  const Pack t574 = t336*t314;
-  const Pack t575 = k34 - (t307 - t312*s_right_shoulder_lift)*s_right_shoulder_lift
-      + c_right_shoulder_lift*(c_right_shoulder_lift*t309 - t311) - (t337 + t338)*k26 - t336*t574;
-  const Pack t576 = -1.0*t575;
-  const Pack t577 = k26*t457 - (t359*t569 + qd_7*t439 + t351*t327*t437)
-      + (c_right_shoulder_lift*t449 - s_right_shoulder_lift*t451) + t452*t574 + t341*t454 - t576*t453
-      + (t572*t456 + t339*t435);
-  const Pack t578 = t128*t156;
-  const Pack t579 = k12*t151 - t166*k12 - t578*t127;
-  const Pack t580 = qd_1*k16 + c_left_shoulder_pan*(-0.65035120000000002*t468 + k37*qd_0);
-  const Pack t581 = (t164*k12 - t163*k12 - t156*t578)*1.0;
-  const Pack t582 = t559*t578 + (t461*t580 - (qd_1*t554 + t566*t469) - (tau_2 - t549*t161 - t162*t551) + k12*t561)
-      + t165*t565 + t167*t563 + (t562*t581 - t579*1.0*t564);
-  const Pack t583 = t128*t127;
-  const Pack t584 = c_left_shoulder_lift*(-t125 + t122*c_left_shoulder_lift) + k34
-      - (t120 - t124*s_left_shoulder_lift)*s_left_shoulder_lift - (t132 + t130)*k12 - t127*t583;
-  const Pack t585 = t584*1.0;
-  const Pack t586 = c_left_shoulder_lift*t553 - (t580*t466 + qd_1*t558 + t566*t485)
-      + (t567*k12 - s_left_shoulder_lift*t557) + t559*t583 + t565*t155 - t564*t585 + (t579*t562 + t563*t133);
-  const Pack t587 = tau_0 - 9.8100000000000005*t347 - (c_right_shoulder_pan*t573 + s_right_shoulder_pan*t577
-                                                       - (c_left_shoulder_pan*t582 + t586*s_left_shoulder_pan)
-                                                       - (k19*t460 + t568*k28));
-  const Pack t588 = -(-t339*s_right_shoulder_pan + t341*c_right_shoulder_pan)*t327
-      + c_right_shoulder_pan*((-s_right_shoulder_pan*t330 + c_right_shoulder_pan*t335)*1.0);
-  const Pack t589 = (t326*c_right_shoulder_pan - s_right_shoulder_pan*t316)*c_right_shoulder_pan
-      - s_right_shoulder_pan*(-t319*s_right_shoulder_pan + c_right_shoulder_pan*t316);
-  const Pack t590 = -c_left_shoulder_pan*((c_left_shoulder_pan*t165 - s_left_shoulder_pan*t167)*1.0)
-      - s_left_shoulder_pan*(c_left_shoulder_pan*t155 - s_left_shoulder_pan*t133);
-  const Pack t591 = -s_left_shoulder_pan*(c_left_shoulder_pan*t342 - s_left_shoulder_pan*t344)
-      + c_left_shoulder_pan*(c_left_shoulder_pan*t345 - t342*s_left_shoulder_pan);
-  const Pack t592 = (-t572*t327 - c_right_shoulder_pan*t571)*c_right_shoulder_pan
-      - s_left_shoulder_pan*(-c_left_shoulder_pan*t579 - s_left_shoulder_pan*t585) - k19*t588 - k19*(-k19*t589 + t588)
-      + ((-t576*s_right_shoulder_pan - t572*t320)*s_right_shoulder_pan + k38
-         - c_left_shoulder_pan*(-c_left_shoulder_pan*t581 - t579*s_left_shoulder_pan) - t590*k28
-         - (-k28*t591 + t590)*k28);
-  const Pack t593 = 1.0/t592;
-  const Pack t594 = t587*t593;
-  const Pack t595 = t587*k28*t593;
-  const Pack t596 = t565 - s_left_shoulder_pan*9.8100000000000005 - c_left_shoulder_pan*t595;
-  const Pack t597 = s_left_shoulder_pan*t595 + (t563 - c_left_shoulder_pan*9.8100000000000005);
-  const Pack t598 = -t564 - s_left_shoulder_pan*t594;
-  const Pack t599 = t562 - c_left_shoulder_pan*t594;
-  const Pack t600 = t128*(t559 - t153*t596 - t156*t599 - (t597*t99 + t598*t127));
-  const Pack t601 = c_left_shoulder_lift*t600 - (t552 + t598*s_left_shoulder_lift);
-  const Pack t602 = t600*s_left_shoulder_lift + (t463 + t598*c_left_shoulder_lift);
-  const Pack t603 = k12*t599 + t596;
-  const Pack t604 = -t551 - t603*s_left_shoulder_lift;
-  const Pack t605 = t597 - t598*k12;
-  const Pack t606 = -t549 + c_left_shoulder_lift*t603;
-  const Pack t607 = (t81*t599 + t546 + t66*t605 - t141*t604 - t135*t606 - t601*t93 - t602*t97)*t82;
-  const Pack t608 = -k5*t601 - t605;
-  const Pack t609 = c_left_elbow*t601 - t537 - s_left_elbow*t602;
-  const Pack t610 = s_left_elbow*t601 + t479 + t602*c_left_elbow;
-  const Pack t611 = -t599 + t607;
-  const Pack t612 = t604 + t611*k5;
-  const Pack t613 = c_left_elbow*t606 + t478 + s_left_elbow*t612;
-  const Pack t614 = c_left_elbow*t612 - (t536 + s_left_elbow*t606);
-  const Pack t615 = (t531 - t16*t608 - t609*t46 - t610*t54 - t611*t32 - t613*t61 - t614*t63)*t33;
-  const Pack t616 = t609*c_left_wrist_1 - t525 - t610*s_left_wrist_1;
-  const Pack t617 = t611 + t615;
-  const Pack t618 = t614 + k2*t617;
-  const Pack t619 = t613*c_left_wrist_1 + t515 + t618*s_left_wrist_1;
-  const Pack t620 = t609*s_left_wrist_1 + t516 + t610*c_left_wrist_1;
-  const Pack t621 = -t609*k2 + t608;
-  const Pack t622 = (t524 - t621*t2 - (t616*t41 + t620*t36) - t5*t617
-                     - (t618*c_left_wrist_1 - (t613*s_left_wrist_1 + t484))*t13 - t11*t619)*t6;
-  const Pack t623 = (t622 + t617)*c_left_wrist_2 - (qd_5*t494 + t620*s_left_wrist_2);
-  const Pack t624 = (t511 + t616*k39 + 0.024205900000000002*
-                     (t621*s_left_wrist_2 + qd_5*t505 + (t616*k7 + t619)*c_left_wrist_2) + 0.0020659735649999999*t623)*
-      k40;
-  const Pack t625 = -t458 - t594*t327;
-  const Pack t626 = t587*k19*t593;
-  const Pack t627 = s_right_shoulder_pan*t626 + (t435 + c_right_shoulder_pan*9.8100000000000005);
-  const Pack t628 = -t320*t594 + t456;
-  const Pack t629 = s_right_shoulder_pan*9.8100000000000005 + t454 - c_right_shoulder_pan*t626;
-  const Pack t630 = t314*(t452 - t336*t625 - t271*t629 - (t286*t627 + t628*t328));
-  const Pack t631 = t630*c_right_shoulder_lift - (s_right_shoulder_lift*t625 + t350);
-  const Pack t632 = t629 + t628*k26;
-  const Pack t633 = c_right_shoulder_lift*t632 - t355;
-  const Pack t634 = -s_right_shoulder_lift*t632 - t426;
-  const Pack t635 = -k26*t625 + t627;
-  const Pack t636 = c_right_shoulder_lift*t625 + t432 + t630*s_right_shoulder_lift;
-  const Pack t637 = t211*(t628*t210 + t431 + t227*t635 - t633*t232 - t209*t634 - t266*t631 - t636*t259);
-  const Pack t638 = s_right_elbow*t631 + t423 + t636*c_right_elbow;
-  const Pack t639 = -t635 - k20*t631;
-  const Pack t640 = -t628 + t637;
-  const Pack t641 = t634 + k20*t640;
-  const Pack t642 = c_right_elbow*t641 - (t412 + t633*s_right_elbow);
-  const Pack t643 = s_right_elbow*t641 + (t633*c_right_elbow + t422);
-  const Pack t644 = c_right_elbow*t631 - t413 - t636*s_right_elbow;
-  const Pack t645 = (t421 - t220*t639 - t245*t638 - t254*t644 - t640*t193 - t192*t642 - t188*t643)*t194;
-  const Pack t646 = t645 + t640;
-  const Pack t647 = t646*k21 + t642;
-  const Pack t648 = c_right_wrist_1*t638 + t409 + s_right_wrist_1*t644;
-  const Pack t649 = t639 - k21*t644;
-  const Pack t650 = c_right_wrist_1*t644 - t367 - s_right_wrist_1*t638;
-  const Pack t651 = c_right_wrist_1*t643 + t374 + s_right_wrist_1*t647;
-  const Pack t652 = (t406 - t649*t214 - t240*t648 - t650*t236 - t646*t173
-                     - t177*(c_right_wrist_1*t647 - (t407 + s_right_wrist_1*t643)) - t651*t170)*t174;
-  const Pack t653 = c_right_wrist_2*(t652 + t646) - (s_right_wrist_2*t648 + t380*qd_11);
-  const Pack t654 = k40*(t399 + t650*k39 + 0.024205900000000002*
-                         (t649*s_right_wrist_2 + t388*qd_11 + c_right_wrist_2*(t651 + t650*k24))
-                         + t653*0.0020659735649999999);
-  store(qdd + 0 * stride, t594);  // waist
-  store(qdd + 1 * stride, t600);  // left_shoulder_pan
-  store(qdd + 2 * stride, t607);  // left_shoulder_lift
-  store(qdd + 3 * stride, t615);  // left_elbow
-  store(qdd + 4 * stride, t622);  // left_wrist_1
-  store(qdd + 5 * stride, t624);  // left_wrist_2
-  store(qdd + 6 * stride, k41*(tau_6 - t623*k36));  // left_wrist_3
-  store(qdd + 7 * stride, t630);  // right_shoulder_pan
-  store(qdd + 8 * stride, t637);  // right_shoulder_lift
-  store(qdd + 9 * stride, t645);  // right_elbow
-  store(qdd + 10 * stride, t652);  // right_wrist_1
-  store(qdd + 11 * stride, t654);  // right_wrist_2
-  store(qdd + 12 * stride, (tau_12 - t653*k31)*k42);  // right_wrist_3
+  const Pack t524 = c_left_shoulder_lift*(c_left_shoulder_lift*t519 - t520*s_left_shoulder_lift)
+      - (-t522*s_left_shoulder_lift + c_left_shoulder_lift*t520)*s_left_shoulder_lift;
+  const Pack t525 = -t235*t218 + t524*k0;
+  const Pack t526 = t524 - t234*t235;
+  const Pack t527 = -s_left_shoulder_pan*(qd_1*t247 - t254*t0 - t177 + t250*t252 + t251*t516 + (t233*t517 + t178*t518)
+                                          - t226*(1.0*t253)) + c_left_shoulder_pan*
+      (t523 + t254*t2 + t250*t235 - t226*t236 + t233*t526 + (t251*t517 + t525*t178));
+  const Pack t528 = t499*t262;
+  const Pack t529 = -t466*t351 + t350;
+  const Pack t530 = -t466*t422 + t345;
+  const Pack t531 = c_right_elbow*(-t339 + c_right_elbow*t343) - s_right_elbow*(t342 - s_right_elbow*t340) - t464*t351;
+  const Pack t532 = -s_right_shoulder_lift*(c_right_shoulder_lift*t529 - s_right_shoulder_lift*t530)
+      + (-s_right_shoulder_lift*t529 + c_right_shoulder_lift*t531)*c_right_shoulder_lift;
+  const Pack t533 = -t511*t512 + t532*k42;
+  const Pack t534 = t439*qd_7;
+  const Pack t535 = -t511*t506 + t532*k32;
+  const Pack t536 = k32*t507 - t493*t511;
+  const Pack t537 = (t360*t468 - t261*t260 + c_right_elbow*t432 - s_right_elbow*t433 - t424*t529
+                     - (t264*t465 + t357*t531) + (t464*t436 + t480*t429))*c_right_shoulder_lift;
+  const Pack t538 = -s_right_shoulder_lift*(t436*t466 - t424*t530
+                                            + (t434 - t468*t263 - t357*t529 + (t429*t481 - t264*t467))) + t537;
+  const Pack t539 = c_right_shoulder_pan*(t528*t533 + (t359*t259 - tau_8 - (t438*t499 + t262*0.65035120000000002*t354)
+                                                       + t538*k32 + t483*t512) - t534*t514 + (t535*t510 + t536*t498));
+  const Pack t540 = t524*k43 - t219*t218;
+  const Pack t541 = t495 - t493*t488;
+  const Pack t542 = -t493*t505 + t507;
+  const Pack t543 = t532 - t505*t506;
+  const Pack t544 = -s_right_shoulder_pan*(t483*t493 + (qd_7*t477 - t262*t492 - t437) + t536*t528
+                                           + (t498*t541 + t542*t510) + t497*1.0*t534)
+      + (t538 + t439*t492 + t483*t506 + t542*t498 + t543*t510 + (t535*t528 - t500*t509))*c_right_shoulder_pan;
+  const Pack t545 = t515*s_right_shoulder_pan - s_left_shoulder_pan*t255
+      + (t539 - c_left_shoulder_pan*(t523*k0 + (t0*t232 - t254*t61 - (qd_1*t237 + tau_2)) + t219*t250 + t525*t233
+                                     - t226*t225 + (t178*t540 + t251*t518))) - t527*k11 - k31*t544;
+  const Pack t546 = c_left_shoulder_pan*t517;
+  const Pack t547 = -s_left_shoulder_pan*t517;
+  const Pack t548 = c_right_shoulder_pan*(-t535*t358 - t536*t256) + (-t509*t358 - t497*t256)*s_right_shoulder_pan
+      - (c_left_shoulder_pan*(-c_left_shoulder_pan*t518 - s_left_shoulder_pan*t525)
+         + s_left_shoulder_pan*(-s_left_shoulder_pan*t236 - c_left_shoulder_pan*t253))
+      - k31*((t543*1.0*s_right_shoulder_pan - t256*t542)*c_right_shoulder_pan
+             - (-t542*t358 - t256*t541)*s_right_shoulder_pan) - (c_left_shoulder_pan*
+      (-s_left_shoulder_pan*(t526*1.0) - t546) - s_left_shoulder_pan*(t547 - c_left_shoulder_pan*t516))*k11;
+  const Pack t549 = tau_0 - t545 - t548*9.8100000000000005;
+  const Pack t550 = -(c_left_shoulder_pan*t236 - s_left_shoulder_pan*t253)*1.0*s_left_shoulder_pan
+      - c_left_shoulder_pan*(c_left_shoulder_pan*t525 - s_left_shoulder_pan*t518);
+  const Pack t551 = -t256*(t535*c_right_shoulder_pan - t536*s_right_shoulder_pan)
+      + (-t497*s_right_shoulder_pan + c_right_shoulder_pan*t509)*1.0*s_right_shoulder_pan;
+  const Pack t552 = -(-s_right_shoulder_pan*t541 + c_right_shoulder_pan*t542)*s_right_shoulder_pan
+      + c_right_shoulder_pan*(-t542*s_right_shoulder_pan + t543*c_right_shoulder_pan);
+  const Pack t553 = (-t358*t501 - t256*t513)*s_right_shoulder_pan
+      - c_left_shoulder_pan*(-s_left_shoulder_pan*t225 - c_left_shoulder_pan*t540)
+      + (k44 - s_left_shoulder_pan*(-s_left_shoulder_pan*t231 - c_left_shoulder_pan*t224)
+         + c_right_shoulder_pan*(-t256*t533 - s_right_shoulder_pan*t514)) - k31*t551 - t550*k11
+      - ((t550 - (-s_left_shoulder_pan*(-s_left_shoulder_pan*t516 + t546)
+                  + c_left_shoulder_pan*(c_left_shoulder_pan*t526 + t547))*k11)*k11 + (-k31*t552 + t551)*k31);
+  const Pack t554 = 1.0/t553;
+  const Pack t555 = t549*t554;
+  const Pack t556 = -t555*s_left_shoulder_pan - t226;
+  const Pack t557 = -c_left_shoulder_pan*t555 + t178;
+  const Pack t558 = t549*k11*t554;
+  const Pack t559 = t251 - c_left_shoulder_pan*9.8100000000000005 + t558*s_left_shoulder_pan;
+  const Pack t560 = t233 - s_left_shoulder_pan*9.8100000000000005 - t558*c_left_shoulder_pan;
+  const Pack t561 = (t250 - t221*t556 - t560*t234 - (t557*t218 + t220*t559))*t206;
+  const Pack t562 = k0*t557 + t560;
+  const Pack t563 = -t148 + t562*c_left_shoulder_lift;
+  const Pack t564 = -t147 - t562*s_left_shoulder_lift;
+  const Pack t565 = c_left_shoulder_lift*t561 - (t169 + s_left_shoulder_lift*t556);
+  const Pack t566 = -k0*t556 + t559;
+  const Pack t567 = c_left_shoulder_lift*t556 + t170 + s_left_shoulder_lift*t561;
+  const Pack t568 = (t53*t566 + (t38*t557 + t144) - t150*t563 - t564*t145 - t565*t167 - t567*t172)*t39;
+  const Pack t569 = t568 - t557;
+  const Pack t570 = t564 + t569*k10;
+  const Pack t571 = c_left_elbow*t570 - (t130 + s_left_elbow*t563);
+  const Pack t572 = -t566 - t565*k10;
+  const Pack t573 = c_left_elbow*t567 + t135 + s_left_elbow*t565;
+  const Pack t574 = s_left_elbow*t570 + (t131 + c_left_elbow*t563);
+  const Pack t575 = c_left_elbow*t565 - t120 - s_left_elbow*t567;
+  const Pack t576 = t24*(t129 - t47*t572 - t573*t133 - t575*t124 - t569*t23 - t571*t25 - t574*t28);
+  const Pack t577 = t103 + t575*s_left_wrist_1 + t573*c_left_wrist_1;
+  const Pack t578 = t569 + t576;
+  const Pack t579 = t571 + k6*t578;
+  const Pack t580 = c_left_wrist_1*t575 - (t573*s_left_wrist_1 + t113);
+  const Pack t581 = t102 + c_left_wrist_1*t574 + s_left_wrist_1*t579;
+  const Pack t582 = -k6*t575 + t572;
+  const Pack t583 = (t100 - t42*t582 - (t577*t104 + t580*t111) - t578*t10
+                     - t7*(c_left_wrist_1*t579 - (t106 + t574*s_left_wrist_1)) - t6*t581)*t11;
+  const Pack t584 = (t578 + t583)*c_left_wrist_2 - (qd_5*t87 + t577*s_left_wrist_2);
+  const Pack t585 = k45*(0.0020659735649999999*t584 + (t97 + k46*t580
+                                                       + 0.024205900000000002*(t582*s_left_wrist_2 + qd_5*t86
+      + c_left_wrist_2*(k14*t580 + t581))));
+  const Pack t586 = -t555*t256 + t528;
+  const Pack t587 = -t500 - t555*t358;
+  const Pack t588 = t549*k31*t554;
+  const Pack t589 = s_right_shoulder_pan*9.8100000000000005 + t510 - c_right_shoulder_pan*t588;
+  const Pack t590 = s_right_shoulder_pan*t588 + (t498 + c_right_shoulder_pan*9.8100000000000005);
+  const Pack t591 = (t483 - t511*t586 - t590*t488 - (t587*t489 + t505*t589))*t490;
+  const Pack t592 = t589 + k32*t586;
+  const Pack t593 = -t424 - t592*s_right_shoulder_lift;
+  const Pack t594 = t591*c_right_shoulder_lift - (t587*s_right_shoulder_lift + t264);
+  const Pack t595 = t590 - t587*k32;
+  const Pack t596 = c_right_shoulder_lift*t592 - t357;
+  const Pack t597 = t587*c_right_shoulder_lift + t429 + t591*s_right_shoulder_lift;
+  const Pack t598 = (t595*t337 + (t436 + t346*t586) - t593*t422 - t596*t351 - t336*t594 - t597*t426)*t347;
+  const Pack t599 = -t595 - k38*t594;
+  const Pack t600 = t598 - t586;
+  const Pack t601 = t600*k38 + t593;
+  const Pack t602 = c_right_elbow*t601 - (s_right_elbow*t596 + t410);
+  const Pack t603 = c_right_elbow*t594 - (t597*s_right_elbow + t408);
+  const Pack t604 = s_right_elbow*t601 + (c_right_elbow*t596 + t409);
+  const Pack t605 = t420 + t597*c_right_elbow + s_right_elbow*t594;
+  const Pack t606 = (t419 - t298*t599 - t297*t603 - t312*t605 - t307*t600 - t318*t602 - t604*t322)*t308;
+  const Pack t607 = t600 + t606;
+  const Pack t608 = t607*k34 + t602;
+  const Pack t609 = c_right_wrist_1*t603 - t402 - s_right_wrist_1*t605;
+  const Pack t610 = c_right_wrist_1*t604 + t403 + s_right_wrist_1*t608;
+  const Pack t611 = t599 - t603*k34;
+  const Pack t612 = s_right_wrist_1*t603 + t405 + c_right_wrist_1*t605;
+  const Pack t613 = (t401 - t269*t611 - t276*t609 - t268*t612 - t607*t270
+                     - t285*(c_right_wrist_1*t608 - (t604*s_right_wrist_1 + t393)) - t282*t610)*t271;
+  const Pack t614 = (t613 + t607)*c_right_wrist_2 - (s_right_wrist_2*t612 + t369*qd_11);
+  const Pack t615 = 0.024205900000000002*(c_right_wrist_2*(t609*k33 + t610) + (t381*qd_11 + s_right_wrist_2*t611))
+      + (t390 + k46*t609) + 0.0020659735649999999*t614;
+  store(qdd + 0 * stride, t555);  // waist
+  store(qdd + 1 * stride, t561);  // left_shoulder_pan
+  store(qdd + 2 * stride, t568);  // left_shoulder_lift
+  store(qdd + 3 * stride, t576);  // left_elbow
+  store(qdd + 4 * stride, t583);  // left_wrist_1
+  store(qdd + 5 * stride, t585);  // left_wrist_2
+  store(qdd + 6 * stride, k47*(-t584*k18 + tau_6));  // left_wrist_3
+  store(qdd + 7 * stride, t591);  // right_shoulder_pan
+  store(qdd + 8 * stride, t598);  // right_shoulder_lift
+  store(qdd + 9 * stride, t606);  // right_elbow
+  store(qdd + 10 * stride, t613);  // right_wrist_1
+  store(qdd + 11 * stride, t615*k45);  // right_wrist_2
+  store(qdd + 12 * stride, (-k40*t614 + tau_12)*k48);  // right_wrist_3
 }
 }  // namespace block
 

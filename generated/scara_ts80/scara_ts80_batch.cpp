@@ -1455,19 +1455,18 @@ void centroidal_momentum(std::size_t n, const double* q, const double* qd, doubl
 namespace block {
 // forward_dynamics() on the kLanes states at the arrays' starts; rows `stride` apart.
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, std::size_t stride) noexcept {
-  constexpr double k0 = 0.99999999999999989;  // from I3zz, I2zz, m2, l2, m3, m4
-  constexpr double k1 = 3.7999999999999998;  // m3 + m4
   constexpr double k_l1 = 0.41999999999999998;  // l1
+  constexpr double k1 = 3.7999999999999998;  // m3 + m4
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k4 = 3.0095021195263021;  // from I3zz, I2zz, m2, l2, m3, m4
-  constexpr double k5 = -3.4047480741459681;  // -7.20475 + m3 + m4
-  constexpr double k6 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
-  constexpr double k7 = 0.17639999999999997;  // l1*l1
-  constexpr double k8 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
-  constexpr double k9 = 0.79548041666666691;  // I3zz + I2zz + 0.0361*m2 + 0 + l2*(l2*(m3 + m4))
-  constexpr double k10 = 1.2571019713977869;  // 1/(I3zz + I2zz + 0.0361*m2 + 0 + l2*(l2*(m3 + m4)))
-  constexpr double k11 = 0.26315789473684209;  // 1/(m3 + m4)
-  constexpr double k12 = 480.76923076923072;  // 1/(I4zz)
+  constexpr double k3 = 3.0095021195263021;  // from I3zz, I2zz, m2, l2, m3, m4
+  constexpr double k4 = -3.4047480741459681;  // -7.20475 + m3 + m4
+  constexpr double k5 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
+  constexpr double k6 = 0.17639999999999997;  // l1*l1
+  constexpr double k7 = 1.2571019713977869;  // 1/(I3zz + I2zz + 0.0361*m2 + l2*(l2*(m3 + m4)))
+  constexpr double k8 = 0.79548041666666691;  // I3zz + I2zz + 0.0361*m2 + l2*(l2*(m3 + m4))
+  constexpr double k9 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
+  constexpr double k10 = 0.26315789473684209;  // 1/(m3 + m4)
+  constexpr double k11 = 480.76923076923072;  // 1/(I4zz)
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
   const Pack q_1 = load(q + 1 * stride);
   const Pack qd_0 = load(qd + 0 * stride);
@@ -1478,26 +1477,23 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack tau_3 = load(tau + 3 * stride);
   const auto sc = sin_cos({q_1});
   const Pack s_j2 = sc.s[0], c_j2 = sc.c[0];
-  const Pack t0 = k_l1*qd_0;
-  const Pack t1 = t0*c_j2;
-  const Pack t2 = qd_1 + qd_0;
-  const Pack t3 = t1 + t2*k_l2;
-  const Pack t4 = k1*t3;
-  const Pack t5 = t0*s_j2;
-  const Pack t6 = s_j2*k1;
-  const Pack t7 = t0*t6;
-  const Pack t8 = -(tau_3 + t7*t3 - t4*t5);
-  const Pack t9 = t2*0.95000000000000018;
-  const Pack t10 = t2*k_l2*t7 + t9*t5;
-  const Pack t11 = -(t8 + t10) + tau_1;
-  const Pack t12 = (tau_0 - (k0*t11 + (t8 + t10) + k_l1*(c_j2*(t11*k4 + (t2*t7 - qd_1*k5*t5))
-                                                         + s_j2*(qd_1*k1*t1 + t2*(-t9 - t4)))))*
-      (1.0/(k6 + (c_j2*k5*c_j2 + s_j2*t6)*k7));
-  const Pack t13 = (t11 - k9*t12 - (-qd_1*t5 + c_j2*k_l1*t12)*k8)*k10;
-  store(qdd + 0 * stride, t12);  // j1
-  store(qdd + 1 * stride, t13);  // j2
-  store(qdd + 2 * stride, (tau_2 + 37.277999999999999)*k11);  // j3
-  store(qdd + 3 * stride, k12*(tau_3 + k_I4zz*(t13 + t12)));  // j4
+  const Pack t0 = qd_1 + qd_0;
+  const Pack t1 = k_l1*qd_0;
+  const Pack t2 = s_j2*k1;
+  const Pack t3 = t1*t2;
+  const Pack t4 = t1*c_j2;
+  const Pack t5 = t4 + t0*k_l2;
+  const Pack t6 = k1*t5;
+  const Pack t7 = t1*s_j2;
+  const Pack t8 = t0*0.95000000000000018;
+  const Pack t9 = -(t0*k_l2*t3 + t8*t7 - (tau_3 + t3*t5 - t6*t7)) + tau_1;
+  const Pack t10 = (tau_0 - (k_l1*((t0*t3 - qd_1*k4*t7 + t9*k3)*c_j2 + s_j2*(qd_1*k1*t4 + t0*(-t8 - t6))) + tau_1))*
+      (1.0/(k5 + (c_j2*k4*c_j2 + s_j2*t2)*k6));
+  const Pack t11 = k7*(t9 - t10*k8 - (-qd_1*t7 + t10*(c_j2*k_l1))*k9);
+  store(qdd + 0 * stride, t10);  // j1
+  store(qdd + 1 * stride, t11);  // j2
+  store(qdd + 2 * stride, (tau_2 + 37.277999999999999)*k10);  // j3
+  store(qdd + 3 * stride, k11*(tau_3 + (t10 + t11)*k_I4zz));  // j4
 }
 }  // namespace block
 

@@ -14,41 +14,37 @@ namespace scara_ts80 {
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
-  constexpr double k0 = 0.99999999999999989;  // from I3zz, I2zz, m2, l2, m3, m4
-  constexpr double k1 = 3.7999999999999998;  // m3 + m4
   constexpr double k_l1 = 0.41999999999999998;  // l1
+  constexpr double k1 = 3.7999999999999998;  // m3 + m4
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k4 = 3.0095021195263021;  // from I3zz, I2zz, m2, l2, m3, m4
-  constexpr double k5 = -3.4047480741459681;  // -7.20475 + m3 + m4
-  constexpr double k6 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
-  constexpr double k7 = 0.17639999999999997;  // l1*l1
-  constexpr double k8 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
-  constexpr double k9 = 0.79548041666666691;  // I3zz + I2zz + 0.0361*m2 + 0 + l2*(l2*(m3 + m4))
-  constexpr double k10 = 1.2571019713977869;  // 1/(I3zz + I2zz + 0.0361*m2 + 0 + l2*(l2*(m3 + m4)))
-  constexpr double k11 = 0.26315789473684209;  // 1/(m3 + m4)
-  constexpr double k12 = 480.76923076923072;  // 1/(I4zz)
+  constexpr double k3 = 3.0095021195263021;  // from I3zz, I2zz, m2, l2, m3, m4
+  constexpr double k4 = -3.4047480741459681;  // -7.20475 + m3 + m4
+  constexpr double k5 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
+  constexpr double k6 = 0.17639999999999997;  // l1*l1
+  constexpr double k7 = 1.2571019713977869;  // 1/(I3zz + I2zz + 0.0361*m2 + l2*(l2*(m3 + m4)))
+  constexpr double k8 = 0.79548041666666691;  // I3zz + I2zz + 0.0361*m2 + l2*(l2*(m3 + m4))
+  constexpr double k9 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
+  constexpr double k10 = 0.26315789473684209;  // 1/(m3 + m4)
+  constexpr double k11 = 480.76923076923072;  // 1/(I4zz)
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
   const auto [s_j2, c_j2] = sin_cos(q[1]);
-  const double t0 = k_l1*qd[0];
-  const double t1 = t0*c_j2;
-  const double t2 = qd[1] + qd[0];
-  const double t3 = t1 + t2*k_l2;
-  const double t4 = k1*t3;
-  const double t5 = t0*s_j2;
-  const double t6 = s_j2*k1;
-  const double t7 = t0*t6;
-  const double t8 = -(tau[3] + t7*t3 - t4*t5);
-  const double t9 = t2*0.95000000000000018;
-  const double t10 = t2*k_l2*t7 + t9*t5;
-  const double t11 = -(t8 + t10) + tau[1];
-  const double t12 = (tau[0] - (k0*t11 + (t8 + t10) + k_l1*(c_j2*(t11*k4 + (t2*t7 - qd[1]*k5*t5))
-                                                            + s_j2*(qd[1]*k1*t1 + t2*(-t9 - t4)))))*
-      (1.0/(k6 + (c_j2*k5*c_j2 + s_j2*t6)*k7));
-  const double t13 = (t11 - k9*t12 - (-qd[1]*t5 + c_j2*k_l1*t12)*k8)*k10;
-  qdd[0] = t12;  // j1
-  qdd[3] = k12*(tau[3] + k_I4zz*(t13 + t12));  // j4
-  qdd[1] = t13;  // j2
-  qdd[2] = (tau[2] + 37.277999999999999)*k11;  // j3
+  const double t0 = qd[1] + qd[0];
+  const double t1 = k_l1*qd[0];
+  const double t2 = s_j2*k1;
+  const double t3 = t1*t2;
+  const double t4 = t1*c_j2;
+  const double t5 = t1*s_j2;
+  const double t6 = t4 + t0*k_l2;
+  const double t7 = k1*t6;
+  const double t8 = t0*0.95000000000000018;
+  const double t9 = -(t0*k_l2*t3 + t8*t5 - (tau[3] + t3*t6 - t7*t5)) + tau[1];
+  const double t10 = (tau[0] - (k_l1*((t0*t3 - qd[1]*k4*t5 + t9*k3)*c_j2 + s_j2*(qd[1]*k1*t4 + t0*(-t8 - t7)))
+                                + tau[1]))*(1.0/(k5 + (c_j2*k4*c_j2 + s_j2*t2)*k6));
+  const double t11 = k7*(t9 - t10*k8 - (-qd[1]*t5 + t10*(c_j2*k_l1))*k9);
+  qdd[0] = t10;  // j1
+  qdd[3] = k11*(tau[3] + (t10 + t11)*k_I4zz);  // j4
+  qdd[1] = t11;  // j2
+  qdd[2] = (tau[2] + 37.277999999999999)*k10;  // j3
 }
 
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and

@@ -248,18 +248,33 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
     const int parent = d.chain[i].parent;
     gather(i, inertia(d.chain[i]), pA[i], IA[i], pA[i]);
     for (std::size_t r = 0; r < 6; ++r) U[i][r] = IA[i][r][ax];
-    NodeId D = A.sum({U[i][ax], L(d.chain[i].rotor)});
+    const NodeId rotor = L(d.chain[i].rotor);
+    NodeId D = A.sum({U[i][ax], rotor});
     Dinv[i] = g.div(g.constant(1), D);
     u[i] = A.sub(applied[i + bv], pA[i][ax]);
     if (parent < 0 && !d.floating) continue;  // the fixed base takes it
     // Iᵃ = Iᴬ − U Uᵀ / D and pᵃ = pᴬ + Iᵃ c + U u / D, handed to the parent as Xᵀ Iᵃ X and Xᵀ pᵃ.
+    // Along the joint's own axis they are exact in closed form, as U's entry there is D less the
+    // rotor's inertia: Iᵃ's row is U (rotor / D) (zero without a rotor, so that the transform to
+    // the parent skips a row and a column; computed, it would be a difference rounding to about
+    // 1e-16 of the inertia) and pᵃ's entry is τ + (rotor / D) (U·c − u).
+    const NodeId kept = A.mul(rotor, Dinv[i]);  // rotor / D
     Vec6 W;
     for (std::size_t r = 0; r < 6; ++r) W[r] = A.mul(U[i][r], Dinv[i]);
     Mat6 Ia;
     for (std::size_t r = 0; r < 6; ++r)
-      for (std::size_t k = r; k < 6; ++k) Ia[r][k] = Ia[k][r] = A.sub(IA[i][r][k], A.mul(U[i][r], W[k]));
+      for (std::size_t k = r; k < 6; ++k)
+        Ia[r][k] = Ia[k][r] = r == ax   ? A.mul(U[i][k], kept)
+                              : k == ax ? A.mul(U[i][r], kept)
+                                        : A.sub(IA[i][r][k], A.mul(U[i][r], W[k]));
     Vec6 pa = A.add(pA[i], A.mv(Ia, c[i]));
     for (std::size_t r = 0; r < 6; ++r) pa[r] = A.sum({pa[r], A.mul(W[r], u[i])});
+    {
+      std::vector<NodeId> t;
+      for (std::size_t k = 0; k < 6; ++k) t.push_back(A.mul(U[i][k], c[i][k]));
+      t.push_back(A.neg(u[i]));
+      pa[ax] = A.sum({applied[i + bv], A.mul(kept, A.sum(t))});
+    }
     const std::size_t to = parent >= 0 ? static_cast<std::size_t>(parent) : n;
     inertia_in[to].push_back(inertia_to_parent(A, X[i], Ia));
     force_in[to].push_back(force_to_parent(A, X[i], pa));
