@@ -70,13 +70,15 @@ TEST_CASE("generated sin_cos over several angles equals sin_cos angle by angle",
     }
   };
   for (int rep = 0; rep < 2000; ++rep) {
-    double x4[4], x6[6], x9[9];
+    double x4[4], x6[6], x9[9], x13[13];  // x13: the loop over whole vectors with SSE2, and a rest
     for (double& v : x4) v = u(rng);
     for (double& v : x6) v = u(rng);
     for (double& v : x9) v = u(rng);
+    for (double& v : x13) v = u(rng);
     compare(x4);
     compare(x6);
     compare(x9);
+    compare(x13);
   }
   INFO(ur3::kTrigLanes << " lanes, worst " << worst << " ulp from the scalar sin_cos");
   CHECK(ur3::kTrigLanes >= 1);
@@ -90,6 +92,17 @@ TEST_CASE("generated sin_cos over several angles equals sin_cos angle by angle",
   CHECK(r.s[2] == std::sin(3e7));
   CHECK(r.c[3] == std::cos(-1e300));
   CHECK(r.s[4] == ur3::sin_cos(1.0).s);
+  // The same in the loop: a library angle in its first and last vector.
+  double odd13[13];
+  for (std::size_t i = 0; i < 13; ++i) odd13[i] = 0.25 * static_cast<double>(i) - 1.0;
+  odd13[1] = 3e7;
+  odd13[10] = nan;
+  const auto r13 = ur3::sin_cos(odd13);
+  CHECK(r13.s[1] == std::sin(3e7));
+  CHECK(r13.c[1] == std::cos(3e7));
+  CHECK(std::isnan(r13.c[10]));
+  CHECK(r13.s[12] == ur3::sin_cos(2.0).s);
+  CHECK(r13.c[0] == ur3::sin_cos(-1.0).c);
 }
 
 // The float kernels' sin_cos(float) (gendyn --precision float; float arithmetic only) against the

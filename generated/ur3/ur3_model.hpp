@@ -213,11 +213,12 @@ __attribute__((always_inline)) inline typename Lanes<W>::V load_at(const double 
 // From kTrigLoopAngles angles and four whole vectors on, the whole vectors go through one loop,
 // whose code is one vector's: a large kernel is bound by its code's bytes, and the humanoid's 30
 // angles written out as 15 SSE2 vectors are 9 KB of each of its kernels, 1.4 KB as the loop
-// (bench/README.md: its kernels on baseline x86-64 4 to 9% faster so). Fewer are written out:
-// UR3's transforms (6 angles, 3 SSE2 vectors) took 40.8 ns as the loop, 37.8 written out; the
-// humanoid's mass matrix with AVX-512 (30 angles, 3 vectors and a rest) 489 ns as the loop, 328
-// written out (medians of bench/placement.sh).
-inline constexpr std::size_t kTrigLoopAngles = 16;
+// (bench/README.md: its kernels on baseline x86-64 4 to 9% faster so; Solo-12's 12 angles so
+// keep its forward dynamics below the size at which it ran either 272 or 425 ns by layout). Fewer
+// are written out: UR3's transforms (6 angles, 3 SSE2 vectors) took 40.8 ns as the loop, 37.8
+// written out; the humanoid's mass matrix with AVX-512 (30 angles, 3 vectors and a rest) 489 ns
+// as the loop, 328 written out (medians of bench/placement.sh).
+inline constexpr std::size_t kTrigLoopAngles = 12;
 
 // The angles from At on: whole vectors of W lanes (a loop over them, see kTrigLoopAngles), then
 // a padded one if the rest fills more than half of it, else narrower vectors; one angle alone by
