@@ -257,7 +257,8 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
     // Along the joint's own axis they are exact in closed form, as U's entry there is D less the
     // rotor's inertia: Iᵃ's row is U (rotor / D) (zero without a rotor, so that the transform to
     // the parent skips a row and a column; computed, it would be a difference rounding to about
-    // 1e-16 of the inertia) and pᵃ's entry is τ + (rotor / D) (U·c − u).
+    // 1e-16 of the inertia) and pᵃ's entry is τ + (rotor / D) (U·c − u), i.e. τ + (Iᵃ c)'s entry
+    // − (rotor / D) u.
     const NodeId kept = A.mul(rotor, Dinv[i]);  // rotor / D
     Vec6 W;
     for (std::size_t r = 0; r < 6; ++r) W[r] = A.mul(U[i][r], Dinv[i]);
@@ -267,14 +268,10 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
         Ia[r][k] = Ia[k][r] = r == ax   ? A.mul(U[i][k], kept)
                               : k == ax ? A.mul(U[i][r], kept)
                                         : A.sub(IA[i][r][k], A.mul(U[i][r], W[k]));
-    Vec6 pa = A.add(pA[i], A.mv(Ia, c[i]));
-    for (std::size_t r = 0; r < 6; ++r) pa[r] = A.sum({pa[r], A.mul(W[r], u[i])});
-    {
-      std::vector<NodeId> t;
-      for (std::size_t k = 0; k < 6; ++k) t.push_back(A.mul(U[i][k], c[i][k]));
-      t.push_back(A.neg(u[i]));
-      pa[ax] = A.sum({applied[i + bv], A.mul(kept, A.sum(t))});
-    }
+    const Vec6 Iac = A.mv(Ia, c[i]);
+    Vec6 pa;
+    for (std::size_t r = 0; r < 6; ++r)  // along the axis pᴬ + u is τ, and W's entry is 1 − rotor / D
+      pa[r] = r == ax ? A.sum({applied[i + bv], Iac[r], A.neg(A.mul(kept, u[i]))}) : A.sum({pA[i][r], Iac[r], A.mul(W[r], u[i])});
     const std::size_t to = parent >= 0 ? static_cast<std::size_t>(parent) : n;
     inertia_in[to].push_back(inertia_to_parent(A, X[i], Ia));
     force_in[to].push_back(force_to_parent(A, X[i], pa));
